@@ -1,0 +1,4 @@
+//! The `hunting` binary: parses arguments, calls `run()`, maps errors to an exit code.
+fn main() {
+    println!("hunting");
+}

@@ -1,0 +1,104 @@
+//! Wheel/rail contact: the interface the vehicle model uses, and its implementations.
+//!
+//! The types in this file are the contract between the contact module and the
+//! vehicle model. Sign conventions (see the crate docs for the frame):
+//! - a wheelset displaced by `y > 0` (toward the left rail) rolls on a larger
+//!   radius on the left wheel for a positive-conicity profile, so
+//!   `left.rolling_radius - right.rolling_radius > 0`;
+//! - `contact_angle` of each wheel is the angle between the contact normal and
+//!   the track's vertical, measured in the plane of the wheelset, **positive when
+//!   the normal force on the wheel pushes the wheelset toward the track centre**
+//!   (so both are positive, ≈ the cone angle, for a centred coned wheelset, and
+//!   the left one grows toward the flange angle as `y` grows);
+//! - the lateral component of the normal force N on the wheelset is then
+//!   `-N sin(contact_angle_left + roll)` on the left wheel and
+//!   `+N sin(contact_angle_right - roll)` on the right wheel (seed Eq. (14)),
+//!   where `roll` is the wheelset roll angle, positive lifting the left side.
+
+/// Contact quantities of one wheel at one lateral displacement of the wheelset.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelContact {
+    /// Rolling radius at the contact point, m.
+    pub rolling_radius: f64,
+    /// Contact angle, rad (sign convention in the module docs).
+    pub contact_angle: f64,
+    /// Transverse curvature of the wheel profile at the contact, 1/m
+    /// (positive when convex, i.e. the centre of curvature is inside the wheel;
+    /// a concave throat gives a negative value).
+    pub wheel_curvature: f64,
+    /// Transverse curvature of the rail head at the contact, 1/m (positive convex).
+    pub rail_curvature: f64,
+    /// Lateral position of the contact point from the wheelset centre line, m,
+    /// in the wheelset frame (positive left: > 0 for the left wheel).
+    pub lateral_position: f64,
+    /// Lateral position of the contact point on the wheel profile, m, measured
+    /// from the taping line, positive toward the field side.
+    pub wheel_profile_position: f64,
+    /// Lateral position of the contact point on the rail profile, m, measured
+    /// from the rail's highest point, positive toward the field side.
+    pub rail_profile_position: f64,
+    /// True when the contact lies on the flange (contact angle above 45°).
+    pub on_flange: bool,
+}
+
+/// The rigid-wheelset contact state at one lateral displacement (zero yaw).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelsetContact {
+    pub left: WheelContact,
+    pub right: WheelContact,
+    /// Wheelset roll angle that keeps both wheels in contact, rad (positive lifts the left side).
+    pub roll: f64,
+    /// Vertical displacement of the wheelset centre from the centred position, m (positive up).
+    pub vertical: f64,
+}
+
+impl WheelsetContact {
+    /// Rolling radius difference Δr = r_left − r_right, m.
+    pub fn rolling_radius_difference(&self) -> f64 {
+        self.left.rolling_radius - self.right.rolling_radius
+    }
+}
+
+/// Contact geometry of a wheelset on straight track as a function of its
+/// lateral displacement: what the equations of motion query at every step.
+pub trait ContactGeometry: Send + Sync + std::fmt::Debug {
+    /// Contact state at lateral displacement `y`, m (positive toward the left rail).
+    fn at(&self, y: f64) -> WheelsetContact;
+    /// Nominal rolling radius r0 of the centred wheelset, m.
+    fn nominal_radius(&self) -> f64;
+    /// Half the lateral distance between the two contact points of the
+    /// centred wheelset, m (often written e or b; ≈ 0.7465 m for CRH wheelsets).
+    fn half_contact_distance(&self) -> f64;
+}
+
+/// Creepages at one contact, dimensionless (spin in 1/m), in the contact-plane
+/// frame: longitudinal along the rolling direction, lateral in the contact
+/// plane perpendicular to it, spin about the contact normal. Defined as
+/// (velocity of the wheel material point − velocity of the rail) / V, so a
+/// wheel that slides left has positive lateral creepage and receives a negative
+/// (rightward) lateral creep force (Kalker's sign convention, seed Eq. (5)).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Creepages {
+    pub longitudinal: f64,
+    pub lateral: f64,
+    /// Spin creepage, 1/m.
+    pub spin: f64,
+}
+
+/// Creep forces on the wheel at one contact, in the contact-plane frame.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CreepForces {
+    /// Longitudinal creep force, N.
+    pub longitudinal: f64,
+    /// Lateral creep force (in the contact plane), N.
+    pub lateral: f64,
+    /// Spin creep moment about the contact normal, N·m.
+    pub spin_moment: f64,
+}
+
+/// A creep-force law: forces from the normal force, the local geometry and the creepages.
+pub trait CreepLaw: Send + Sync + std::fmt::Debug {
+    /// Creep forces on the wheel for normal force `normal_force` (N, ≥ 0) at a
+    /// contact with geometry `contact`. A zero or negative normal force gives zero forces.
+    fn forces(&self, normal_force: f64, contact: &WheelContact, creepages: &Creepages) -> CreepForces;
+}

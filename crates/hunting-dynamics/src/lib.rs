@@ -1,0 +1,14 @@
+//! Physics of railway-vehicle hunting: wheel/rail contact, the 23-DOF car with
+//! steady aerodynamic loads, its equilibrium, linear and nonlinear stability.
+//!
+//! Conventions used throughout this crate (SI units everywhere):
+//! - track frame: x forward (direction of travel), y lateral positive to the
+//!   **left**, z **up**; right-handed.
+//! - rotations by the right-hand rule: roll φ about x (positive lifts the
+//!   left side), pitch β about y (positive lowers the nose), yaw ψ about z
+//!   (positive turns the nose to the left).
+//! - lateral wheelset displacement y > 0 moves the wheelset toward the left rail.
+//!
+//! This crate knows nothing of designs, JSON runs, schedulers or charts.
+
+pub mod contact;
