@@ -12,3 +12,4 @@
 //! This crate knows nothing of designs, JSON runs, schedulers or charts.
 
 pub mod contact;
+pub mod parameters;
