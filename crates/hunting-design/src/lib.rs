@@ -1,1 +1,42 @@
-//! placeholder, filled by its issue
+//! Orthogonal arrays, JSON design specs, job planning, the parallel scheduler and the results
+//! store of the `hunting` tool.
+//!
+//! A design file ([`DesignSpec`], `docs/design-format.md`) is validated into a [`Design`]
+//! against a [`ParameterCatalog`] supplied by the caller; [`run`] plans its jobs
+//! (case × situation × analysis), solves them on a rayon pool through a [`JobSolver`], and
+//! stores them in a results directory (`docs/results-format.md`).
+//!
+//! ```
+//! use hunting_design::orthogonal_array;
+//!
+//! let l49 = orthogonal_array::standard("L49").unwrap();
+//! assert_eq!((l49.runs(), l49.columns()), (49, 8));
+//! // Case 2 of the seed's Table 2: levels 1 2 3 4 5 6 7 2 (0-based here).
+//! assert_eq!(l49.rows()[1], vec![0, 1, 2, 3, 4, 5, 6, 1]);
+//! ```
+//!
+//! This crate never touches the terminal and does not depend on the dynamics crate.
+
+pub use catalog::{ParameterCatalog, ParameterMeta, nearest_names};
+pub use design::{Case, DEFAULT_THREADS, Design, Factor};
+pub use error::DesignError;
+pub use galois::GaloisField;
+pub use job::{
+    Analysis, Chain, JobInput, JobOutput, JobSolver, PlannedJob, Situation, input_hash, plan,
+};
+pub use orthogonal_array::{OrthogonalArray, STANDARD_ARRAYS};
+pub use scheduler::{NoProgress, Progress, RunOptions, RunSummary, run};
+pub use spec::{DesignSpec, FactorSpec, SituationSpec};
+pub use store::{
+    ExistingRecords, JobCounts, JobRecord, JobStatus, Manifest, ResultsStore, results_table,
+};
+
+mod catalog;
+mod design;
+mod error;
+pub mod galois;
+mod job;
+pub mod orthogonal_array;
+mod scheduler;
+mod spec;
+mod store;

@@ -1,0 +1,170 @@
+//! The crate's error type: array construction, design validation, running and storing results.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in this crate. Validation errors name the field (as a path
+/// such as `factors[2].levels`); [`DesignError::InFile`] adds the file they came from.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum DesignError {
+    /// GF(q) is not available for this order.
+    #[error("no Galois field GF({order}) is available (a prime, or 4, 8 or 9)")]
+    UnsupportedField { order: usize },
+    /// A row is too short or has a level outside its column's range.
+    #[error("array {array}: run {run} does not fit the column levels")]
+    RaggedArray { array: String, run: usize },
+    /// The strength-2 check failed.
+    #[error(
+        "array {array} is not orthogonal: columns {} and {} have level pair ({}, {}) {count} times, expected {expected}",
+        columns.0, columns.1, levels.0, levels.1
+    )]
+    NotOrthogonal {
+        array: String,
+        columns: (usize, usize),
+        levels: (usize, usize),
+        count: usize,
+        expected: usize,
+    },
+    /// No standard array by this name.
+    #[error("unknown array `{name}`; the arrays offered are {known}")]
+    UnknownArray { name: String, known: String },
+    /// A short name that fits more than one array.
+    #[error("array name `{name}` is ambiguous: {candidates}")]
+    AmbiguousArray { name: String, candidates: String },
+    /// No standard array holds the factors.
+    #[error("no standard array holds factors with {levels} levels")]
+    NoArrayFits { levels: String },
+    /// More factors than the array has columns.
+    #[error("{factors} factors do not fit array {array}, which has {columns} columns")]
+    TooManyFactors {
+        array: String,
+        factors: usize,
+        columns: usize,
+    },
+    /// A factor's level count matches no free column of the array.
+    #[error(
+        "factor `{factor}` has {found} levels, but array {array} has no free column with that many (it offers {expected:?} levels)"
+    )]
+    LevelCount {
+        factor: String,
+        found: usize,
+        array: String,
+        expected: Vec<usize>,
+    },
+    /// A requested column does not exist.
+    #[error(
+        "factor `{factor}`: column {column} does not exist in array {array} (columns 1 to {columns})"
+    )]
+    ColumnOutOfRange {
+        factor: String,
+        column: usize,
+        array: String,
+        columns: usize,
+    },
+    /// Two factors ask for the same column.
+    #[error("factor `{factor}`: column {column} is already taken by factor `{other}`")]
+    ColumnTaken {
+        factor: String,
+        other: String,
+        column: usize,
+    },
+
+    /// The design file could not be read.
+    #[error("cannot read {}", path.display())]
+    Read {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Malformed JSON, an unknown field, a missing field or a wrong type.
+    #[error("{}:{line}:{column}: {message}", file.display())]
+    Json {
+        file: PathBuf,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    /// A validation error in a file.
+    #[error("{}: {source}", file.display())]
+    InFile {
+        file: PathBuf,
+        #[source]
+        source: Box<DesignError>,
+    },
+    /// A parameter name the model does not know.
+    #[error("{field}: unknown parameter `{parameter}`; nearest valid names: {}", suggestions.join(", "))]
+    UnknownParameter {
+        field: String,
+        parameter: String,
+        suggestions: Vec<String>,
+    },
+    /// A unit that is not the parameter's SI unit.
+    #[error("{field}: unit `{found}` is not the unit of `{parameter}`, expected `{expected}`")]
+    UnitMismatch {
+        field: String,
+        parameter: String,
+        found: String,
+        expected: String,
+    },
+    /// Zero or a negative value where the parameter must be positive.
+    #[error("{field}: {value} is not positive, and `{parameter}` must be")]
+    NonPositive {
+        field: String,
+        parameter: String,
+        value: f64,
+    },
+    /// Two factors (or situations) with the same name, or two factors setting one parameter.
+    #[error("{field}: duplicate {what} `{name}`")]
+    Duplicate {
+        field: String,
+        what: &'static str,
+        name: String,
+    },
+    /// A list that must not be empty.
+    #[error("{field}: at least one entry is required")]
+    Empty { field: String },
+    /// A name used as a file name has characters other than letters, digits, `-`, `_`.
+    #[error("{field}: `{name}` must be non-empty and contain only letters, digits, `-` and `_`")]
+    BadName { field: String, name: String },
+    /// A crosswind speed that is negative or not finite.
+    #[error(
+        "{field}: crosswind speed {value} m/s must be finite and not negative (null means no aerodynamic load)"
+    )]
+    BadCrosswind { field: String, value: f64 },
+    /// Zero threads.
+    #[error("{field}: the thread count must be at least 1")]
+    ZeroThreads { field: String },
+    /// A factor with fewer than two levels.
+    #[error("{field}: a factor needs at least 2 levels, found {found}")]
+    TooFewLevels { field: String, found: usize },
+
+    /// The rayon pool could not be built.
+    #[error("cannot start {threads} worker threads")]
+    ThreadPool {
+        threads: usize,
+        #[source]
+        source: rayon::ThreadPoolBuildError,
+    },
+    /// Writing a results file failed.
+    #[error("cannot write {}", path.display())]
+    Write {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
+    /// Serialising a record failed (a non-finite number in a solver result, for example).
+    #[error("cannot serialise {what} for {}", path.display())]
+    Serialise {
+        path: PathBuf,
+        what: String,
+        #[source]
+        source: serde_json::Error,
+    },
+    /// Building or writing the results table failed.
+    #[error("cannot write the results table {}", path.display())]
+    Table {
+        path: PathBuf,
+        #[source]
+        source: polars::error::PolarsError,
+    },
+}

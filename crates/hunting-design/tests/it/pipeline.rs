@@ -1,0 +1,319 @@
+//! The run pipeline with small solvers of known behaviour: an analytic "critical speed", one
+//! that fails for some cases, one that panics.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use hunting_design::{
+    Analysis, Design, JobInput, JobOutput, JobSolver, JobStatus, NoProgress, RunOptions,
+    RunSummary, run,
+};
+use serde_json::{Value, json};
+
+use crate::common::{parse, small_design};
+
+/// Linear "critical speed" v = 100 + k1/1e5 + c4/1e4 km/h (+ crosswind·2 km/h per m/s, just to
+/// make situations differ); nonlinear = 0.8 × the linear result it is given. Case 3 fails with
+/// an error in every analysis; case 5 panics in the nonlinear analysis.
+struct Analytic {
+    calls: AtomicUsize,
+}
+
+impl Analytic {
+    fn new() -> Self {
+        Self {
+            calls: AtomicUsize::new(0),
+        }
+    }
+}
+
+fn expected_linear(p: &BTreeMap<String, f64>, wind: Option<f64>) -> f64 {
+    100.0
+        + p["primary.longitudinal_stiffness"] / 1e5
+        + p["yaw_damper.damping"] / 1e4
+        + 2.0 * wind.unwrap_or(0.0)
+}
+
+impl JobSolver for Analytic {
+    fn solve(&self, job: &JobInput, linear: Option<&Value>) -> Result<JobOutput, String> {
+        self.calls.fetch_add(1, Ordering::SeqCst);
+        if job.case == 3 {
+            return Err(format!("no convergence for case {}", job.case));
+        }
+        let speed = match job.analysis {
+            Analysis::Linear => expected_linear(&job.parameters, job.situation.crosswind_ms),
+            Analysis::Nonlinear => {
+                if job.case == 5 {
+                    panic!("index out of bounds in case 5");
+                }
+                let linear = linear.ok_or("nonlinear job given no linear result")?;
+                0.8 * linear["critical_speed_kmh"]
+                    .as_f64()
+                    .ok_or("linear speed missing")?
+            }
+        };
+        Ok(JobOutput {
+            result: json!({ "critical_speed_kmh": speed, "outcome": "critical", "search_limit_kmh": 1500.0 }),
+            detail: Some(json!({ "speed": speed })),
+            stats: json!({ "iterations": job.case }),
+        })
+    }
+}
+
+fn options(threads: usize, resume: bool) -> RunOptions {
+    RunOptions {
+        threads,
+        resume,
+        program: "test".into(),
+        version: "0".into(),
+    }
+}
+
+fn go(design: &Design, solver: &Analytic, dir: &Path, threads: usize, resume: bool) -> RunSummary {
+    run(design, solver, dir, &options(threads, resume), &NoProgress).unwrap()
+}
+
+fn lines(dir: &Path) -> Vec<Value> {
+    std::fs::read_to_string(dir.join("jobs.jsonl"))
+        .unwrap()
+        .lines()
+        .filter_map(|l| serde_json::from_str(l).ok())
+        .collect()
+}
+
+#[test]
+fn jobs_jsonl_holds_every_job_with_the_analytic_answer() {
+    let design = parse(&small_design()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let solver = Analytic::new();
+    let summary = go(&design, &solver, tmp.path(), 2, false);
+    // 9 cases × 2 situations × 2 analyses.
+    assert_eq!(summary.counts.total, 36);
+    // Case 3: 2 situations × 2 analyses fail; case 5: 2 nonlinear panics.
+    assert_eq!(summary.counts.failed, 6);
+    let records = lines(tmp.path());
+    assert_eq!(records.len(), 36);
+    for r in &records {
+        let case = r["case"].as_u64().unwrap() as usize;
+        let values: BTreeMap<String, f64> = serde_json::from_value(r["values"].clone()).unwrap();
+        let wind = if r["situation"] == "A" {
+            None
+        } else {
+            Some(5.4)
+        };
+        let c = &design.cases[case - 1];
+        assert_eq!(r["levels"], json!(c.levels));
+        assert_eq!(values, design.parameters(c));
+        match (case, r["analysis"].as_str().unwrap()) {
+            (3, _) => {
+                assert_eq!(r["status"], "failed");
+                assert_eq!(r["error"], "no convergence for case 3");
+                assert!(r["result"].is_null());
+            }
+            (5, "nonlinear") => {
+                assert_eq!(r["status"], "failed");
+                assert!(
+                    r["error"]
+                        .as_str()
+                        .unwrap()
+                        .contains("panicked: index out of bounds in case 5")
+                );
+            }
+            (_, analysis) => {
+                assert_eq!(r["status"], "ok");
+                let v = expected_linear(&values, wind)
+                    * if analysis == "nonlinear" { 0.8 } else { 1.0 };
+                assert_eq!(r["result"]["critical_speed_kmh"].as_f64().unwrap(), v);
+                let detail: Value = serde_json::from_str(
+                    &std::fs::read_to_string(
+                        tmp.path()
+                            .join("detail")
+                            .join(format!("{}.json", r["job_id"].as_str().unwrap())),
+                    )
+                    .unwrap(),
+                )
+                .unwrap();
+                assert_eq!(detail["speed"].as_f64().unwrap(), v);
+            }
+        }
+        assert_eq!(r["input_hash"].as_str().unwrap().len(), 64);
+        assert!(r["wall_time_s"].as_f64().unwrap() >= 0.0);
+        chrono::DateTime::parse_from_rfc3339(r["finished_at"].as_str().unwrap()).unwrap();
+    }
+    let manifest: Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("manifest.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        manifest["jobs"],
+        json!({ "total": 36, "ok": 30, "failed": 6, "skipped": 0 })
+    );
+    assert_eq!(manifest["threads"], 2);
+    let resolved: Value = serde_json::from_str(
+        &std::fs::read_to_string(tmp.path().join("design.resolved.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(resolved["array"]["name"], "L9(3^4)");
+    assert_eq!(resolved["cases"].as_array().unwrap().len(), 9);
+    assert_eq!(resolved["situations"][0]["crosswind_ms"], Value::Null);
+}
+
+#[test]
+fn resume_skips_identical_jobs_and_recomputes_changed_or_failed_ones() {
+    let design = parse(&small_design()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    go(&design, &Analytic::new(), tmp.path(), 2, false);
+
+    // Same design: only the 6 failed jobs are run again.
+    let solver = Analytic::new();
+    let summary = go(&design, &solver, tmp.path(), 2, true);
+    assert_eq!(solver.calls.load(Ordering::SeqCst), 6);
+    assert_eq!(summary.counts.skipped, 30);
+
+    // Changing level 3 of k1 changes the inputs of the 3 cases at that level (7, 8, 9 in L9):
+    // 3 cases × 2 situations × 2 analyses = 12 jobs, plus the 6 failing ones.
+    let mut changed = small_design();
+    changed["factors"][0]["levels"][2] = json!(1.5e7);
+    let changed = parse(&changed).unwrap();
+    let solver = Analytic::new();
+    let summary = go(&changed, &solver, tmp.path(), 2, true);
+    assert_eq!(solver.calls.load(Ordering::SeqCst), 18);
+    assert_eq!(summary.counts.skipped, 18);
+    let r = &summary.records["c07-A-linear"];
+    assert_eq!(r.values["primary.longitudinal_stiffness"], 1.5e7);
+    assert_eq!(
+        r.result.as_ref().unwrap()["critical_speed_kmh"]
+            .as_f64()
+            .unwrap(),
+        expected_linear(&r.values, None)
+    );
+
+    // Changing the solver settings changes every job.
+    let mut settings = small_design();
+    settings["factors"][0]["levels"][2] = json!(1.5e7);
+    settings["solver"] = json!({ "tolerance": 1e-8 });
+    let solver = Analytic::new();
+    go(&parse(&settings).unwrap(), &solver, tmp.path(), 2, true);
+    assert_eq!(solver.calls.load(Ordering::SeqCst), 36);
+
+    // Without --resume everything runs again, appended (a later record supersedes).
+    let solver = Analytic::new();
+    go(&design, &solver, tmp.path(), 1, false);
+    assert_eq!(solver.calls.load(Ordering::SeqCst), 36);
+    assert_eq!(lines(tmp.path()).len(), 36 + 6 + 18 + 36 + 36);
+}
+
+#[test]
+fn nonlinear_runs_with_the_stored_linear_result_when_only_it_is_missing() {
+    let design = parse(&small_design()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    go(&design, &Analytic::new(), tmp.path(), 2, false);
+    // Drop the nonlinear records: the resumed nonlinear jobs must get the skipped linear result.
+    let path = tmp.path().join("jobs.jsonl");
+    let kept: String = std::fs::read_to_string(&path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.contains("\"analysis\":\"nonlinear\""))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(&path, kept).unwrap();
+    let summary = go(&design, &Analytic::new(), tmp.path(), 2, true);
+    let r = &summary.records["c02-B-nonlinear"];
+    assert_eq!(r.status, JobStatus::Ok);
+    assert_eq!(
+        r.result.as_ref().unwrap()["critical_speed_kmh"]
+            .as_f64()
+            .unwrap(),
+        0.8 * expected_linear(&r.values, Some(5.4))
+    );
+}
+
+#[test]
+fn one_and_two_threads_give_identical_results_bit_for_bit() {
+    let design = parse(&small_design()).unwrap();
+    let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
+    let one = go(&design, &Analytic::new(), a.path(), 1, false);
+    let two = go(&design, &Analytic::new(), b.path(), 2, false);
+    let strip = |s: &RunSummary| -> Vec<(String, Option<Value>, Option<String>, String)> {
+        s.records
+            .values()
+            .map(|r| {
+                (
+                    r.job_id.clone(),
+                    r.result.clone(),
+                    r.error.clone(),
+                    r.input_hash.clone(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(strip(&one), strip(&two));
+    for file in ["table.csv", "table.parquet"] {
+        assert_eq!(
+            std::fs::read(a.path().join(file)).unwrap(),
+            std::fs::read(b.path().join(file)).unwrap(),
+            "{file}"
+        );
+    }
+}
+
+#[test]
+fn table_has_one_row_per_case_and_situation_with_the_documented_columns() {
+    let design = parse(&small_design()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    go(&design, &Analytic::new(), tmp.path(), 2, false);
+    let csv = std::fs::read_to_string(tmp.path().join("table.csv")).unwrap();
+    let mut rows = csv.lines();
+    assert_eq!(
+        rows.next().unwrap(),
+        "case,situation,k1,c4,c6,linear_critical_speed_kmh,linear_outcome,linear_status,\
+         nonlinear_critical_speed_kmh,nonlinear_outcome,nonlinear_status"
+    );
+    let rows: Vec<Vec<&str>> = rows.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 18);
+    // Case 3 failed in every analysis; case 5's nonlinear panicked.
+    assert_eq!(rows[4][..3], ["3", "A", "1"]);
+    assert_eq!(
+        (rows[4][5], rows[4][7], rows[4][10]),
+        ("", "failed", "failed")
+    );
+    assert_eq!((rows[8][7], rows[8][10]), ("ok", "failed"));
+    assert_eq!(rows[0][6], "critical");
+
+    let file = std::fs::File::open(tmp.path().join("table.parquet")).unwrap();
+    use polars::prelude::SerReader;
+    let df = polars::prelude::ParquetReader::new(file).finish().unwrap();
+    assert_eq!(df.height(), 18);
+    assert_eq!(df.width(), 11);
+    let speeds = df
+        .column("linear_critical_speed_kmh")
+        .unwrap()
+        .f64()
+        .unwrap()
+        .clone();
+    assert_eq!(speeds.null_count(), 2);
+}
+
+#[test]
+fn a_partial_last_line_is_tolerated_and_left_in_place() {
+    let design = parse(&small_design()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    go(&design, &Analytic::new(), tmp.path(), 2, false);
+    let path = tmp.path().join("jobs.jsonl");
+    let mut before = std::fs::read(&path).unwrap();
+    // A crash in the middle of a write leaves a truncated line without a newline.
+    before.extend_from_slice(b"{\"job_id\":\"c01-A-lin");
+    std::fs::write(&path, &before).unwrap();
+    let solver = Analytic::new();
+    let summary = go(&design, &solver, tmp.path(), 2, true);
+    assert_eq!(summary.unreadable_lines, vec![37]);
+    assert_eq!(solver.calls.load(Ordering::SeqCst), 6);
+    let after = std::fs::read(&path).unwrap();
+    assert_eq!(
+        &after[..before.len()],
+        before.as_slice(),
+        "existing bytes unchanged"
+    );
+    assert_eq!(after[before.len()], b'\n');
+    assert_eq!(lines(tmp.path()).len(), 36 + 6);
+}
