@@ -1,4 +1,22 @@
 //! The `hunting` binary: parses arguments, calls `run()`, maps errors to an exit code.
-fn main() {
-    println!("hunting");
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+mod catalog;
+mod cli;
+mod commands;
+mod progress;
+mod solver;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    match commands::run(args) {
+        Ok(code) => code,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            ExitCode::from(2)
+        }
+    }
 }

@@ -125,9 +125,9 @@ pub fn prime_power(q: usize) -> Option<(usize, usize)> {
     if q < 2 {
         return None;
     }
-    let p = (2..=q).find(|d| q % d == 0)?;
+    let p = (2..=q).find(|d| q.is_multiple_of(*d))?;
     let (mut rest, mut k) = (q, 0);
-    while rest % p == 0 {
+    while rest.is_multiple_of(p) {
         rest /= p;
         k += 1;
     }
