@@ -101,7 +101,7 @@ impl Design {
         })?;
         Self::validate(spec, catalog).map_err(|e| DesignError::InFile {
             file: PathBuf::from(file),
-            source: Box::new(e),
+            problem: Box::new(e),
         })
     }
 

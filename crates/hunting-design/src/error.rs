@@ -85,11 +85,12 @@ pub enum DesignError {
         message: String,
     },
     /// A validation error in a file.
-    #[error("{}: {source}", file.display())]
+    /// The problem is part of this error's message, not its `source()`, so that a report of the
+    /// error chain does not print it twice.
+    #[error("{}: {problem}", file.display())]
     InFile {
         file: PathBuf,
-        #[source]
-        source: Box<DesignError>,
+        problem: Box<DesignError>,
     },
     /// A parameter name the model does not know.
     #[error("{field}: unknown parameter `{parameter}`; nearest valid names: {}", suggestions.join(", "))]

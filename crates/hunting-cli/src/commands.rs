@@ -1,0 +1,24 @@
+//! Dispatches each subcommand to its module.
+
+use std::process::ExitCode;
+
+use crate::cli::{ArraysCommand, Cli, Command};
+
+mod arrays;
+mod run;
+mod validate;
+
+/// Runs the parsed command; the exit code is non-zero when a run had failed jobs.
+pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
+    let mut out = std::io::stdout().lock();
+    match cli.command {
+        Command::Arrays {
+            command: ArraysCommand::List,
+        } => arrays::list(&mut out),
+        Command::Arrays {
+            command: ArraysCommand::Show { name, design },
+        } => arrays::show(&mut out, &name, design.as_deref()),
+        Command::Validate { file } => validate::validate(&mut out, &file),
+        Command::Run(args) => run::run(&mut out, &args),
+    }
+}

@@ -1,0 +1,53 @@
+//! `hunting run FILE|NAME [--threads N] [--resume] [--results DIR]`.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::Context;
+use hunting_design::{Design, RunOptions};
+
+use crate::catalog::Registry;
+use crate::cli::RunArgs;
+use crate::progress::Reporter;
+use crate::solver::DynamicsSolver;
+
+/// Runs a design; exit code 1 when any job failed.
+pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
+    let file = design_path(&args.design);
+    let design = Design::from_file(&file, &Registry).context("invalid design")?;
+    let threads = args.threads.map_or(design.threads, usize::from);
+    let dir = args.results.join(&design.output);
+    let options = RunOptions {
+        threads,
+        resume: args.resume,
+        program: env!("CARGO_BIN_NAME").to_string(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+    };
+    let summary =
+        hunting_design::run(&design, &DynamicsSolver, &dir, &options, &Reporter::new())
+            .with_context(|| format!("running design {} into {}", file.display(), dir.display()))?;
+    if !summary.unreadable_lines.is_empty() {
+        eprintln!(
+            "warning: {} has unreadable lines {:?} (left in place, ignored)",
+            dir.join("jobs.jsonl").display(),
+            summary.unreadable_lines
+        );
+    }
+    writeln!(out, "results in {}", dir.display())?;
+    Ok(if summary.counts.failed > 0 {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// A path as given if it names a file or ends in `.json`; otherwise `designs/NAME.json`.
+fn design_path(arg: &str) -> PathBuf {
+    let path = PathBuf::from(arg);
+    if path.extension().is_some_and(|e| e == "json") || path.is_file() {
+        path
+    } else {
+        PathBuf::from("designs").join(format!("{arg}.json"))
+    }
+}

@@ -1,0 +1,87 @@
+//! Progress display: an indicatif bar on a terminal, plain lines otherwise (logs, CI).
+
+use std::io::IsTerminal;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use hunting_design::{JobCounts, JobRecord, JobStatus, Progress};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// Reports on stderr.
+#[derive(Debug)]
+pub struct Reporter {
+    bar: Option<ProgressBar>,
+    done: AtomicUsize,
+    failed: AtomicUsize,
+    total: AtomicUsize,
+}
+
+impl Reporter {
+    /// A bar if stderr is a terminal, else plain lines.
+    pub fn new() -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let bar = ProgressBar::with_draw_target(Some(0), ProgressDrawTarget::stderr());
+            let style = ProgressStyle::with_template(
+                "{bar:40.cyan/blue} {pos}/{len} jobs  {per_sec}  ETA {eta}  {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar());
+            bar.set_style(style);
+            bar
+        });
+        Self {
+            bar,
+            done: AtomicUsize::new(0),
+            failed: AtomicUsize::new(0),
+            total: AtomicUsize::new(0),
+        }
+    }
+}
+
+impl Progress for Reporter {
+    fn start(&self, total: usize, skipped: usize) {
+        let to_run = total - skipped;
+        self.total.store(to_run, Ordering::SeqCst);
+        match &self.bar {
+            Some(bar) => {
+                bar.set_length(to_run as u64);
+                bar.set_message("failed 0");
+            }
+            None => eprintln!("{to_run} jobs to run ({skipped} of {total} already done)"),
+        }
+    }
+
+    fn job_done(&self, record: &JobRecord) {
+        let done = self.done.fetch_add(1, Ordering::SeqCst) + 1;
+        let failed =
+            self.failed.load(Ordering::SeqCst) + usize::from(record.status == JobStatus::Failed);
+        if record.status == JobStatus::Failed {
+            self.failed.fetch_add(1, Ordering::SeqCst);
+        }
+        match &self.bar {
+            Some(bar) => {
+                bar.inc(1);
+                bar.set_message(format!("failed {failed}"));
+            }
+            None => {
+                let total = self.total.load(Ordering::SeqCst);
+                let what = match (&record.status, &record.error) {
+                    (JobStatus::Failed, Some(e)) => format!("failed: {e}"),
+                    _ => "ok".to_string(),
+                };
+                eprintln!(
+                    "[{done}/{total}] {} {what} ({:.2} s, failed {failed})",
+                    record.job_id, record.wall_time_s
+                );
+            }
+        }
+    }
+
+    fn finish(&self, counts: &JobCounts) {
+        if let Some(bar) = &self.bar {
+            bar.finish_and_clear();
+        }
+        eprintln!(
+            "{} jobs: {} ok, {} failed, {} skipped",
+            counts.total, counts.ok, counts.failed, counts.skipped
+        );
+    }
+}

@@ -1,0 +1,8 @@
+//! Integration tests of the `hunting` binary: snapshots of its output, the shipped designs,
+//! and an end-to-end run.
+
+mod arrays;
+mod designs;
+mod run;
+mod support;
+mod validate;
