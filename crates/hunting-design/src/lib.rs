@@ -25,7 +25,7 @@ pub use job::{
     Analysis, Chain, JobInput, JobOutput, JobSolver, PlannedJob, Situation, input_hash, plan,
 };
 pub use orthogonal_array::{OrthogonalArray, STANDARD_ARRAYS};
-pub use scheduler::{NoProgress, Progress, RunOptions, RunSummary, run};
+pub use scheduler::{NoProgress, Progress, RunOptions, RunSummary, WORKER_THREAD_PREFIX, run};
 pub use spec::{DesignSpec, FactorSpec, SituationSpec};
 pub use store::{
     ExistingRecords, JobCounts, JobRecord, JobStatus, Manifest, ResultsStore, results_table,

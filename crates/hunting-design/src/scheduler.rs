@@ -16,6 +16,10 @@ use crate::error::DesignError;
 use crate::job::{Analysis, JobOutput, JobSolver, PlannedJob, plan};
 use crate::store::{JobCounts, JobRecord, JobStatus, Manifest, ResultsStore};
 
+/// Worker threads are named with this prefix, so that a caller's panic hook can stay quiet for
+/// solver panics (they are caught and recorded as failed jobs) and loud for anything else.
+pub const WORKER_THREAD_PREFIX: &str = "hunting-worker-";
+
 /// Receives progress; the CLI draws a bar with it. Called from worker threads.
 pub trait Progress: Sync {
     /// Before the first job: jobs in the design and how many are skipped (already done).
@@ -95,6 +99,7 @@ pub fn run(
     let store_error = Mutex::new(None::<DesignError>);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
+        .thread_name(|i| format!("{WORKER_THREAD_PREFIX}{i}"))
         .build()
         .map_err(|source| DesignError::ThreadPool { threads, source })?;
     pool.install(|| {

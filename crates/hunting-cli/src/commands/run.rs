@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use hunting_design::{Design, RunOptions};
+use hunting_design::{Design, RunOptions, WORKER_THREAD_PREFIX};
 
 use crate::catalog::Registry;
 use crate::cli::RunArgs;
@@ -24,6 +24,7 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         program: env!("CARGO_BIN_NAME").to_string(),
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
+    quiet_worker_panics();
     let summary =
         hunting_design::run(&design, &DynamicsSolver, &dir, &options, &Reporter::new())
             .with_context(|| format!("running design {} into {}", file.display(), dir.display()))?;
@@ -40,6 +41,20 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// Solver panics on worker threads are caught and recorded in `jobs.jsonl` with their message;
+/// printing them as well would break the progress bar. Panics elsewhere still print.
+fn quiet_worker_panics() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let worker = std::thread::current()
+            .name()
+            .is_some_and(|n| n.starts_with(WORKER_THREAD_PREFIX));
+        if !worker {
+            default(info);
+        }
+    }));
 }
 
 /// A path as given if it names a file or ends in `.json`; otherwise `designs/NAME.json`.
