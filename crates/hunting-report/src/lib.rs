@@ -1,1 +1,108 @@
-//! placeholder, filled by its issue
+//! Reads a results directory (`docs/results-format.md`) and writes the analyses, charts and
+//! an offline HTML report to `reports/<design>/`. It never calls the solver.
+//!
+//! ```no_run
+//! use std::path::Path;
+//! let dir = hunting_report::generate(Path::new("results/l49"), Path::new("reports"))?;
+//! println!("report in {}", dir.join("index.html").display());
+//! # Ok::<(), hunting_report::ReportError>(())
+//! ```
+//!
+//! The report directory holds `index.html`, `charts/*.png|svg`, `table.csv|parquet` (the run
+//! table) and `level_means.csv|parquet`.
+
+pub use analysis::{Analysis, analyse};
+pub use error::ReportError;
+pub use results::{Response, Results};
+
+pub mod analysis;
+pub mod chart;
+pub mod detail;
+mod error;
+pub mod figures;
+pub mod html;
+pub mod results;
+pub mod table;
+
+use std::path::{Path, PathBuf};
+
+use polars::prelude::*;
+
+/// Writes `reports_root/<design>/index.html` with its charts and data, returns that directory.
+pub fn generate(results_dir: &Path, reports_root: &Path) -> Result<PathBuf, ReportError> {
+    let results = Results::read(results_dir)?;
+    let dir = reports_root.join(&results.design.name);
+    std::fs::create_dir_all(dir.join("charts")).map_err(|e| ReportError::io(&dir, e))?;
+
+    let df = table::run_table(&results)?;
+    table::write_table(&df, &dir)?;
+    let analysis = analyse(&results)?;
+    write_level_means(&results, &analysis, &dir)?;
+    let figures = figures::draw_all(&results, &analysis, &dir)?;
+    let page = html::render(&results, &analysis, &figures);
+    let index = dir.join("index.html");
+    std::fs::write(&index, page).map_err(|e| ReportError::io(&index, e))?;
+    Ok(dir)
+}
+
+/// `level_means.csv` / `.parquet`: analysis, situation, factor, level, value, mean, n, planned.
+fn write_level_means(
+    results: &Results,
+    analysis: &Analysis,
+    dir: &Path,
+) -> Result<(), ReportError> {
+    let mut an = Vec::new();
+    let mut sit = Vec::new();
+    let mut factor = Vec::new();
+    let mut level = Vec::new();
+    let mut value = Vec::new();
+    let mut mean = Vec::new();
+    let mut unit = Vec::new();
+    let mut n = Vec::new();
+    let mut planned = Vec::new();
+    for r in analysis.responses.iter().chain(&analysis.signal_noise) {
+        for fe in &r.factors {
+            for m in &fe.means {
+                an.push(r.analysis.clone());
+                sit.push(r.situation.clone());
+                factor.push(results.design.factors[fe.factor].name.clone());
+                level.push(m.level as i64);
+                value.push(m.value);
+                mean.push(m.mean);
+                unit.push(r.unit.to_string());
+                n.push(m.n as i64);
+                planned.push(m.n_planned as i64);
+            }
+        }
+    }
+    let path = dir.join("level_means.csv");
+    let mut df = DataFrame::new_infer_height(vec![
+        Column::new("analysis".into(), an),
+        Column::new("situation".into(), sit),
+        Column::new("factor".into(), factor),
+        Column::new("level".into(), level),
+        Column::new("level_value".into(), value),
+        Column::new("mean".into(), mean),
+        Column::new("unit".into(), unit),
+        Column::new("n".into(), n),
+        Column::new("n_planned".into(), planned),
+    ])
+    .map_err(|source| ReportError::Table {
+        path: path.clone(),
+        source,
+    })?;
+    let file = std::fs::File::create(&path).map_err(|e| ReportError::io(&path, e))?;
+    CsvWriter::new(file)
+        .include_header(true)
+        .finish(&mut df)
+        .map_err(|source| ReportError::Table {
+            path: path.clone(),
+            source,
+        })?;
+    let pq = dir.join("level_means.parquet");
+    let file = std::fs::File::create(&pq).map_err(|e| ReportError::io(&pq, e))?;
+    ParquetWriter::new(file)
+        .finish(&mut df)
+        .map_err(|source| ReportError::Table { path: pq, source })?;
+    Ok(())
+}

@@ -1,0 +1,199 @@
+//! Generic line charts written as PNG and SVG with one consistent look (bundled font).
+//!
+//! The CLI uses [`write_line_chart`] for `hunting contact`, `linear`, `nonlinear` and
+//! `simulate`; the report uses it for every x–y chart and [`bar`] for the range bars.
+
+pub(crate) mod bar;
+pub(crate) mod style;
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::ReportError;
+use style::{FONT, PALETTE};
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SeriesStyle {
+    /// A solid line through the points in order.
+    Line,
+    /// Markers only.
+    Points,
+    /// A solid line with a marker at every point.
+    LineAndPoints,
+    /// A dashed line through the points in order.
+    Dashed,
+}
+
+/// One labelled series of `(x, y)` points (non-finite points are skipped).
+#[derive(Debug, Clone)]
+pub struct Series {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub style: SeriesStyle,
+}
+
+/// A line chart: title, axis labels (with units), series and labelled vertical markers.
+#[derive(Debug, Clone)]
+pub struct LineChart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    /// Vertical lines at `x` with a short label (e.g. a critical speed).
+    pub vertical_markers: Vec<(f64, String)>,
+}
+
+/// Pixel size of every chart (PNG and SVG alike).
+pub(crate) const SIZE: (u32, u32) = (900, 560);
+
+/// Writes `<stem>.png` and `<stem>.svg` and returns their paths (PNG first).
+pub fn write_line_chart(chart: &LineChart, path_stem: &Path) -> Result<Vec<PathBuf>, ReportError> {
+    style::ensure_font()?;
+    let (png, svg) = style::stem_paths(path_stem);
+    let Some((xr, yr)) = bounds(chart) else {
+        return Err(ReportError::EmptyChart {
+            path: png,
+            title: chart.title.clone(),
+        });
+    };
+    if let Some(parent) = png.parent() {
+        std::fs::create_dir_all(parent).map_err(|e| ReportError::io(parent, e))?;
+    }
+    let chart_err = |path: &Path, message: String| ReportError::Chart {
+        path: path.to_path_buf(),
+        message,
+    };
+    draw(
+        BitMapBackend::new(&png, SIZE).into_drawing_area(),
+        chart,
+        xr.clone(),
+        yr.clone(),
+    )
+    .map_err(|m| chart_err(&png, m))?;
+    draw(
+        SVGBackend::new(&svg, SIZE).into_drawing_area(),
+        chart,
+        xr,
+        yr,
+    )
+    .map_err(|m| chart_err(&svg, m))?;
+    Ok(vec![png, svg])
+}
+
+fn finite(p: &(f64, f64)) -> bool {
+    p.0.is_finite() && p.1.is_finite()
+}
+
+/// Axis ranges covering every finite point and marker, padded by 5 % (at least ±1 when flat).
+fn bounds(chart: &LineChart) -> Option<(std::ops::Range<f64>, std::ops::Range<f64>)> {
+    let pts: Vec<(f64, f64)> = chart
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().copied())
+        .filter(finite)
+        .collect();
+    if pts.is_empty() {
+        return None;
+    }
+    let mut x0 = pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let mut x1 = pts.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    for (x, _) in chart.vertical_markers.iter().filter(|m| m.0.is_finite()) {
+        x0 = x0.min(*x);
+        x1 = x1.max(*x);
+    }
+    let y0 = pts.iter().map(|p| p.1).fold(f64::INFINITY, f64::min);
+    let y1 = pts.iter().map(|p| p.1).fold(f64::NEG_INFINITY, f64::max);
+    Some((style::pad(x0, x1), style::pad(y0, y1)))
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    chart: &LineChart,
+    xr: std::ops::Range<f64>,
+    yr: std::ops::Range<f64>,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let (y_lo, y_hi) = (yr.start, yr.end);
+    let mut c = ChartBuilder::on(&root)
+        .caption(&chart.title, (FONT, 22))
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(78)
+        .build_cartesian_2d(xr, yr)
+        .map_err(e)?;
+    c.configure_mesh()
+        .x_desc(&chart.x_label)
+        .y_desc(&chart.y_label)
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 16))
+        .light_line_style(style::GRID)
+        .draw()
+        .map_err(e)?;
+
+    let mut any_label = false;
+    for (i, s) in chart.series.iter().enumerate() {
+        let color = PALETTE[i % PALETTE.len()];
+        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(finite).collect();
+        let line = color.stroke_width(2);
+        let points = || pts.iter().map(move |&p| Circle::new(p, 4, color.filled()));
+        let anno = match s.style {
+            SeriesStyle::Line => c
+                .draw_series(LineSeries::new(pts.clone(), line))
+                .map_err(e)?,
+            SeriesStyle::Dashed => c
+                .draw_series(DashedLineSeries::new(pts.clone(), 8, 5, line))
+                .map_err(e)?,
+            SeriesStyle::Points => c.draw_series(points()).map_err(e)?,
+            SeriesStyle::LineAndPoints => {
+                c.draw_series(LineSeries::new(pts.clone(), line))
+                    .map_err(e)?;
+                c.draw_series(points()).map_err(e)?
+            }
+        };
+        if !s.label.is_empty() {
+            any_label = true;
+            let st = s.style;
+            anno.label(&s.label).legend(move |(x, y)| match st {
+                SeriesStyle::Points => Circle::new((x + 10, y), 4, color.filled()).into_dyn(),
+                _ => PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)).into_dyn(),
+            });
+        }
+    }
+
+    for (k, (x, label)) in chart.vertical_markers.iter().enumerate() {
+        if !x.is_finite() {
+            continue;
+        }
+        c.draw_series(DashedLineSeries::new(
+            vec![(*x, y_lo), (*x, y_hi)],
+            6,
+            4,
+            style::MARKER.stroke_width(1),
+        ))
+        .map_err(e)?;
+        // Stagger the labels downwards so that markers close together stay readable.
+        let y = y_hi - (y_hi - y_lo) * (0.04 + 0.06 * k as f64);
+        c.draw_series(std::iter::once(Text::new(
+            format!(" {label}"),
+            (*x, y),
+            (FONT, 14).into_font().color(&style::MARKER),
+        )))
+        .map_err(e)?;
+    }
+
+    if any_label {
+        c.configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(style::AXIS)
+            .label_font((FONT, 14))
+            .draw()
+            .map_err(e)?;
+    }
+    root.present().map_err(e)?;
+    Ok(())
+}

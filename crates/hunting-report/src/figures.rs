@@ -1,0 +1,397 @@
+//! The report's charts: the seed's Figs. 2–13 drawn from the results and the analyses.
+
+use std::path::Path;
+
+use crate::ReportError;
+use crate::analysis::Analysis;
+use crate::chart::bar::{BarChart, write_bar_chart};
+use crate::chart::{LineChart, Series, SeriesStyle, write_line_chart};
+use crate::detail::{self, BranchState};
+use crate::results::{JobStatus, Results};
+
+/// One chart in the report, or the reason it could not be drawn.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// Group heading it belongs to (e.g. `range`, `level-means-linear`).
+    pub group: String,
+    pub title: String,
+    /// Path of the PNG relative to the report directory (`None` when not drawn).
+    pub png: Option<String>,
+    /// Path of the SVG relative to the report directory.
+    pub svg: Option<String>,
+    /// Why it was not drawn, when it was not.
+    pub note: Option<String>,
+}
+
+/// Draws a chart into `charts/<name>.{png,svg}` under `dir`, or records why not.
+fn emit(
+    dir: &Path,
+    group: &str,
+    name: &str,
+    title: &str,
+    draw: impl FnOnce(&Path) -> Result<Vec<std::path::PathBuf>, ReportError>,
+) -> Result<Figure, ReportError> {
+    let stem = dir.join("charts").join(name);
+    match draw(&stem) {
+        Ok(_) => Ok(Figure {
+            group: group.to_string(),
+            title: title.to_string(),
+            png: Some(format!("charts/{name}.png")),
+            svg: Some(format!("charts/{name}.svg")),
+            note: None,
+        }),
+        Err(ReportError::EmptyChart { .. }) => Ok(Figure {
+            group: group.to_string(),
+            title: title.to_string(),
+            png: None,
+            svg: None,
+            note: Some("no data to draw (the runs it needs are missing, failed or > limit)".into()),
+        }),
+        Err(e) => Err(e),
+    }
+}
+
+fn analysis_word(a: &str) -> &str {
+    match a {
+        "linear" => "linear",
+        "nonlinear" => "nonlinear",
+        other => other,
+    }
+}
+
+/// The case whose root locus is shown: the first case with linear detail in every situation
+/// (falling back to the first with any linear detail).
+pub fn root_locus_case(results: &Results) -> Option<usize> {
+    let d = &results.design;
+    if !d.analyses.iter().any(|a| a == "linear") {
+        return None;
+    }
+    let has = |c: usize, s: &str| {
+        results
+            .job(c, s, "linear")
+            .is_some_and(|j| j.status == JobStatus::Ok && results.detail_path(&j.job_id).exists())
+    };
+    d.cases
+        .iter()
+        .map(|c| c.case)
+        .find(|&c| d.situations.iter().all(|s| has(c, &s.name)))
+        .or_else(|| {
+            d.cases
+                .iter()
+                .map(|c| c.case)
+                .find(|&c| d.situations.iter().any(|s| has(c, &s.name)))
+        })
+}
+
+/// Draws every chart and returns them in report order.
+pub fn draw_all(
+    results: &Results,
+    analysis: &Analysis,
+    dir: &Path,
+) -> Result<Vec<Figure>, ReportError> {
+    let d = &results.design;
+    let mut figs = Vec::new();
+    let categories: Vec<String> = (1..=d.factors.len()).map(|i| format!("{i}")).collect();
+
+    for a in &d.analyses {
+        let word = analysis_word(a);
+        // Figs. 5 and 10: range per factor, situations side by side.
+        let groups = d
+            .situations
+            .iter()
+            .filter_map(|s| analysis.response(a, &s.name))
+            .map(|r| {
+                (
+                    format!("{} ({})", r.situation, short_label(d, &r.situation)),
+                    r.factors.iter().map(|f| f.range).collect(),
+                )
+            })
+            .collect();
+        let title = format!("Range of the average {word} critical speed");
+        let bar = BarChart {
+            title: title.clone(),
+            x_label: "Factor".into(),
+            y_label: "Range R (km/h)".into(),
+            categories: categories.clone(),
+            groups,
+        };
+        figs.push(emit(
+            dir,
+            &format!("range-{a}"),
+            &format!("range-{a}"),
+            &title,
+            |p| write_bar_chart(&bar, p),
+        )?);
+
+        // Figs. 6–8, 11–13: level means against level, one line per situation.
+        for (fi, f) in d.factors.iter().enumerate() {
+            let series = d
+                .situations
+                .iter()
+                .filter_map(|s| analysis.response(a, &s.name))
+                .map(|r| Series {
+                    label: format!("{} ({})", r.situation, short_label(d, &r.situation)),
+                    points: r.factors[fi]
+                        .means
+                        .iter()
+                        .filter_map(|m| Some((m.level as f64, m.mean?)))
+                        .collect(),
+                    style: SeriesStyle::LineAndPoints,
+                })
+                .collect();
+            let title = format!(
+                "Average {word} critical speed vs factor {}: {}",
+                fi + 1,
+                f.label
+            );
+            let chart = LineChart {
+                title: title.clone(),
+                x_label: format!("Level of factor {} (values in the factor table)", fi + 1),
+                y_label: format!("Average {word} critical speed (km/h)"),
+                series,
+                vertical_markers: vec![],
+            };
+            figs.push(emit(
+                dir,
+                &format!("level-means-{a}"),
+                &format!("level-means-{a}-f{}", fi + 1),
+                &title,
+                |p| write_line_chart(&chart, p),
+            )?);
+        }
+
+        // Fig. 9: critical speed of every case, one line per situation.
+        let series = d
+            .situations
+            .iter()
+            .map(|s| Series {
+                label: format!("{} ({})", s.name, s.label),
+                points: d
+                    .cases
+                    .iter()
+                    .filter_map(|c| {
+                        Some((
+                            c.case as f64,
+                            results.response(c.case, &s.name, a).speed_kmh()?,
+                        ))
+                    })
+                    .collect(),
+                style: SeriesStyle::LineAndPoints,
+            })
+            .collect();
+        let title = format!("{} critical speed of every case", capitalise(word));
+        let chart = LineChart {
+            title: title.clone(),
+            x_label: "Case".into(),
+            y_label: format!("{} critical speed (km/h)", capitalise(word)),
+            series,
+            vertical_markers: vec![],
+        };
+        figs.push(emit(
+            dir,
+            "per-case",
+            &format!("per-case-{a}"),
+            &title,
+            |p| write_line_chart(&chart, p),
+        )?);
+    }
+
+    if let Some(case) = root_locus_case(results) {
+        figs.extend(linear_detail_figures(results, case, dir)?);
+    }
+    if d.analyses.iter().any(|a| a == "nonlinear") {
+        for c in &d.cases {
+            if let Some(f) = bifurcation_figure(results, c.case, dir)? {
+                figs.push(f);
+            }
+        }
+    }
+    Ok(figs)
+}
+
+/// The short label of a situation (its crosswind), e.g. "no aerodynamic load".
+fn short_label<'a>(d: &'a crate::results::Design, situation: &str) -> &'a str {
+    d.situations
+        .iter()
+        .find(|s| s.name == situation)
+        .map_or("", |s| s.label.as_str())
+}
+
+fn capitalise(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_uppercase().collect::<String>() + c.as_str())
+        .unwrap_or_default()
+}
+
+/// Figs. 4 and 2 for one case: hunting-eigenvalue root locus and largest real part vs speed.
+fn linear_detail_figures(
+    results: &Results,
+    case: usize,
+    dir: &Path,
+) -> Result<Vec<Figure>, ReportError> {
+    let d = &results.design;
+    let mut locus = Vec::new();
+    let mut max_re = Vec::new();
+    let mut markers = Vec::new();
+    for s in &d.situations {
+        let Some(job) = results.job(case, &s.name, "linear") else {
+            continue;
+        };
+        let path = results.detail_path(&job.job_id);
+        if job.status != JobStatus::Ok || !path.exists() {
+            continue;
+        }
+        let det = detail::read_linear(&path)?;
+        let label = format!("{} ({})", s.name, s.label);
+        if let Some(h) = &det.hunting {
+            locus.push(Series {
+                label: label.clone(),
+                points: h.iter().map(|[re, im]| (*re, *im)).collect(),
+                style: SeriesStyle::LineAndPoints,
+            });
+        } else if let Some(rl) = &det.root_locus {
+            locus.push(Series {
+                label: format!("{label}, all eigenvalues"),
+                points: rl
+                    .eigenvalues
+                    .iter()
+                    .flatten()
+                    .map(|[re, im]| (*re, *im))
+                    .collect(),
+                style: SeriesStyle::Points,
+            });
+        }
+        if let Some(m) = &det.max_real_part {
+            max_re.push(Series {
+                label: label.clone(),
+                points: m
+                    .speeds_kmh
+                    .iter()
+                    .copied()
+                    .zip(m.values.iter().copied())
+                    .collect(),
+                style: SeriesStyle::Line,
+            });
+        }
+        if let Some(v) = results.response(case, &s.name, "linear").speed_kmh() {
+            markers.push((v, format!("Vc {} = {v:.0} km/h", s.name)));
+        }
+    }
+    let mut out = Vec::new();
+    let title = format!("Root locus of the hunting eigenvalue, case {case}");
+    let chart = LineChart {
+        title: title.clone(),
+        x_label: "Real part (1/s)".into(),
+        y_label: "Imaginary part (rad/s)".into(),
+        series: locus,
+        vertical_markers: vec![(0.0, "Re = 0".into())],
+    };
+    out.push(emit(
+        dir,
+        "linear-detail",
+        &format!("root-locus-case{case:02}"),
+        &title,
+        |p| write_line_chart(&chart, p),
+    )?);
+    let title = format!("Largest real part of the eigenvalues vs speed, case {case}");
+    let chart = LineChart {
+        title: title.clone(),
+        x_label: "Running speed (km/h)".into(),
+        y_label: "Largest real part (1/s)".into(),
+        series: max_re,
+        vertical_markers: markers,
+    };
+    out.push(emit(
+        dir,
+        "linear-detail",
+        &format!("max-real-part-case{case:02}"),
+        &title,
+        |p| write_line_chart(&chart, p),
+    )?);
+    Ok(out)
+}
+
+/// Which body's amplitude the bifurcation diagram shows: the leading wheelset when recorded.
+fn amplitude_body(keys: &[&String]) -> Option<String> {
+    keys.iter()
+        .find(|k| k.as_str() == "wheelset_1")
+        .or_else(|| keys.first())
+        .map(|k| k.to_string())
+}
+
+/// Fig. 3 style bifurcation diagram of one case (all situations), `None` without detail.
+fn bifurcation_figure(
+    results: &Results,
+    case: usize,
+    dir: &Path,
+) -> Result<Option<Figure>, ReportError> {
+    let d = &results.design;
+    let mut series = Vec::new();
+    let mut markers = Vec::new();
+    let mut body = None;
+    for s in &d.situations {
+        let Some(job) = results.job(case, &s.name, "nonlinear") else {
+            continue;
+        };
+        let path = results.detail_path(&job.job_id);
+        if job.status != JobStatus::Ok || !path.exists() {
+            continue;
+        }
+        let det = detail::read_nonlinear(&path)?;
+        let keys: Vec<&String> = det
+            .bifurcation
+            .iter()
+            .flat_map(|p| p.amplitudes_m.keys())
+            .collect();
+        if body.is_none() {
+            body = amplitude_body(&keys);
+        }
+        let Some(b) = &body else { continue };
+        let mut pts: Vec<(f64, f64)> = det
+            .bifurcation
+            .iter()
+            .map(|p| {
+                let amp = match p.state {
+                    BranchState::LimitCycle => p.amplitudes_m.get(b).copied().unwrap_or(f64::NAN),
+                    BranchState::Decayed => 0.0,
+                };
+                (p.speed_kmh, amp * 1000.0)
+            })
+            .collect();
+        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        series.push(Series {
+            label: format!("{} ({})", s.name, s.label),
+            points: pts,
+            style: SeriesStyle::LineAndPoints,
+        });
+        let vc = det
+            .linear_critical_speed_kmh
+            .or_else(|| results.response(case, &s.name, "linear").speed_kmh());
+        if let Some(v) = vc {
+            markers.push((v, format!("Vc {}", s.name)));
+        }
+        if let Some(v) = results.response(case, &s.name, "nonlinear").speed_kmh() {
+            markers.push((v, format!("Vn {}", s.name)));
+        }
+    }
+    if series.is_empty() {
+        return Ok(None);
+    }
+    let body = body.unwrap_or_default();
+    let title = format!("Bifurcation diagram, case {case}");
+    let chart = LineChart {
+        title: title.clone(),
+        x_label: "Running speed (km/h)".into(),
+        y_label: format!("Lateral amplitude of {} (mm)", body.replace('_', " ")),
+        series,
+        vertical_markers: markers,
+    };
+    Ok(Some(emit(
+        dir,
+        "bifurcation",
+        &format!("bifurcation-case{case:02}"),
+        &title,
+        |p| write_line_chart(&chart, p),
+    )?))
+}

@@ -1,0 +1,286 @@
+//! Test fixture: writes a results directory in the `docs/results-format.md` format from a known
+//! additive model on an L49(7^8) orthogonal array, so the analyses can be checked exactly.
+
+use std::path::Path;
+
+use serde_json::{Value, json};
+
+/// Situations of the fixture, as in the seed: A no aerodynamic load, B and C crosswinds.
+pub const SITUATIONS: [&str; 3] = ["A", "B", "C"];
+pub const ANALYSES: [&str; 2] = ["linear", "nonlinear"];
+pub const N_FACTORS: usize = 8;
+pub const N_LEVELS: usize = 7;
+
+/// Failures injected by [`Fixture::with_failures`].
+pub const FAILED_LINEAR_C_CASE: usize = 17;
+pub const MISSING_NONLINEAR_B_CASE: usize = 5;
+pub const LIMIT_NONLINEAR_C_CASE: usize = 30;
+/// This job first fails, then a later record for the same job id succeeds (supersedes it).
+pub const SUPERSEDED_LINEAR_A_CASE: usize = 3;
+pub const SEARCH_LIMIT_KMH: f64 = 1500.0;
+
+/// The L49(7^8) array from GF(7): run (i, j) has levels i, j, i + k·j (k = 1..6), mod 7,
+/// 1-based. Every pair of columns shows each of the 49 level pairs exactly once.
+pub fn l49() -> Vec<[usize; N_FACTORS]> {
+    let mut runs = Vec::new();
+    for i in 0..7 {
+        for j in 0..7 {
+            let mut row = [0; N_FACTORS];
+            row[0] = i + 1;
+            row[1] = j + 1;
+            for k in 1..=6 {
+                row[k + 1] = (i + k * j) % 7 + 1;
+            }
+            runs.push(row);
+        }
+    }
+    runs
+}
+
+/// Grand mean μ of each response in km/h (`analysis`, `situation`).
+pub fn grand_mean(analysis: usize, situation: usize) -> f64 {
+    [[520.0, 470.0, 430.0], [400.0, 405.0, 350.0]][analysis][situation]
+}
+
+/// Effect amplitude of each factor (km/h per unit of the shape) per response. The linear
+/// responses share a ranking led by factor 4 (as the seed's Fig. 5); the nonlinear ones are
+/// led by factor 6 and situation B promotes factor 7 (as the seed's Fig. 10 describes).
+fn amplitude(analysis: usize, situation: usize, factor: usize) -> f64 {
+    let linear = [8.0, 1.0, 0.5, 15.0, 0.7, 6.0, 0.3, 0.9];
+    let nonlinear = [
+        [7.0, 1.0, 0.5, 5.0, 0.6, 12.0, 0.4, 0.8],
+        [7.0, 1.0, 0.5, 5.0, 0.6, 14.0, 9.0, 0.8],
+        [6.0, 1.0, 0.5, 4.5, 0.6, 10.0, 0.4, 0.8],
+    ];
+    match analysis {
+        0 => linear[factor] * [1.0, 0.8, 0.6][situation],
+        _ => nonlinear[situation][factor],
+    }
+}
+
+/// Zero-sum shape of each factor over its levels: a permutation of −3..3.
+fn shape(factor: usize, level: usize) -> f64 {
+    let m = [1, 2, 3, 4, 5, 6, 1, 2][factor];
+    ((m * level + factor) % 7) as f64 - 3.0
+}
+
+/// The additive effect e_f(level) in km/h (Σ over levels = 0).
+pub fn effect(analysis: usize, situation: usize, factor: usize, level: usize) -> f64 {
+    amplitude(analysis, situation, factor) * shape(factor, level)
+}
+
+/// The model response y = μ + Σ_f e_f(level_f) in km/h.
+pub fn model(analysis: usize, situation: usize, levels: &[usize; N_FACTORS]) -> f64 {
+    grand_mean(analysis, situation)
+        + (0..N_FACTORS)
+            .map(|f| effect(analysis, situation, f, levels[f]))
+            .sum::<f64>()
+}
+
+/// What the fixture writes.
+#[derive(Debug, Clone, Copy)]
+pub struct Fixture {
+    /// Inject the failed, missing, stable-to-limit and superseded jobs.
+    pub failures: bool,
+    /// Write `manifest.json` and `vehicle.json`.
+    pub manifest: bool,
+}
+
+impl Fixture {
+    pub fn complete() -> Self {
+        Fixture {
+            failures: false,
+            manifest: true,
+        }
+    }
+    pub fn with_failures() -> Self {
+        Fixture {
+            failures: true,
+            manifest: true,
+        }
+    }
+
+    /// Writes the results directory `dir` (design name `fixture`).
+    pub fn write(&self, dir: &Path) {
+        std::fs::create_dir_all(dir.join("detail")).unwrap();
+        let runs = l49();
+        let factors: Vec<Value> = (0..N_FACTORS)
+            .map(|f| {
+                json!({
+                    "name": format!("factor_{}", f + 1),
+                    "label": format!("Suspension parameter {}", f + 1),
+                    "parameter": format!("test.parameter_{}", f + 1),
+                    "unit": "N/m",
+                    "column": f + 1,
+                    "levels": (1..=N_LEVELS).map(|l| 1.0e6 * l as f64).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let cases: Vec<Value> = runs
+            .iter()
+            .enumerate()
+            .map(|(i, r)| json!({ "case": i + 1, "levels": r.to_vec() }))
+            .collect();
+        let design = json!({
+            "name": "fixture",
+            "title": "Fixture: additive model on L49(7^8)",
+            "array": { "name": "L49(7^8)", "runs": 49, "columns": [7,7,7,7,7,7,7,7] },
+            "factors": factors,
+            "cases": cases,
+            "situations": [
+                { "name": "A", "label": "no aerodynamic load", "crosswind_ms": null },
+                { "name": "B", "label": "crosswind 5.4 m/s", "crosswind_ms": 5.4 },
+                { "name": "C", "label": "crosswind 10.7 m/s", "crosswind_ms": 10.7 },
+            ],
+            "analyses": ["linear", "nonlinear"],
+            "solver": { "speed_step_kmh": 5.0, "tolerance": 1e-8 },
+            "threads": 2,
+        });
+        write_json(&dir.join("design.resolved.json"), &design);
+
+        let mut lines = Vec::new();
+        for (ci, r) in runs.iter().enumerate() {
+            let case = ci + 1;
+            for (si, s) in SITUATIONS.iter().enumerate() {
+                for (ai, a) in ANALYSES.iter().enumerate() {
+                    let job_id = format!("c{case:02}-{s}-{a}");
+                    let y = model(ai, si, r);
+                    if self.failures {
+                        if (ai, si, case) == (1, 1, MISSING_NONLINEAR_B_CASE) {
+                            continue;
+                        }
+                        if (ai, si, case) == (0, 2, FAILED_LINEAR_C_CASE) {
+                            lines.push(job(
+                                &job_id,
+                                case,
+                                s,
+                                a,
+                                r,
+                                None,
+                                Some("NewtonDiverged at 512 km/h"),
+                            ));
+                            continue;
+                        }
+                        if (ai, si, case) == (1, 2, LIMIT_NONLINEAR_C_CASE) {
+                            lines.push(job(&job_id, case, s, a, r, Some(None), None));
+                            continue;
+                        }
+                        if (ai, si, case) == (0, 0, SUPERSEDED_LINEAR_A_CASE) {
+                            lines.push(job(&job_id, case, s, a, r, None, Some("interrupted")));
+                        }
+                    }
+                    lines.push(job(&job_id, case, s, a, r, Some(Some(y)), None));
+                    if ai == 0 && case == 1 {
+                        write_json(
+                            &dir.join("detail").join(format!("{job_id}.json")),
+                            &linear_detail(y, si),
+                        );
+                    }
+                    if ai == 1 {
+                        let vc = model(0, si, r);
+                        write_json(
+                            &dir.join("detail").join(format!("{job_id}.json")),
+                            &nonlinear_detail(y, vc),
+                        );
+                    }
+                }
+            }
+        }
+        let text: String = lines.iter().map(|l| format!("{l}\n")).collect();
+        std::fs::write(dir.join("jobs.jsonl"), text).unwrap();
+
+        if self.manifest {
+            write_json(
+                &dir.join("manifest.json"),
+                &json!({
+                    "program_version": "hunting 0.1.0 (fixture)",
+                    "start_time": "2026-12-14T10:00:00Z",
+                    "end_time": "2026-12-14T10:42:07Z",
+                    "threads": 2,
+                    "jobs_total": 294, "jobs_ok": 291, "jobs_failed": 1, "jobs_skipped": 0,
+                }),
+            );
+            write_json(
+                &dir.join("vehicle.json"),
+                &json!([
+                    { "name": "car body mass", "value": 32000.0, "unit": "kg", "source": "seed Table 3 (estimate)" },
+                    { "name": "wheel radius", "value": 0.43, "unit": "m", "source": "shared/reference/vehicle.md" },
+                ]),
+            );
+        }
+    }
+}
+
+fn job(
+    job_id: &str,
+    case: usize,
+    situation: &str,
+    analysis: &str,
+    levels: &[usize; N_FACTORS],
+    result: Option<Option<f64>>,
+    error: Option<&str>,
+) -> String {
+    let result = result.map(|speed| match speed {
+        Some(v) => json!({ "critical_speed_kmh": v, "outcome": "critical", "search_limit_kmh": SEARCH_LIMIT_KMH, "frequency_hz": 6.1 }),
+        None => json!({ "critical_speed_kmh": null, "outcome": "stable_to_limit", "search_limit_kmh": SEARCH_LIMIT_KMH }),
+    });
+    let status = if error.is_some() { "failed" } else { "ok" };
+    json!({
+        "job_id": job_id, "case": case, "situation": situation, "analysis": analysis,
+        "levels": levels.to_vec(), "values": {}, "input_hash": "0",
+        "status": status, "result": result, "error": error,
+        "stats": {}, "wall_time_s": 0.5, "finished_at": "2026-12-14T10:01:00Z",
+    })
+    .to_string()
+}
+
+/// A linear detail file whose hunting eigenvalue crosses Re = 0 at `vc` km/h.
+fn linear_detail(vc: f64, situation: usize) -> Value {
+    let speeds: Vec<f64> = (0..=24).map(|k| 100.0 + 25.0 * k as f64).collect();
+    // Estimate for a plausible picture: damping grows linearly with speed through zero at vc,
+    // frequency 5–7 Hz shifted a little by the situation.
+    let hunting: Vec<[f64; 2]> = speeds
+        .iter()
+        .map(|v| {
+            [
+                2.0 * (v - vc) / vc,
+                2.0 * std::f64::consts::PI * (5.0 + 0.003 * v + 0.2 * situation as f64),
+            ]
+        })
+        .collect();
+    let eigen: Vec<Vec<[f64; 2]>> = hunting
+        .iter()
+        .map(|h| vec![*h, [-3.0, 10.0], [-3.0, -10.0], [h[0], -h[1]]])
+        .collect();
+    json!({
+        "root_locus": { "speeds_kmh": speeds, "eigenvalues": eigen },
+        "max_real_part": { "speeds_kmh": speeds, "values": hunting.iter().map(|h| h[0]).collect::<Vec<_>>() },
+        "hunting": hunting,
+    })
+}
+
+/// A subcritical bifurcation: decayed below `vn`, limit cycles from `vn` upwards.
+fn nonlinear_detail(vn: f64, vc: f64) -> Value {
+    let points: Vec<Value> = (0..=20)
+        .map(|k| {
+            let v = vn - 50.0 + 10.0 * k as f64;
+            let cycle = v >= vn;
+            let amp = if cycle {
+                0.004 + 0.002 * (v - vn) / 100.0
+            } else {
+                0.0
+            };
+            json!({
+                "speed_kmh": v,
+                "amplitudes_m": { "wheelset_1": amp, "bogie_1": 0.6 * amp, "car_body": 0.1 * amp },
+                "frequency_hz": 6.0, "flange_contact": amp > 0.007,
+                "state": if cycle { "limit_cycle" } else { "decayed" },
+            })
+        })
+        .collect();
+    json!({ "bifurcation": points, "linear_critical_speed_kmh": vc })
+}
+
+fn write_json(path: &Path, v: &Value) {
+    std::fs::write(path, serde_json::to_string_pretty(v).unwrap()).unwrap();
+}

@@ -1,0 +1,8 @@
+//! Integration tests of the report crate: one binary, modules per concept.
+
+mod analysis;
+mod browser;
+mod chart;
+mod fixture;
+mod input;
+mod report;

@@ -1,0 +1,171 @@
+//! `generate` writes a complete, self-contained report directory.
+
+use std::path::Path;
+
+use crate::fixture::{self, Fixture};
+
+/// Every `src="…"` and `href="…"` in the page.
+pub fn links(html: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for attr in ["src=\"", "href=\""] {
+        let mut rest = html;
+        while let Some(i) = rest.find(attr) {
+            rest = &rest[i + attr.len()..];
+            let end = rest.find('"').unwrap();
+            out.push(rest[..end].to_string());
+            rest = &rest[end..];
+        }
+    }
+    out
+}
+
+pub fn generate(f: Fixture) -> (tempfile::TempDir, std::path::PathBuf) {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results").join("fixture");
+    f.write(&results);
+    let dir = hunting_report::generate(&results, &tmp.path().join("reports")).unwrap();
+    (tmp, dir)
+}
+
+#[test]
+fn report_dir_is_self_contained_with_every_chart_and_data_file() {
+    let (_t, dir) = generate(Fixture::with_failures());
+    assert!(dir.ends_with("reports/fixture"));
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let links = links(&html);
+    let local: Vec<&String> = links.iter().filter(|l| !l.starts_with('#')).collect();
+    assert!(
+        local.len() > 50,
+        "expected the charts and data links, found {}",
+        local.len()
+    );
+    for l in &local {
+        assert!(
+            !l.contains("://") && !l.starts_with('/'),
+            "non-relative link {l}"
+        );
+        assert!(dir.join(l).is_file(), "link {l} points to nothing");
+    }
+    for n in 1..=49 {
+        let png = format!("charts/bifurcation-case{n:02}.png");
+        // The missing nonlinear B job of case 5 leaves its A and C branches: still drawn.
+        assert!(links.contains(&png), "bifurcation chart of case {n}");
+    }
+    for stem in [
+        "range-linear",
+        "range-nonlinear",
+        "level-means-linear-f4",
+        "level-means-nonlinear-f6",
+        "per-case-nonlinear",
+        "root-locus-case01",
+        "max-real-part-case01",
+    ] {
+        assert!(links.contains(&format!("charts/{stem}.png")), "{stem}");
+        assert!(links.contains(&format!("charts/{stem}.svg")), "{stem}");
+    }
+}
+
+#[test]
+fn report_shows_failed_missing_and_limit_runs_as_such() {
+    let (_t, dir) = generate(Fixture::with_failures());
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(html.contains(&format!(
+        "case {} C linear: failed: NewtonDiverged",
+        fixture::FAILED_LINEAR_C_CASE
+    )));
+    assert!(html.contains(&format!(
+        "case {} B nonlinear: missing",
+        fixture::MISSING_NONLINEAR_B_CASE
+    )));
+    assert!(html.contains(&format!("&gt; {:.0}", fixture::SEARCH_LIMIT_KMH)));
+    assert!(html.contains("not balanced"));
+    assert!(
+        html.contains("car body mass"),
+        "vehicle parameters from vehicle.json"
+    );
+    assert!(
+        html.contains("0 h 42 min 07 s"),
+        "run time from the manifest"
+    );
+}
+
+fn read_csv_rows(path: &Path) -> Vec<Vec<String>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+#[test]
+fn run_table_has_the_results_format_columns_and_statuses() {
+    let (_t, dir) = generate(Fixture::with_failures());
+    let rows = read_csv_rows(&dir.join("table.csv"));
+    let header = &rows[0];
+    let want: Vec<String> = ["case", "situation"]
+        .iter()
+        .map(|s| s.to_string())
+        .chain((1..=8).map(|f| format!("factor_{f}")))
+        .chain(
+            [
+                "linear_critical_speed_kmh",
+                "linear_outcome",
+                "linear_status",
+                "nonlinear_critical_speed_kmh",
+                "nonlinear_outcome",
+                "nonlinear_status",
+            ]
+            .iter()
+            .map(|s| s.to_string()),
+        )
+        .collect();
+    assert_eq!(header, &want);
+    assert_eq!(rows.len(), 1 + 49 * 3);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let find = |case: usize, s: &str| {
+        rows.iter()
+            .find(|r| r[0] == case.to_string() && r[1] == s)
+            .unwrap()
+    };
+    let failed = find(fixture::FAILED_LINEAR_C_CASE, "C");
+    assert_eq!(failed[col("linear_status")], "failed");
+    assert_eq!(failed[col("linear_critical_speed_kmh")], "");
+    let missing = find(fixture::MISSING_NONLINEAR_B_CASE, "B");
+    assert_eq!(missing[col("nonlinear_status")], "missing");
+    let limit = find(fixture::LIMIT_NONLINEAR_C_CASE, "C");
+    assert_eq!(limit[col("nonlinear_outcome")], "stable_to_limit");
+    assert_eq!(limit[col("nonlinear_critical_speed_kmh")], "");
+    // A number round-trips: case 1 A linear is the model value.
+    let one = find(1, "A");
+    let v: f64 = one[col("linear_critical_speed_kmh")].parse().unwrap();
+    assert!((v - fixture::model(0, 0, &fixture::l49()[0])).abs() < 1e-9);
+    let pq = std::fs::read(dir.join("table.parquet")).unwrap();
+    assert_eq!(&pq[..4], b"PAR1", "parquet magic");
+}
+
+/// The page's outline: section ids and headings, in order (not the whole page).
+pub fn outline(html: &str) -> String {
+    let mut out = String::new();
+    for line in html.lines() {
+        let t = line.trim();
+        if let Some(rest) = t.strip_prefix("<section id=\"") {
+            out.push_str(&format!("section {}\n", &rest[..rest.find('"').unwrap()]));
+        }
+        for tag in ["h1", "h2", "h3"] {
+            let open = format!("<{tag}>");
+            if let Some(i) = t.find(&open) {
+                let rest = &t[i + open.len()..];
+                let end = rest.find(&format!("</{tag}>")).unwrap();
+                out.push_str(&format!("  {tag} {}\n", &rest[..end]));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn html_outline_snapshot() {
+    let (_t, dir) = generate(Fixture::with_failures());
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    insta::assert_snapshot!(outline(&html));
+}
