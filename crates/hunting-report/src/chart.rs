@@ -9,6 +9,7 @@ pub(crate) mod style;
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use crate::ReportError;
@@ -109,6 +110,20 @@ fn bounds(chart: &LineChart) -> Option<(std::ops::Range<f64>, std::ops::Range<f6
     Some((style::pad(x0, x1), style::pad(y0, y1)))
 }
 
+/// Splits a series into runs of finite points: a non-finite point breaks the line there.
+fn runs(points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
+    let mut out = vec![Vec::new()];
+    for p in points {
+        if finite(p) {
+            out.last_mut().expect("never empty").push(*p);
+        } else if !out.last().expect("never empty").is_empty() {
+            out.push(Vec::new());
+        }
+    }
+    out.retain(|r| !r.is_empty());
+    out
+}
+
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     chart: &LineChart,
@@ -118,6 +133,15 @@ fn draw<DB: DrawingBackend>(
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
     let (y_lo, y_hi) = (yr.start, yr.end);
+    let legend_at = style::emptiest_corner(
+        chart
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().copied())
+            .filter(finite),
+        &xr,
+        &yr,
+    );
     let mut c = ChartBuilder::on(&root)
         .caption(&chart.title, (FONT, 22))
         .margin(14)
@@ -128,9 +152,12 @@ fn draw<DB: DrawingBackend>(
     c.configure_mesh()
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
+        .x_label_formatter(&|v| style::tidy(*v))
+        .y_label_formatter(&|v| style::tidy(*v))
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 16))
-        .light_line_style(style::GRID)
+        .bold_line_style(style::GRID)
+        .light_line_style(style::LIGHT_GRID)
         .draw()
         .map_err(e)?;
 
@@ -138,18 +165,23 @@ fn draw<DB: DrawingBackend>(
     for (i, s) in chart.series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(finite).collect();
+        let pieces = runs(&s.points);
         let line = color.stroke_width(2);
         let points = || pts.iter().map(move |&p| Circle::new(p, 4, color.filled()));
         let anno = match s.style {
             SeriesStyle::Line => c
-                .draw_series(LineSeries::new(pts.clone(), line))
+                .draw_series(pieces.iter().map(|r| PathElement::new(r.clone(), line)))
                 .map_err(e)?,
             SeriesStyle::Dashed => c
-                .draw_series(DashedLineSeries::new(pts.clone(), 8, 5, line))
+                .draw_series(
+                    pieces
+                        .iter()
+                        .map(|r| DashedPathElement::new(r.clone().into_iter(), 8, 5, line)),
+                )
                 .map_err(e)?,
             SeriesStyle::Points => c.draw_series(points()).map_err(e)?,
             SeriesStyle::LineAndPoints => {
-                c.draw_series(LineSeries::new(pts.clone(), line))
+                c.draw_series(pieces.iter().map(|r| PathElement::new(r.clone(), line)))
                     .map_err(e)?;
                 c.draw_series(points()).map_err(e)?
             }
@@ -176,19 +208,19 @@ fn draw<DB: DrawingBackend>(
         ))
         .map_err(e)?;
         // Stagger the labels downwards so that markers close together stay readable.
-        let y = y_hi - (y_hi - y_lo) * (0.04 + 0.06 * k as f64);
+        let y = y_hi - (y_hi - y_lo) * (0.03 + 0.05 * k as f64);
         c.draw_series(std::iter::once(Text::new(
             format!(" {label}"),
             (*x, y),
-            (FONT, 14).into_font().color(&style::MARKER),
+            (FONT, 13).into_font().color(&style::MARKER),
         )))
         .map_err(e)?;
     }
 
     if any_label {
         c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
+            .position(legend_at)
+            .background_style(WHITE.mix(0.9))
             .border_style(style::AXIS)
             .label_font((FONT, 14))
             .draw()
@@ -196,4 +228,21 @@ fn draw<DB: DrawingBackend>(
     }
     root.present().map_err(e)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn non_finite_points_break_the_line() {
+        let r = runs(&[
+            (0.0, 1.0),
+            (1.0, 2.0),
+            (2.0, f64::NAN),
+            (3.0, 1.0),
+            (f64::NAN, 0.0),
+        ]);
+        assert_eq!(r, vec![vec![(0.0, 1.0), (1.0, 2.0)], vec![(3.0, 1.0)]]);
+    }
 }

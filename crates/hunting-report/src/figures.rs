@@ -7,7 +7,7 @@ use crate::analysis::Analysis;
 use crate::chart::bar::{BarChart, write_bar_chart};
 use crate::chart::{LineChart, Series, SeriesStyle, write_line_chart};
 use crate::detail::{self, BranchState};
-use crate::results::{JobStatus, Results};
+use crate::results::{JobStatus, Results, Situation};
 
 /// One chart in the report, or the reason it could not be drawn.
 #[derive(Debug, Clone)]
@@ -224,6 +224,53 @@ fn capitalise(s: &str) -> String {
         .unwrap_or_default()
 }
 
+/// An empty series that keeps a situation's legend entry and colour when it has no data.
+fn no_data(s: &Situation) -> Series {
+    Series {
+        label: format!("{} ({}): no data", s.name, s.label),
+        points: vec![],
+        style: SeriesStyle::Line,
+    }
+}
+
+/// The linear detail of an ok job, `None` when the job or its detail file is absent.
+fn linear_detail(
+    results: &Results,
+    case: usize,
+    situation: &str,
+) -> Result<Option<detail::LinearDetail>, ReportError> {
+    match results.job(case, situation, "linear") {
+        Some(job) if job.status == JobStatus::Ok => {
+            let path = results.detail_path(&job.job_id);
+            if path.exists() {
+                detail::read_linear(&path).map(Some)
+            } else {
+                Ok(None)
+            }
+        }
+        _ => Ok(None),
+    }
+}
+
+/// The nonlinear detail of an ok job, `None` when the job or its detail file is absent.
+fn nonlinear_detail(
+    results: &Results,
+    case: usize,
+    situation: &str,
+) -> Result<Option<detail::NonlinearDetail>, ReportError> {
+    match results.job(case, situation, "nonlinear") {
+        Some(job) if job.status == JobStatus::Ok => {
+            let path = results.detail_path(&job.job_id);
+            if path.exists() {
+                detail::read_nonlinear(&path).map(Some)
+            } else {
+                Ok(None)
+            }
+        }
+        _ => Ok(None),
+    }
+}
+
 /// Figs. 4 and 2 for one case: hunting-eigenvalue root locus and largest real part vs speed.
 fn linear_detail_figures(
     results: &Results,
@@ -235,14 +282,12 @@ fn linear_detail_figures(
     let mut max_re = Vec::new();
     let mut markers = Vec::new();
     for s in &d.situations {
-        let Some(job) = results.job(case, &s.name, "linear") else {
+        // A situation without detail keeps its place (and colour) with an empty series.
+        let Some(det) = linear_detail(results, case, &s.name)? else {
+            locus.push(no_data(s));
+            max_re.push(no_data(s));
             continue;
         };
-        let path = results.detail_path(&job.job_id);
-        if job.status != JobStatus::Ok || !path.exists() {
-            continue;
-        }
-        let det = detail::read_linear(&path)?;
         let label = format!("{} ({})", s.name, s.label);
         if let Some(h) = &det.hunting {
             locus.push(Series {
@@ -261,6 +306,8 @@ fn linear_detail_figures(
                     .collect(),
                 style: SeriesStyle::Points,
             });
+        } else {
+            locus.push(no_data(s));
         }
         if let Some(m) = &det.max_real_part {
             max_re.push(Series {
@@ -273,6 +320,8 @@ fn linear_detail_figures(
                     .collect(),
                 style: SeriesStyle::Line,
             });
+        } else {
+            max_re.push(no_data(s));
         }
         if let Some(v) = results.response(case, &s.name, "linear").speed_kmh() {
             markers.push((v, format!("Vc {} = {v:.0} km/h", s.name)));
@@ -331,14 +380,10 @@ fn bifurcation_figure(
     let mut markers = Vec::new();
     let mut body = None;
     for s in &d.situations {
-        let Some(job) = results.job(case, &s.name, "nonlinear") else {
+        let Some(det) = nonlinear_detail(results, case, &s.name)? else {
+            series.push(no_data(s));
             continue;
         };
-        let path = results.detail_path(&job.job_id);
-        if job.status != JobStatus::Ok || !path.exists() {
-            continue;
-        }
-        let det = detail::read_nonlinear(&path)?;
         let keys: Vec<&String> = det
             .bifurcation
             .iter()
@@ -347,8 +392,11 @@ fn bifurcation_figure(
         if body.is_none() {
             body = amplitude_body(&keys);
         }
-        let Some(b) = &body else { continue };
-        let mut pts: Vec<(f64, f64)> = det
+        let Some(b) = &body else {
+            series.push(no_data(s));
+            continue;
+        };
+        let mut branch: Vec<(f64, f64, BranchState)> = det
             .bifurcation
             .iter()
             .map(|p| {
@@ -356,10 +404,19 @@ fn bifurcation_figure(
                     BranchState::LimitCycle => p.amplitudes_m.get(b).copied().unwrap_or(f64::NAN),
                     BranchState::Decayed => 0.0,
                 };
-                (p.speed_kmh, amp * 1000.0)
+                (p.speed_kmh, amp * 1000.0, p.state)
             })
             .collect();
-        pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        branch.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // The decayed (zero) solution and the limit-cycle branch are separate attractors: a
+        // non-finite point breaks the line between them instead of drawing a false jump.
+        let mut pts = Vec::with_capacity(branch.len() + 4);
+        for (i, p) in branch.iter().enumerate() {
+            if i > 0 && branch[i - 1].2 != p.2 {
+                pts.push((f64::NAN, f64::NAN));
+            }
+            pts.push((p.0, p.1));
+        }
         series.push(Series {
             label: format!("{} ({})", s.name, s.label),
             points: pts,
@@ -375,7 +432,7 @@ fn bifurcation_figure(
             markers.push((v, format!("Vn {}", s.name)));
         }
     }
-    if series.is_empty() {
+    if series.iter().all(|s| s.points.is_empty()) {
         return Ok(None);
     }
     let body = body.unwrap_or_default();

@@ -66,42 +66,43 @@ fn draw<DB: DrawingBackend>(
     root.fill(&WHITE).map_err(e)?;
     let n = chart.categories.len();
     let cats = chart.categories.clone();
-    let mut c = ChartBuilder::on(&root)
+    // Category `c` is centred on x = c; integer tick positions carry the category names.
+    let mut f = ChartBuilder::on(&root)
         .caption(&chart.title, (FONT, 22))
         .margin(14)
         .x_label_area_size(48)
         .y_label_area_size(78)
-        .build_cartesian_2d((0..n).into_segmented(), 0.0..top)
+        .build_cartesian_2d(-0.5..n as f64 - 0.5, 0.0..top)
         .map_err(e)?;
-    c.configure_mesh()
+    f.configure_mesh()
         .disable_x_mesh()
         .x_desc(&chart.x_label)
         .y_desc(&chart.y_label)
-        .x_labels(n)
-        .x_label_formatter(&|v| match v {
-            SegmentValue::CenterOf(i) => cats.get(*i).cloned().unwrap_or_default(),
-            _ => String::new(),
+        .x_labels(n + 1)
+        .x_label_formatter(&|v| {
+            let i = v.round();
+            if (v - i).abs() < 1e-6 && i >= 0.0 {
+                cats.get(i as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
         })
+        .y_label_formatter(&|v| style::tidy(*v))
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 16))
-        .light_line_style(style::GRID)
+        .bold_line_style(style::GRID)
+        .light_line_style(style::LIGHT_GRID)
         .draw()
         .map_err(e)?;
 
     let g = chart.groups.len().max(1) as f64;
-    // Each category slot is split into `g` bars filling 80 % of it.
+    // The group's bars fill 80 % of the category slot.
     let width = 0.8 / g;
-    // Segmented coordinates have no fractional positions, so the bars are drawn on a twin
-    // f64 coordinate system laid over the same plotting area.
-    let area = c.plotting_area().strip_coord_spec();
-    let mut f = ChartBuilder::on(&area)
-        .build_cartesian_2d(0.0..n as f64, 0.0..top)
-        .map_err(e)?;
     for (gi, (label, values)) in chart.groups.iter().enumerate() {
         let color = PALETTE[gi % PALETTE.len()];
         let bars = values.iter().enumerate().filter_map(|(ci, v)| {
             let v = (*v)?;
-            let x0 = ci as f64 + 0.1 + gi as f64 * width;
+            let x0 = ci as f64 - 0.4 + gi as f64 * width;
             Some(Rectangle::new(
                 [(x0, 0.0), (x0 + width * 0.92, v)],
                 color.filled(),

@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use plotters::chart::SeriesLabelPosition;
 use plotters::style::{FontStyle, RGBColor, register_font};
 
 use crate::ReportError;
@@ -26,7 +27,8 @@ pub(crate) const PALETTE: [RGBColor; 8] = [
     RGBColor(150, 100, 50),
 ];
 
-pub(crate) const GRID: RGBColor = RGBColor(232, 232, 232);
+pub(crate) const GRID: RGBColor = RGBColor(215, 215, 215);
+pub(crate) const LIGHT_GRID: RGBColor = RGBColor(244, 244, 244);
 pub(crate) const AXIS: RGBColor = RGBColor(90, 90, 90);
 pub(crate) const MARKER: RGBColor = RGBColor(110, 110, 110);
 
@@ -58,8 +60,72 @@ pub(crate) fn pad(lo: f64, hi: f64) -> std::ops::Range<f64> {
     }
 }
 
+/// Tick label without trailing zeros ("1", "2.5", "-0.25"); very large or small magnitudes in
+/// scientific notation ("1.12e7").
+pub(crate) fn tidy(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && !(1e-3..1e6).contains(&a) {
+        let s = format!("{v:.3e}");
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        return format!("{m}e{e}");
+    }
+    let s = format!("{v:.4}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// The legend corner with the fewest data points in a box of 40 % × 30 % of the axes, so the
+/// legend hides as little as possible (ties: upper right, upper left, lower right, lower left).
+pub(crate) fn emptiest_corner(
+    points: impl Iterator<Item = (f64, f64)>,
+    xr: &std::ops::Range<f64>,
+    yr: &std::ops::Range<f64>,
+) -> SeriesLabelPosition {
+    let (w, h) = (xr.end - xr.start, yr.end - yr.start);
+    let mut count = [0usize; 4];
+    for (x, y) in points {
+        let (fx, fy) = ((x - xr.start) / w, (y - yr.start) / h);
+        let (right, left) = (fx > 0.6, fx < 0.4);
+        let (top, bottom) = (fy > 0.7, fy < 0.3);
+        count[0] += usize::from(right && top);
+        count[1] += usize::from(left && top);
+        count[2] += usize::from(right && bottom);
+        count[3] += usize::from(left && bottom);
+    }
+    let best = (0..4).min_by_key(|&i| count[i]).unwrap_or(0);
+    [
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::LowerRight,
+        SeriesLabelPosition::LowerLeft,
+    ][best]
+        .clone()
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn tidy_tick_labels() {
+        assert_eq!(tidy(1.0), "1");
+        assert_eq!(tidy(2.5), "2.5");
+        assert_eq!(tidy(-0.0), "0");
+        assert_eq!(tidy(11234000.0), "1.123e7");
+        assert_eq!(tidy(0.0001), "1e-4");
+    }
+
+    #[test]
+    fn legend_avoids_the_data() {
+        // Points rising to the upper right leave the upper left empty.
+        let pts = (0..10).map(|i| (i as f64, i as f64));
+        let c = emptiest_corner(pts, &(0.0..9.0), &(0.0..9.0));
+        assert!(matches!(c, SeriesLabelPosition::UpperLeft));
+    }
+
     use super::*;
 
     #[test]

@@ -92,8 +92,9 @@ fn report_renders_in_headless_chromium_with_every_image_loaded() {
         std::fs::metadata(&shot).unwrap().len() > 10_000,
         "screenshot is not blank"
     );
-    // Kept for a human look when asked for.
-    if let Ok(keep) = std::env::var("HUNTING_REPORT_SCREENSHOT") {
-        std::fs::copy(&shot, keep).unwrap();
+    // Kept for a human look when asked for: HUNTING_REPORT_KEEP=1 keeps the report and the
+    // screenshot and prints where they are.
+    if std::env::var_os("HUNTING_REPORT_KEEP").is_some() {
+        eprintln!("kept report and screenshot in {}", tmp.keep().display());
     }
 }
