@@ -176,7 +176,7 @@ fn draw<DB: DrawingBackend>(
                 .draw_series(
                     pieces
                         .iter()
-                        .map(|r| DashedPathElement::new(r.clone().into_iter(), 8, 5, line)),
+                        .map(|r| DashedPathElement::new(r.clone(), 8, 5, line)),
                 )
                 .map_err(e)?,
             SeriesStyle::Points => c.draw_series(points()).map_err(e)?,
