@@ -105,14 +105,14 @@ fn run_section(h: &mut String, results: &Results) {
     match &results.manifest {
         Some(m) => {
             let row = |k: &str, v: String| format!("<tr><th class=\"l\">{k}</th><td class=\"l\">{}</td></tr>\n", escape(&v));
-            h.push_str(&row("Program version", m.program_version.clone().unwrap_or("—".into())));
-            h.push_str(&row("Start", m.start_time.clone().unwrap_or("—".into())));
-            h.push_str(&row("End", m.end_time.clone().unwrap_or("—".into())));
-            h.push_str(&row("Run time", run_time(m.start_time.as_deref(), m.end_time.as_deref())));
+            h.push_str(&row("Program version", m.program_version().unwrap_or("—".into())));
+            h.push_str(&row("Start", m.started_at.clone().unwrap_or("—".into())));
+            h.push_str(&row("End", m.finished_at.clone().unwrap_or("—".into())));
+            h.push_str(&row("Run time", run_time(m.started_at.as_deref(), m.finished_at.as_deref())));
             let n = |v: Option<usize>| v.map_or("—".to_string(), |v| v.to_string());
             h.push_str(&row(
                 "Jobs total / ok / failed / skipped",
-                format!("{} / {} / {} / {}", n(m.jobs_total), n(m.jobs_ok), n(m.jobs_failed), n(m.jobs_skipped)),
+                format!("{} / {} / {} / {}", n(m.jobs.total), n(m.jobs.ok), n(m.jobs.failed), n(m.jobs.skipped)),
             ));
         }
         None => h.push_str("<tr><th class=\"l\">Manifest</th><td class=\"l failed\">manifest.json absent: the run has not finished (or was interrupted)</td></tr>\n"),
@@ -231,6 +231,12 @@ fn results_section(h: &mut String, results: &Results) {
         }
     }
     h.push_str("</tr>\n");
+    if let Some(line) = results.partial_last_line {
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">jobs.jsonl line {line} is an incomplete last record (the run was interrupted while writing it); it was skipped and its job counts as missing.</p>"
+        );
+    }
     let mut problems = Vec::new();
     for c in &d.cases {
         let _ = write!(h, "<tr><td>{}</td>", c.case);

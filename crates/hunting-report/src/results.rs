@@ -65,28 +65,49 @@ pub struct Design {
     pub threads: Option<usize>,
 }
 
-/// `manifest.json` (written at the end of a run; absent while a run is still going).
+/// Job counts of a run (`manifest.json` → `jobs`).
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+pub struct JobCounts {
+    #[serde(default)]
+    pub total: Option<usize>,
+    #[serde(default)]
+    pub ok: Option<usize>,
+    #[serde(default)]
+    pub failed: Option<usize>,
+    #[serde(default)]
+    pub skipped: Option<usize>,
+}
+
+/// `manifest.json` (written at the end; absent while a run is still going). Field names as
+/// the design runner writes them (`hunting_design::store::Manifest`).
 #[derive(Debug, Clone, Deserialize)]
 pub struct Manifest {
     #[serde(default)]
-    pub program_version: Option<String>,
+    pub program: Option<String>,
     #[serde(default)]
-    pub start_time: Option<String>,
+    pub version: Option<String>,
+    /// RFC 3339.
     #[serde(default)]
-    pub end_time: Option<String>,
+    pub started_at: Option<String>,
+    /// RFC 3339.
+    #[serde(default)]
+    pub finished_at: Option<String>,
     #[serde(default)]
     pub threads: Option<usize>,
     #[serde(default)]
-    pub jobs_total: Option<usize>,
-    #[serde(default)]
-    pub jobs_ok: Option<usize>,
-    #[serde(default)]
-    pub jobs_failed: Option<usize>,
-    #[serde(default)]
-    pub jobs_skipped: Option<usize>,
-    /// Anything else the runner records, shown verbatim.
-    #[serde(flatten)]
-    pub extra: BTreeMap<String, serde_json::Value>,
+    pub jobs: JobCounts,
+}
+
+impl Manifest {
+    /// "hunting 0.1.0", from the program name and version.
+    pub fn program_version(&self) -> Option<String> {
+        match (&self.program, &self.version) {
+            (Some(p), Some(v)) => Some(format!("{p} {v}")),
+            (None, Some(v)) => Some(v.clone()),
+            (Some(p), None) => Some(p.clone()),
+            (None, None) => None,
+        }
+    }
 }
 
 /// One vehicle parameter from the optional `vehicle.json`.
@@ -208,6 +229,9 @@ pub struct Results {
     pub vehicle: Option<Vec<VehicleParameter>>,
     /// The latest record per job id, keyed by (case, situation, analysis).
     pub jobs: BTreeMap<(usize, String, String), JobRecord>,
+    /// 1-based line of an unreadable, unterminated last line of `jobs.jsonl` (a run killed
+    /// while writing), which was skipped.
+    pub partial_last_line: Option<usize>,
 }
 
 impl Results {
@@ -235,20 +259,32 @@ impl Results {
 
         let jobs_path = dir.join("jobs.jsonl");
         let mut jobs = BTreeMap::new();
+        let mut partial_last_line = None;
         if jobs_path.exists() {
             let text =
                 std::fs::read_to_string(&jobs_path).map_err(|e| ReportError::io(&jobs_path, e))?;
+            let n_lines = text.lines().count();
             for (i, line) in text.lines().enumerate() {
                 if line.trim().is_empty() {
                     continue;
                 }
-                let record: JobRecord =
-                    serde_json::from_str(line).map_err(|source| ReportError::Json {
-                        path: jobs_path.clone(),
-                        line: Some(i + 1),
-                        expected: "a job record (docs/results-format.md)",
-                        source,
-                    })?;
+                let record: JobRecord = match serde_json::from_str(line) {
+                    Ok(r) => r,
+                    // A run killed mid-write leaves a partial last line without its newline:
+                    // that job is simply not finished. Anywhere else it is corrupt input.
+                    Err(_) if i + 1 == n_lines && !text.ends_with('\n') => {
+                        partial_last_line = Some(i + 1);
+                        continue;
+                    }
+                    Err(source) => {
+                        return Err(ReportError::Json {
+                            path: jobs_path.clone(),
+                            line: Some(i + 1),
+                            expected: "a job record (docs/results-format.md)",
+                            source,
+                        });
+                    }
+                };
                 validate_job(&record, &design, &jobs_path, i + 1)?;
                 // A later record for the same job supersedes an earlier one.
                 jobs.insert(
@@ -267,6 +303,7 @@ impl Results {
             manifest,
             vehicle,
             jobs,
+            partial_last_line,
         })
     }
 

@@ -193,11 +193,13 @@ impl Fixture {
             write_json(
                 &dir.join("manifest.json"),
                 &json!({
-                    "program_version": "hunting 0.1.0 (fixture)",
-                    "start_time": "2026-12-14T10:00:00Z",
-                    "end_time": "2026-12-14T10:42:07Z",
+                    "program": "hunting",
+                    "version": "0.1.0 (fixture)",
+                    "design": "fixture",
+                    "started_at": "2026-12-14T10:00:00Z",
+                    "finished_at": "2026-12-14T10:42:07Z",
                     "threads": 2,
-                    "jobs_total": 294, "jobs_ok": 291, "jobs_failed": 1, "jobs_skipped": 0,
+                    "jobs": { "total": 294, "ok": 291, "failed": 1, "skipped": 0 },
                 }),
             );
             write_json(

@@ -79,3 +79,24 @@ fn interrupted_run_without_manifest_or_jobs_still_reads() {
         hunting_report::Response::Missing
     );
 }
+
+#[test]
+fn partial_last_line_of_an_interrupted_run_is_skipped_not_fatal() {
+    let (_t, dir) = fixture_dir();
+    let jobs = dir.join("jobs.jsonl");
+    let mut text = std::fs::read_to_string(&jobs).unwrap();
+    let n = text.lines().count();
+    text.push_str("{\"job_id\": \"c49-C-nonl");
+    std::fs::write(&jobs, &text).unwrap();
+    let r = Results::read(&dir).unwrap();
+    assert_eq!(r.partial_last_line, Some(n + 1));
+    // The same text with its newline is a complete (corrupt) line: an error.
+    text.push('\n');
+    std::fs::write(&jobs, &text).unwrap();
+    assert!(
+        Results::read(&dir)
+            .unwrap_err()
+            .to_string()
+            .contains(&format!("line {}", n + 1))
+    );
+}
