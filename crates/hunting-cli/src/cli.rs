@@ -27,6 +27,17 @@ pub enum Command {
     },
     /// Run every job of a design and write results/<design>/.
     Run(RunArgs),
+    /// Write the HTML report of a results directory (never runs the solver).
+    Report(ReportArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ReportArgs {
+    /// A results directory written by `hunting run`, e.g. results/l49.
+    pub results: PathBuf,
+    /// Reports root; the report goes to DIR/<design>/index.html.
+    #[arg(long, value_name = "DIR", default_value = "reports")]
+    pub reports: PathBuf,
 }
 
 #[derive(Debug, Subcommand)]
@@ -56,4 +67,7 @@ pub struct RunArgs {
     /// Results root; the run writes DIR/<design>/.
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub results: PathBuf,
+    /// After the run, write the report to DIR/<design>/ (`reports/` when given without DIR).
+    #[arg(long, value_name = "DIR", num_args = 0..=1, default_missing_value = "reports")]
+    pub report: Option<PathBuf>,
 }

@@ -36,6 +36,10 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         );
     }
     writeln!(out, "results in {}", dir.display())?;
+    if let Some(reports) = &args.report {
+        // The report is written even when some jobs failed: it shows them as failed.
+        super::report::report(out, &dir, reports)?;
+    }
     Ok(if summary.counts.failed > 0 {
         ExitCode::FAILURE
     } else {
