@@ -15,6 +15,30 @@
 //!   `+N sin(contact_angle_right - roll)` on the right wheel (seed Eq. (14)),
 //!   where `roll` is the wheelset roll angle, positive lifting the left side.
 
+pub use conical::ConicalContact;
+pub use conicity::{ConicityCurve, conicity_curve, equivalent_conicity};
+pub use creep::{ContactEllipse, KalkerShe};
+pub use geometry::ContactSolver;
+pub use hertz::{HertzShape, hertz_shape};
+pub use kalker::{KalkerCoefficients, KalkerTable};
+pub use profile::{Piece, Profile, ProfilePoint, RailProfile, WheelProfile};
+pub use report::{ContactReport, contact_report};
+pub use table::{ContactJump, ContactTable, TableGrid};
+pub use track::{ContactMaterial, TrackGeometry};
+
+mod conical;
+mod conicity;
+mod creep;
+mod geometry;
+mod hertz;
+mod kalker;
+mod profile;
+mod profile_file;
+mod report;
+mod spline;
+mod table;
+mod track;
+
 /// Contact quantities of one wheel at one lateral displacement of the wheelset.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct WheelContact {
@@ -39,6 +63,15 @@ pub struct WheelContact {
     pub rail_profile_position: f64,
     /// True when the contact lies on the flange (contact angle above 45°).
     pub on_flange: bool,
+    /// Hertz coefficient of the semi-axis along the rolling direction (m or n of
+    /// wheel-rail.md §3, already assigned to this axis), dimensionless:
+    /// a = `hertz_rolling` · [3 N (1 − ν²) / (2 E (A + B))]^(1/3).
+    pub hertz_rolling: f64,
+    /// Hertz coefficient of the lateral semi-axis, dimensionless (as `hertz_rolling`).
+    pub hertz_lateral: f64,
+    /// Sum A + B of the relative principal curvatures at the contact, 1/m
+    /// (A = cos δ / (2 r) along the rolling direction, B = (κ_wheel + κ_rail) / 2).
+    pub curvature_sum: f64,
 }
 
 /// The rigid-wheelset contact state at one lateral displacement (zero yaw).
@@ -100,5 +133,10 @@ pub struct CreepForces {
 pub trait CreepLaw: Send + Sync + std::fmt::Debug {
     /// Creep forces on the wheel for normal force `normal_force` (N, ≥ 0) at a
     /// contact with geometry `contact`. A zero or negative normal force gives zero forces.
-    fn forces(&self, normal_force: f64, contact: &WheelContact, creepages: &Creepages) -> CreepForces;
+    fn forces(
+        &self,
+        normal_force: f64,
+        contact: &WheelContact,
+        creepages: &Creepages,
+    ) -> CreepForces;
 }

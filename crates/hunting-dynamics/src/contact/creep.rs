@@ -1,0 +1,284 @@
+//! Creep forces: Kalker's linear theory (seed Eqs. (4)–(5)) saturated by Shen–Hedrick–Elkins (seed Eqs. (6)–(9)).
+
+use super::kalker::KalkerTable;
+use super::track::ContactMaterial;
+use crate::contact::{CreepForces, CreepLaw, Creepages, WheelContact};
+
+/// Kalker's linear creep theory with the Shen–Hedrick–Elkins saturation.
+///
+/// Semi-axes from Hertz (wheel-rail.md §3): a = m c, b = n c with
+/// c = [3π N (k_w + k_r) / (4 (A + B))]^(1/3) and k_w + k_r = 2(1 − ν²)/(πE),
+/// i.e. c = [3 N (1 − ν²) / (2 E (A + B))]^(1/3). (The seed's Eq. (4) prints an
+/// extra π inside this bracket; the classical Hertz form is used here.)
+/// m, n and A + B come precomputed with the contact geometry ([`WheelContact`]),
+/// so no elliptic integral is evaluated here.
+///
+/// Linear forces (seed Eq. (5)): Fx = −f11 ξx, Fy = −f22 ξy − f23 φ,
+/// Mz = f23 ξy − f33 φ with f11 = G ab C11, f22 = G ab C22, f23 = G (ab)^1.5 C23,
+/// f33 = G (ab)² C33 (seed Eq. (4)). Saturation (seed Eqs. (6)–(9)): with
+/// F = |(Fx, Fy)| and u = F/(fN), F' = fN (u − u²/3 + u³/27) for u ≤ 3, fN
+/// beyond; all three components (the spin moment too, as in the seed) are scaled by F'/F.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KalkerShe {
+    material: ContactMaterial,
+    kalker: KalkerTable,
+    shear_modulus: f64,
+    /// 3 (1 − ν²) / (2 E), 1/Pa: the Hertz bracket without N/(A+B).
+    hertz_factor: f64,
+}
+
+/// Semi-axes of a Hertz contact, m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactEllipse {
+    /// Along the rolling direction, m.
+    pub a: f64,
+    /// Lateral, m.
+    pub b: f64,
+}
+
+impl KalkerShe {
+    pub fn new(material: ContactMaterial) -> Self {
+        let nu = material.poisson_ratio;
+        Self {
+            material,
+            kalker: KalkerTable::new(nu),
+            shear_modulus: material.shear_modulus(),
+            hertz_factor: 3.0 * (1.0 - nu * nu) / (2.0 * material.young_modulus),
+        }
+    }
+
+    /// The material the law was built for.
+    pub fn material(&self) -> &ContactMaterial {
+        &self.material
+    }
+
+    /// Hertz semi-axes for normal force `normal_force` (N > 0) at `contact`.
+    #[inline]
+    pub fn ellipse(&self, normal_force: f64, contact: &WheelContact) -> ContactEllipse {
+        let c = (self.hertz_factor * normal_force / contact.curvature_sum).cbrt();
+        ContactEllipse {
+            a: contact.hertz_rolling * c,
+            b: contact.hertz_lateral * c,
+        }
+    }
+
+    /// Saturated creep forces for a given ellipse (N > 0); used by [`CreepLaw::forces`] and by tests
+    /// that prescribe the ellipse (e.g. the CONTACT reference of wheel-rail.md §5).
+    #[inline]
+    pub fn forces_on_ellipse(
+        &self,
+        normal_force: f64,
+        ellipse: ContactEllipse,
+        creepages: &Creepages,
+    ) -> CreepForces {
+        let c = self.kalker.at(ellipse.a, ellipse.b);
+        let ab = ellipse.a * ellipse.b;
+        let g = self.shear_modulus;
+        let f11 = g * ab * c.c11;
+        let f22 = g * ab * c.c22;
+        let f23 = g * ab * ab.sqrt() * c.c23;
+        let f33 = g * ab * ab * c.c33;
+        let fx = -f11 * creepages.longitudinal;
+        let fy = -f22 * creepages.lateral - f23 * creepages.spin;
+        let mz = f23 * creepages.lateral - f33 * creepages.spin;
+        let limit = self.material.friction * normal_force;
+        let resultant = (fx * fx + fy * fy).sqrt();
+        let scale = if resultant > 0.0 {
+            let u = resultant / limit;
+            let saturated = if u <= 3.0 {
+                limit * (u - u * u / 3.0 + u * u * u / 27.0)
+            } else {
+                limit
+            };
+            saturated / resultant
+        } else {
+            1.0
+        };
+        CreepForces {
+            longitudinal: scale * fx,
+            lateral: scale * fy,
+            spin_moment: scale * mz,
+        }
+    }
+
+    /// Linear (unsaturated) Kalker forces, for comparison and for linear stability analysis.
+    pub fn linear_forces(
+        &self,
+        normal_force: f64,
+        contact: &WheelContact,
+        creepages: &Creepages,
+    ) -> CreepForces {
+        if normal_force <= 0.0 {
+            return CreepForces::default();
+        }
+        let e = self.ellipse(normal_force, contact);
+        let c = self.kalker.at(e.a, e.b);
+        let ab = e.a * e.b;
+        let g = self.shear_modulus;
+        let f23 = g * ab * ab.sqrt() * c.c23;
+        CreepForces {
+            longitudinal: -g * ab * c.c11 * creepages.longitudinal,
+            lateral: -g * ab * c.c22 * creepages.lateral - f23 * creepages.spin,
+            spin_moment: f23 * creepages.lateral - g * ab * ab * c.c33 * creepages.spin,
+        }
+    }
+}
+
+impl CreepLaw for KalkerShe {
+    #[inline]
+    fn forces(
+        &self,
+        normal_force: f64,
+        contact: &WheelContact,
+        creepages: &Creepages,
+    ) -> CreepForces {
+        if normal_force <= 0.0 || contact.curvature_sum <= 0.0 {
+            return CreepForces::default();
+        }
+        let ellipse = self.ellipse(normal_force, contact);
+        self.forces_on_ellipse(normal_force, ellipse, creepages)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::hertz::hertz_shape;
+
+    fn tread_contact() -> WheelContact {
+        // A tread contact: wheel r = 0.43 m, rail crown R300, wheel tread R450 (concave).
+        let a_curv = 0.5 / 0.43;
+        let b_curv = 0.5 * (1.0 / 0.3 - 1.0 / 0.45);
+        let shape = hertz_shape(a_curv, b_curv);
+        WheelContact {
+            rolling_radius: 0.43,
+            hertz_rolling: shape.rolling,
+            hertz_lateral: shape.lateral,
+            curvature_sum: a_curv + b_curv,
+            ..WheelContact::default()
+        }
+    }
+
+    /// In the small-creepage limit the saturated law equals Kalker's linear theory (u − u²/3 + … → u).
+    #[test]
+    fn small_creepage_limit_is_linear() {
+        let law = KalkerShe::new(ContactMaterial::default());
+        let c = tread_contact();
+        let s = Creepages {
+            longitudinal: 1e-7,
+            lateral: -2e-7,
+            spin: 1e-6,
+        };
+        let lin = law.linear_forces(60e3, &c, &s);
+        let sat = law.forces(60e3, &c, &s);
+        for (l, n) in [
+            (lin.longitudinal, sat.longitudinal),
+            (lin.lateral, sat.lateral),
+            (lin.spin_moment, sat.spin_moment),
+        ] {
+            // Relative deviation ≈ u/3 with u ~ 1e-4 here.
+            assert!((n / l - 1.0).abs() < 1e-3, "{n} vs {l}");
+        }
+        // Kalker's signs: positive creepage gives negative force.
+        assert!(lin.longitudinal < 0.0 && lin.lateral > 0.0);
+    }
+
+    /// |F| ≤ f N for any creepage, and it approaches f N at large creepage.
+    #[test]
+    fn never_exceeds_coulomb() {
+        let law = KalkerShe::new(ContactMaterial::default());
+        let c = tread_contact();
+        let n = 70e3;
+        for &x in &[0.0, 1e-4, 1e-3, 3e-3, 1e-2, 0.1, -0.5] {
+            for &y in &[0.0, 2e-3, -1e-2, 0.3] {
+                for &phi in &[0.0, 0.1, -1.0] {
+                    let f = law.forces(
+                        n,
+                        &c,
+                        &Creepages {
+                            longitudinal: x,
+                            lateral: y,
+                            spin: phi,
+                        },
+                    );
+                    let r = f.longitudinal.hypot(f.lateral);
+                    assert!(r <= 0.3 * n * (1.0 + 1e-12), "{r} > fN at {x} {y} {phi}");
+                }
+            }
+        }
+        let f = law.forces(
+            n,
+            &c,
+            &Creepages {
+                longitudinal: 0.5,
+                lateral: 0.0,
+                spin: 0.0,
+            },
+        );
+        assert!((f.longitudinal.abs() / (0.3 * n) - 1.0).abs() < 1e-12);
+        assert_eq!(
+            law.forces(
+                0.0,
+                &c,
+                &Creepages {
+                    longitudinal: 0.1,
+                    lateral: 0.0,
+                    spin: 0.0
+                }
+            ),
+            CreepForces::default()
+        );
+    }
+
+    /// The creep curve of wheel-rail.md §5 (a = 6.304 mm, b = 12.61 mm, N = 106.7 kN, G = 82 GPa, ν = 0.28, μ = 0.33).
+    #[test]
+    fn creep_curve_against_exact_theory() {
+        let nu = 0.28;
+        let material = ContactMaterial {
+            young_modulus: 82e9 * 2.0 * (1.0 + nu),
+            poisson_ratio: nu,
+            friction: 0.33,
+        };
+        let law = KalkerShe::new(material);
+        let ellipse = ContactEllipse {
+            a: 6.304e-3,
+            b: 12.61e-3,
+        };
+        let n = 106.7e3;
+        let xi = [
+            1e-5, 4e-4, 8e-4, 1.2e-3, 1.6e-3, 2.0e-3, 2.4e-3, 2.8e-3, 3.2e-3, 4e-3,
+        ];
+        let exact = [
+            0.00702, 0.2588, 0.4742, 0.6482, 0.7831, 0.8816, 0.9467, 0.9832, 0.9976, 0.9993,
+        ];
+        let she = [
+            0.0069, 0.2518, 0.4573, 0.6212, 0.7483, 0.8432, 0.9106, 0.9553, 0.9819, 0.9995,
+        ];
+        for i in 0..xi.len() {
+            let f = law.forces_on_ellipse(
+                n,
+                ellipse,
+                &Creepages {
+                    longitudinal: xi[i],
+                    lateral: 0.0,
+                    spin: 0.0,
+                },
+            );
+            let ratio = -f.longitudinal / (0.33 * n);
+            // Against the reference's own linear+SHE row: print precision (4 digits; C11 = 3.733 derived).
+            assert!(
+                (ratio - she[i]).abs() < 1.5e-3,
+                "SHE row at {}: {ratio} vs {}",
+                xi[i],
+                she[i]
+            );
+            // Against exact theory: SHE under-predicts the knee by up to 0.039 (table §5 itself); 0.04 absolute.
+            assert!(
+                (ratio - exact[i]).abs() < 0.04,
+                "exact at {}: {ratio} vs {}",
+                xi[i],
+                exact[i]
+            );
+        }
+    }
+}

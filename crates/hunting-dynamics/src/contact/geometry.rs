@@ -1,0 +1,445 @@
+//! Rigid wheelset contact search at zero yaw: roll and drop that keep both wheels on their rails.
+//!
+//! Method (the classical "minimum vertical distance" search, e.g. Shabana, Zaazaa &
+//! Sugiyama, *Railroad Vehicle Dynamics*, §5): for a lateral displacement y and a trial
+//! roll φ, each wheel's first point of contact under a vertical translation is the
+//! point of minimum vertical gap between the (rolled) wheel and its rail, found on
+//! a 0.1 mm grid of wheel points and refined by Newton on the gap's derivative.
+//! The roll is the root of d_L(φ) − d_R(φ) = 0 (both gaps equal, so one vertical
+//! translation closes both); d_L − d_R rises with φ at ≈ 2e, so a safeguarded
+//! secant iteration converges in a few steps.
+//!
+//! Frames: track y left, z up, origin at the track centre on the top-of-rail line.
+//! The right side is the mirror image of the left (symmetric track and wheelset):
+//! the right wheel at (y, φ) is the left wheel at (−y, −φ), mirrored.
+
+use super::hertz::hertz_shape;
+use super::profile::{Profile, RailProfile, WheelProfile};
+use super::track::TrackGeometry;
+use crate::DynamicsError;
+use crate::contact::{WheelContact, WheelsetContact};
+
+/// Spacing of the wheel search grid, m (0.1 mm: the discrete minimum's height error
+/// is h²κ/8 ≈ 1e-7 m at the 12 mm flange arcs, below the 1e-6 m refinement window).
+const WHEEL_GRID: f64 = 1e-4;
+/// Spacing of the rail height table in the track frame, m.
+const RAIL_GRID: f64 = 1e-5;
+
+/// The left rail as a function of track lateral coordinate: uniform samples for cubic Hermite lookup.
+#[derive(Debug, Clone)]
+struct RailInTrack {
+    y0: f64,
+    /// (height, slope, u) at y0 + i·RAIL_GRID.
+    samples: Vec<(f64, f64, f64)>,
+    /// Track lateral coordinate of the rail's highest point, m.
+    top_y: f64,
+}
+
+impl RailInTrack {
+    fn new(rail: &RailProfile, track: &TrackGeometry) -> Result<Self, DynamicsError> {
+        let alpha = track.rail_inclination - rail.built_in_cant;
+        let (ca, sa) = (alpha.cos(), alpha.sin());
+        let p = &rail.profile;
+        let (u_min, u_max) = p.domain();
+        // Rotated point (Y, Z) = R(α)(u, z): the left rail tilts its top toward the track centre (−y).
+        let rot = |u: f64| {
+            let q = p.eval(u);
+            (
+                u * ca - q.z * sa,
+                u * sa + q.z * ca,
+                ca - q.slope * sa,
+                sa + q.slope * ca,
+            )
+        };
+        // Highest point: dZ/du = 0, scanned then bisected.
+        let n = ((u_max - u_min) / 1e-5) as usize;
+        let mut best = (f64::NEG_INFINITY, 0.0);
+        for i in 0..=n {
+            let u = u_min + (u_max - u_min) * i as f64 / n as f64;
+            let z = rot(u).1;
+            if z > best.0 {
+                best = (z, u);
+            }
+        }
+        let (z_top, u_top) = best;
+        let (y_top_rot, _, _, _) = rot(u_top);
+        // Gauge point: on the gauge side, Z = Z_top − depth (bisection in u; Z rises toward the top).
+        let target = z_top - track.gauge_measuring_depth;
+        if rot(u_min).1 > target {
+            return Err(DynamicsError::InvalidGeometry {
+                field: "rail profile",
+                value: (z_top - rot(u_min).1),
+                expected: "a rail profile reaching at least the gauge measuring depth on the gauge side",
+            });
+        }
+        let (mut lo, mut hi) = (u_min, u_top);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if rot(mid).1 < target {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let y_gauge_rot = rot(0.5 * (lo + hi)).0;
+        let shift_y = 0.5 * track.gauge - y_gauge_rot;
+        let shift_z = -z_top;
+        // Resample on a uniform track-y grid: invert Y(u) by Newton from the previous u.
+        let y_start = rot(u_min).0 + shift_y;
+        let y_end = rot(u_max).0 + shift_y;
+        let count = ((y_end - y_start) / RAIL_GRID) as usize;
+        let mut samples = Vec::with_capacity(count + 1);
+        let mut u = u_min;
+        for i in 0..=count {
+            let y = y_start + i as f64 * RAIL_GRID - shift_y;
+            for _ in 0..30 {
+                let (yy, _, dy, _) = rot(u);
+                let step = (yy - y) / dy;
+                u = (u - step).clamp(u_min, u_max);
+                if step.abs() < 1e-14 {
+                    break;
+                }
+            }
+            let (_, z, dy, dz) = rot(u);
+            samples.push((z + shift_z, dz / dy, u));
+        }
+        Ok(Self {
+            y0: y_start,
+            samples,
+            top_y: y_top_rot + shift_y,
+        })
+    }
+
+    /// Height, slope dZ/dY and curvature d²Z/dY² of the rail at track lateral `y` (cubic Hermite).
+    #[inline]
+    fn at(&self, y: f64) -> (f64, f64, f64) {
+        let x = (y - self.y0) / RAIL_GRID;
+        if x <= 0.0 || x >= (self.samples.len() - 1) as f64 {
+            // Off the rail: far below, so that no contact is found there.
+            return (-1.0, 0.0, 0.0);
+        }
+        let i = x as usize;
+        let t = x - i as f64;
+        let (z0, s0, _) = self.samples[i];
+        let (z1, s1, _) = self.samples[i + 1];
+        let h = RAIL_GRID;
+        let (m0, m1) = (s0 * h, s1 * h);
+        let t2 = t * t;
+        let t3 = t2 * t;
+        let z = (2.0 * t3 - 3.0 * t2 + 1.0) * z0
+            + (t3 - 2.0 * t2 + t) * m0
+            + (-2.0 * t3 + 3.0 * t2) * z1
+            + (t3 - t2) * m1;
+        let dz = ((6.0 * t2 - 6.0 * t) * z0
+            + (3.0 * t2 - 4.0 * t + 1.0) * m0
+            + (-6.0 * t2 + 6.0 * t) * z1
+            + (3.0 * t2 - 2.0 * t) * m1)
+            / h;
+        let d2z = ((12.0 * t - 6.0) * z0
+            + (6.0 * t - 4.0) * m0
+            + (-12.0 * t + 6.0) * z1
+            + (6.0 * t - 2.0) * m1)
+            / (h * h);
+        (z, dz, d2z)
+    }
+
+    /// Profile coordinate u of the rail at track lateral `y` (linear between samples).
+    fn u_at(&self, y: f64) -> f64 {
+        let x = ((y - self.y0) / RAIL_GRID).clamp(0.0, (self.samples.len() - 2) as f64);
+        let i = x as usize;
+        let t = x - i as f64;
+        self.samples[i].2 + t * (self.samples[i + 1].2 - self.samples[i].2)
+    }
+}
+
+/// The first touching point of one (left) wheel at a trial pose.
+#[derive(Debug, Clone, Copy)]
+struct Touch {
+    /// Vertical gap, m (the drop that closes it).
+    gap: f64,
+    /// Wheel profile coordinate of the contact, m.
+    s: f64,
+    /// Track lateral coordinate of the contact, m.
+    y: f64,
+}
+
+/// Direct (untabulated) rigid contact geometry of one wheel/rail pair.
+#[derive(Debug, Clone)]
+pub struct ContactSolver {
+    wheel: Profile,
+    rail: RailInTrack,
+    rail_profile: Profile,
+    track: TrackGeometry,
+    /// Wheelset-frame lateral coordinate of the left taping line, m.
+    taping_line: f64,
+    /// Wheel grid: (s, z, z', z'').
+    grid: Vec<(f64, f64, f64, f64)>,
+    /// Axle height drop at y = 0 (reference for `vertical`), m.
+    centred_gap: f64,
+}
+
+impl ContactSolver {
+    /// Prepares the search for `wheel` on `rail` with `track`.
+    pub fn new(
+        wheel: &WheelProfile,
+        rail: &RailProfile,
+        track: &TrackGeometry,
+    ) -> Result<Self, DynamicsError> {
+        track.validate()?;
+        let rail_in_track = RailInTrack::new(rail, track)?;
+        let (s_min, s_max) = wheel.profile.domain();
+        // Stay 1 mm off the flange back's vertical tangent and 0.5 mm off the outer end.
+        let (s_lo, s_hi) = (s_min + 1e-3, s_max - 5e-4);
+        let n = ((s_hi - s_lo) / WHEEL_GRID) as usize;
+        let grid = (0..=n)
+            .map(|i| {
+                let s = s_lo + (s_hi - s_lo) * i as f64 / n as f64;
+                let p = wheel.profile.eval(s);
+                (s, p.z, p.slope, p.second_derivative)
+            })
+            .collect();
+        let mut solver = Self {
+            wheel: wheel.profile.clone(),
+            rail: rail_in_track,
+            rail_profile: rail.profile.clone(),
+            track: *track,
+            taping_line: 0.5 * track.flange_back_spacing + wheel.flange_back_offset,
+            grid,
+            centred_gap: 0.0,
+        };
+        let (_, gap, _, _) = solver.solve_roll(0.0, 0.0)?;
+        solver.centred_gap = gap;
+        Ok(solver)
+    }
+
+    /// The track geometry the solver was built for.
+    pub fn track(&self) -> &TrackGeometry {
+        &self.track
+    }
+
+    /// Track-frame point and derivatives of the left wheel at profile coordinate s for pose (y, φ), axle at r0.
+    #[inline]
+    fn wheel_point(
+        &self,
+        y: f64,
+        cphi: f64,
+        sphi: f64,
+        s: f64,
+        z: f64,
+        dz: f64,
+    ) -> (f64, f64, f64, f64) {
+        let r0 = self.track.nominal_radius;
+        let yw = self.taping_line + s;
+        let zw = -(r0 + z);
+        let ty = y + yw * cphi - zw * sphi;
+        let tz = r0 + yw * sphi + zw * cphi;
+        // d/ds: dyw = 1, dzw = −z'.
+        let dty = cphi + dz * sphi;
+        let dtz = sphi - dz * cphi;
+        (ty, tz, dty, dtz)
+    }
+
+    /// Left wheel's minimum vertical gap at pose (y, φ).
+    fn touch(&self, y: f64, roll: f64) -> Option<Touch> {
+        let (sphi, cphi) = roll.sin_cos();
+        let gaps: Vec<f64> = self
+            .grid
+            .iter()
+            .map(|&(s, z, dz, _)| {
+                let (ty, tz, _, _) = self.wheel_point(y, cphi, sphi, s, z, dz);
+                tz - self.rail.at(ty).0
+            })
+            .collect();
+        let best = gaps.iter().cloned().fold(f64::INFINITY, f64::min);
+        if !best.is_finite() || best > 0.5 {
+            return None;
+        }
+        let mut result: Option<Touch> = None;
+        for i in 0..gaps.len() {
+            let local_min = (i == 0 || gaps[i] <= gaps[i - 1])
+                && (i + 1 == gaps.len() || gaps[i] <= gaps[i + 1]);
+            if !local_min || gaps[i] > best + 1e-6 {
+                continue;
+            }
+            let t = self.refine(y, cphi, sphi, self.grid[i].0);
+            if result.is_none_or(|r| t.gap < r.gap) {
+                result = Some(t);
+            }
+        }
+        result
+    }
+
+    /// Newton on d(gap)/ds = 0 from grid point s, kept within two grid steps.
+    fn refine(&self, y: f64, cphi: f64, sphi: f64, s_start: f64) -> Touch {
+        let eval = |s: f64| {
+            let p = self.wheel.eval(s);
+            let (ty, tz, dty, dtz) = self.wheel_point(y, cphi, sphi, s, p.z, p.slope);
+            let (rz, rdz, rd2z) = self.rail.at(ty);
+            let d2ty = p.second_derivative * sphi;
+            let d2tz = -p.second_derivative * cphi;
+            let g = tz - rz;
+            let dg = dtz - rdz * dty;
+            let d2g = d2tz - rd2z * dty * dty - rdz * d2ty;
+            (g, dg, d2g, ty)
+        };
+        let mut s = s_start;
+        let (lo, hi) = (s_start - 2.0 * WHEEL_GRID, s_start + 2.0 * WHEEL_GRID);
+        let mut best = eval(s);
+        let mut best_s = s;
+        for _ in 0..20 {
+            let (_, dg, d2g, _) = eval(s);
+            if d2g <= 0.0 {
+                break;
+            }
+            let next = (s - dg / d2g).clamp(lo, hi);
+            let v = eval(next);
+            if v.0 < best.0 {
+                best = v;
+                best_s = next;
+            }
+            if (next - s).abs() < 1e-13 {
+                break;
+            }
+            s = next;
+        }
+        Touch {
+            gap: best.0,
+            s: best_s,
+            y: best.3,
+        }
+    }
+
+    fn touch_or_err(
+        &self,
+        y: f64,
+        roll: f64,
+        wheel: &'static str,
+        y_report: f64,
+    ) -> Result<Touch, DynamicsError> {
+        self.touch(y, roll).ok_or(DynamicsError::NoContact {
+            wheel,
+            lateral_displacement: y_report,
+        })
+    }
+
+    /// Roll φ with equal gaps on both wheels: returns (roll, gap, left touch, right touch in left-mirrored form).
+    fn solve_roll(&self, y: f64, guess: f64) -> Result<(f64, f64, Touch, Touch), DynamicsError> {
+        let residual = |phi: f64| -> Result<(f64, Touch, Touch), DynamicsError> {
+            let l = self.touch_or_err(y, phi, "left", y)?;
+            let r = self.touch_or_err(-y, -phi, "right", y)?;
+            Ok((l.gap - r.gap, l, r))
+        };
+        // d(residual)/dφ ≈ 2e: bracket the root by stepping from the guess.
+        let slope = 2.0 * self.taping_line;
+        let (mut a, mut fa) = (guess, residual(guess)?.0);
+        if fa == 0.0 {
+            let (_, l, r) = residual(a)?;
+            return Ok((a, l.gap, l, r));
+        }
+        let mut step = -fa / slope;
+        let (mut b, mut fb);
+        let mut tries = 0;
+        loop {
+            b = a + 1.5 * step;
+            fb = residual(b)?.0;
+            if fa * fb <= 0.0 {
+                break;
+            }
+            a = b;
+            fa = fb;
+            step *= 2.0;
+            tries += 1;
+            if tries > 40 {
+                return Err(DynamicsError::RollSearchDiverged {
+                    lateral_displacement: y,
+                    iterations: tries,
+                    residual: fa,
+                });
+            }
+        }
+        // Illinois (modified regula falsi) on [a, b].
+        let mut side = 0;
+        for iteration in 0..100 {
+            let c = (a * fb - b * fa) / (fb - fa);
+            let (fc, l, r) = residual(c)?;
+            if fc.abs() < 1e-13 || (b - a).abs() < 1e-15 {
+                return Ok((c, 0.5 * (l.gap + r.gap), l, r));
+            }
+            if fc * fb < 0.0 {
+                a = b;
+                fa = fb;
+                side = 0;
+            } else if side == 1 {
+                fa *= 0.5;
+            } else {
+                side = 1;
+            }
+            b = c;
+            fb = fc;
+            if iteration == 99 {
+                return Err(DynamicsError::RollSearchDiverged {
+                    lateral_displacement: y,
+                    iterations: 100,
+                    residual: fc,
+                });
+            }
+        }
+        unreachable!("the loop returns")
+    }
+
+    /// Vertical gap (m) between the left wheel at profile coordinate `s` (m) and its rail,
+    /// for the wheelset at (y, roll) in its equilibrium drop: 0 at the contact point, > 0 elsewhere.
+    pub fn left_gap(&self, y: f64, roll: f64, s: f64, equilibrium_gap: f64) -> f64 {
+        let (sphi, cphi) = roll.sin_cos();
+        let p = self.wheel.eval(s);
+        let (ty, tz, _, _) = self.wheel_point(y, cphi, sphi, s, p.z, p.slope);
+        tz - self.rail.at(ty).0 - equilibrium_gap
+    }
+
+    /// Drop of the wheelset at (y, roll): the left wheel's minimum gap before closing it, m.
+    pub fn left_minimum_gap(&self, y: f64, roll: f64) -> Option<f64> {
+        self.touch(y, roll).map(|t| t.gap)
+    }
+
+    /// Full contact state at lateral displacement `y` (m), starting the roll search at `roll_guess`.
+    pub fn solve(&self, y: f64, roll_guess: f64) -> Result<WheelsetContact, DynamicsError> {
+        let (roll, gap, left, right) = self.solve_roll(y, roll_guess)?;
+        Ok(WheelsetContact {
+            left: self.wheel_contact(left, 1.0),
+            right: self.wheel_contact(right, -1.0),
+            roll,
+            vertical: -(gap - self.centred_gap),
+        })
+    }
+
+    /// Contact quantities at a touch; `side` = +1 left, −1 right (mirrored touch).
+    fn wheel_contact(&self, t: Touch, side: f64) -> WheelContact {
+        let p = self.wheel.eval(t.s);
+        let r = self.track.nominal_radius + p.z;
+        let contact_angle = (-p.slope).atan();
+        let u_rail = self.rail.u_at(t.y);
+        let q = self.rail_profile.eval(u_rail);
+        // Convex positive: the wheel's material lies toward smaller radius (z decreasing), so κ_w = −z''/(1+z'²)^1.5;
+        // the rail's below its surface, κ_r = −z''/(1+z'²)^1.5 of the height profile.
+        let wheel_curvature = -p.graph_curvature();
+        let rail_curvature = -q.graph_curvature();
+        // Relative curvatures (Hertz): A along the rolling direction (wheel cos δ / r by
+        // Meusnier's theorem, straight rail), B lateral.
+        let a_curv = 0.5 * contact_angle.cos() / r;
+        let b_curv = (0.5 * (wheel_curvature + rail_curvature)).max(1e-3 * a_curv);
+        let shape = hertz_shape(a_curv, b_curv);
+        WheelContact {
+            rolling_radius: r,
+            contact_angle,
+            wheel_curvature,
+            rail_curvature,
+            lateral_position: side * (self.taping_line + t.s),
+            wheel_profile_position: t.s,
+            rail_profile_position: t.y - self.rail.top_y,
+            on_flange: contact_angle > std::f64::consts::FRAC_PI_4,
+            hertz_rolling: shape.rolling,
+            hertz_lateral: shape.lateral,
+            curvature_sum: a_curv + b_curv,
+        }
+    }
+}

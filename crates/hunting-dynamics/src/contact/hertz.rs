@@ -1,0 +1,151 @@
+//! Hertz contact ellipse: the exact elliptic-integral coefficients m, n (wheel-rail.md §3; Johnson, *Contact Mechanics*, §4.2).
+
+use std::f64::consts::PI;
+
+/// Complete elliptic integrals (K, E) of the complementary modulus `k_prime` = sqrt(1 − e²),
+/// by the arithmetic-geometric mean (Abramowitz & Stegun 17.6).
+pub fn elliptic_integrals(k_prime: f64) -> (f64, f64) {
+    let (mut a, mut b) = (1.0f64, k_prime);
+    let e2 = 1.0 - k_prime * k_prime;
+    let mut sum = e2 / 2.0; // Σ 2^(n−1) c_n², c_0 = e
+    let mut power = 0.5;
+    for _ in 0..40 {
+        let c = (a - b) / 2.0;
+        let an = (a + b) / 2.0;
+        b = (a * b).sqrt();
+        a = an;
+        power *= 2.0;
+        sum += power * c * c;
+        if c.abs() < 1e-16 * a {
+            break;
+        }
+    }
+    let k = PI / (2.0 * a);
+    (k, k * (1.0 - sum))
+}
+
+/// Shape of a Hertz contact: the coefficients of the semi-axes along the rolling direction (x) and laterally (y),
+/// so that a = `rolling` · c and b = `lateral` · c with c = [3π N (k_w + k_r) / (4 (A + B))]^(1/3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HertzShape {
+    /// Coefficient of the semi-axis along the rolling direction (m when A < B, else n).
+    pub rolling: f64,
+    /// Coefficient of the lateral semi-axis.
+    pub lateral: f64,
+    /// Minor/major axis ratio sqrt(1 − e²).
+    pub axis_ratio: f64,
+}
+
+/// m, n for the angle θ with cos θ = |B − A| / (A + B) (major axis coefficient m ≥ 1 ≥ n).
+pub fn hertz_mn(cos_theta: f64) -> (f64, f64, f64) {
+    let cos_theta = cos_theta.clamp(0.0, 1.0 - 1e-15);
+    // cos θ(e) = [(2 − e²) E − 2 (1 − e²) K] / (e² E) rises monotonically from 0 (e = 0) to 1 (e → 1);
+    // bisect on ln k', k' = sqrt(1 − e²) = b/a.
+    let f = |kp: f64| {
+        let (k, e) = elliptic_integrals(kp);
+        let e2 = 1.0 - kp * kp;
+        if e2 < 1e-12 {
+            // Series: cos θ ≈ 3 e²/16 near the circle.
+            return 3.0 * e2 / 16.0;
+        }
+        ((2.0 - e2) * e - 2.0 * kp * kp * k) / (e2 * e)
+    };
+    let (mut lo, mut hi) = ((1e-12f64).ln(), 0.0f64); // ln k' in [ln 1e-12, 0]
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        // Larger k' → rounder ellipse → smaller cos θ.
+        if f(mid.exp()) > cos_theta {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+        if hi - lo < 1e-14 {
+            break;
+        }
+    }
+    let kp = (0.5 * (lo + hi)).exp();
+    let (k, e) = elliptic_integrals(kp);
+    let _ = k;
+    let e2 = 1.0 - kp * kp;
+    let m = (2.0 * e / (PI * (1.0 - e2))).cbrt();
+    let n = (2.0 * e * kp / PI).cbrt();
+    (m, n, kp)
+}
+
+/// Hertz shape from the relative curvatures A (rolling direction) and B (lateral), 1/m; A + B > 0.
+pub fn hertz_shape(a_curv: f64, b_curv: f64) -> HertzShape {
+    let cos_theta = (b_curv - a_curv).abs() / (a_curv + b_curv);
+    let (m, n, kp) = hertz_mn(cos_theta);
+    if a_curv <= b_curv {
+        HertzShape {
+            rolling: m,
+            lateral: n,
+            axis_ratio: kp,
+        }
+    } else {
+        HertzShape {
+            rolling: n,
+            lateral: m,
+            axis_ratio: kp,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The m, n table of wheel-rail.md §3 (computed there from the exact forms; printed to 4 digits).
+    #[test]
+    fn matches_the_table() {
+        let theta = [
+            1.0, 2.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0, 65.0,
+            70.0, 75.0, 80.0, 85.0, 90.0,
+        ];
+        let m = [
+            36.93, 22.24, 11.24, 6.612, 4.808, 3.816, 3.179, 2.731, 2.396, 2.136, 1.927, 1.754,
+            1.609, 1.486, 1.379, 1.285, 1.202, 1.128, 1.061, 1.0,
+        ];
+        let n = [
+            0.1313, 0.1692, 0.2381, 0.3110, 0.3657, 0.4121, 0.4540, 0.4931, 0.5306, 0.5673, 0.6038,
+            0.6407, 0.6783, 0.7171, 0.7575, 0.7999, 0.8448, 0.8927, 0.9442, 1.0,
+        ];
+        for i in 0..theta.len() {
+            let (mi, ni, _) = hertz_mn((theta[i] as f64).to_radians().cos());
+            // Tolerance: half a unit of the 4th printed digit, relative (0.05 % → 6e-4 with margin).
+            assert!(
+                (mi / m[i] - 1.0).abs() < 6e-4,
+                "m({}) = {mi}, table {}",
+                theta[i],
+                m[i]
+            );
+            assert!(
+                (ni / n[i] - 1.0).abs() < 6e-4,
+                "n({}) = {ni}, table {}",
+                theta[i],
+                n[i]
+            );
+        }
+    }
+
+    /// Invariant: equal curvatures give a circle; swapping A and B swaps the axes.
+    #[test]
+    fn circle_and_swap() {
+        let s = hertz_shape(2.0, 2.0);
+        assert!((s.rolling - 1.0).abs() < 1e-6 && (s.lateral - 1.0).abs() < 1e-6);
+        let p = hertz_shape(1.0, 3.0);
+        let q = hertz_shape(3.0, 1.0);
+        assert!(
+            p.rolling > p.lateral
+                && (p.rolling - q.lateral).abs() < 1e-12
+                && (p.lateral - q.rolling).abs() < 1e-12
+        );
+    }
+
+    /// K and E at e² = 1/2 (A&S Table 17.1: K = 1.854075, E = 1.350644).
+    #[test]
+    fn elliptic_integrals_known_value() {
+        let (k, e) = elliptic_integrals(0.5f64.sqrt());
+        assert!((k - 1.8540747).abs() < 1e-6 && (e - 1.3506439).abs() < 1e-6);
+    }
+}

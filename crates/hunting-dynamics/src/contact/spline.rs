@@ -1,0 +1,77 @@
+//! Natural cubic splines on arbitrary knots (profile files and contact tables).
+
+/// Coefficients `[c0, c1, c2, c3]` of the natural cubic spline through
+/// (`x[i]`, `y[i]`), one set per interval, in the local variable t = x − x[i].
+///
+/// `x` must increase strictly and hold at least two points (callers check).
+/// The tridiagonal system is solved by the Thomas algorithm (Burden & Faires,
+/// *Numerical Analysis*, Alg. 3.4). Two points give the straight line.
+pub fn natural_spline(x: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
+    let n = x.len();
+    debug_assert!(n >= 2 && y.len() == n);
+    let h: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
+    // Second derivatives M_i with M_0 = M_{n-1} = 0.
+    let mut m = vec![0.0; n];
+    if n > 2 {
+        let k = n - 2;
+        let mut diag = vec![0.0; k];
+        let mut rhs = vec![0.0; k];
+        for i in 0..k {
+            diag[i] = 2.0 * (h[i] + h[i + 1]);
+            rhs[i] = 6.0 * ((y[i + 2] - y[i + 1]) / h[i + 1] - (y[i + 1] - y[i]) / h[i]);
+        }
+        // Forward elimination; the off-diagonal of row i is h[i+1] (upper) and h[i] (lower).
+        for i in 1..k {
+            let w = h[i] / diag[i - 1];
+            diag[i] -= w * h[i];
+            rhs[i] -= w * rhs[i - 1];
+        }
+        m[k] = rhs[k - 1] / diag[k - 1];
+        for i in (0..k - 1).rev() {
+            m[i + 1] = (rhs[i] - h[i + 1] * m[i + 2]) / diag[i];
+        }
+    }
+    (0..n - 1)
+        .map(|i| {
+            let c0 = y[i];
+            let c1 = (y[i + 1] - y[i]) / h[i] - h[i] * (2.0 * m[i] + m[i + 1]) / 6.0;
+            let c2 = m[i] / 2.0;
+            let c3 = (m[i + 1] - m[i]) / (6.0 * h[i]);
+            [c0, c1, c2, c3]
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A natural spline reproduces any straight line exactly, and interpolates its knots.
+    #[test]
+    fn reproduces_lines_and_knots() {
+        let x = [0.0, 0.3, 1.0, 1.1, 2.5];
+        let y: Vec<f64> = x.iter().map(|v| 2.0 - 3.0 * v).collect();
+        let c = natural_spline(&x, &y);
+        for (i, ci) in c.iter().enumerate() {
+            assert!((ci[1] + 3.0).abs() < 1e-12 && ci[2].abs() < 1e-12 && ci[3].abs() < 1e-12);
+            let t = x[i + 1] - x[i];
+            assert!((ci[0] + t * (ci[1] + t * (ci[2] + t * ci[3])) - y[i + 1]).abs() < 1e-12);
+        }
+    }
+
+    /// On a fine grid the spline of sin converges at O(h⁴) away from the natural ends.
+    #[test]
+    fn converges_on_a_smooth_function() {
+        let n = 201;
+        let x: Vec<f64> = (0..n)
+            .map(|i| i as f64 * std::f64::consts::PI / (n - 1) as f64)
+            .collect();
+        let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
+        let c = natural_spline(&x, &y);
+        let i = 100;
+        let t = 0.5 * (x[i + 1] - x[i]);
+        let v = c[i][0] + t * (c[i][1] + t * (c[i][2] + t * c[i][3]));
+        // h = 0.0157: h⁴/384 · max|f''''| ≈ 1.6e-10.
+        assert!((v - (x[i] + t).sin()).abs() < 1e-9);
+    }
+}
