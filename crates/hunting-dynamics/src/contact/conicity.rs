@@ -64,7 +64,7 @@ pub fn equivalent_conicity(
             amplitude,
         });
     }
-    if !(amplitude > 0.0) || 2.0 * amplitude > y[y.len() - 1] - y[0] {
+    if amplitude.is_nan() || amplitude <= 0.0 || 2.0 * amplitude > y[y.len() - 1] - y[0] {
         return Err(DynamicsError::InvalidConicityInput {
             points: y.len(),
             amplitude,

@@ -405,18 +405,21 @@ impl ContactSolver {
     pub fn solve(&self, y: f64, roll_guess: f64) -> Result<WheelsetContact, DynamicsError> {
         let (roll, gap, left, right) = self.solve_roll(y, roll_guess)?;
         Ok(WheelsetContact {
-            left: self.wheel_contact(left, 1.0),
-            right: self.wheel_contact(right, -1.0),
+            left: self.wheel_contact(left, 1.0, roll),
+            right: self.wheel_contact(right, -1.0, -roll),
             roll,
             vertical: -(gap - self.centred_gap),
         })
     }
 
-    /// Contact quantities at a touch; `side` = +1 left, −1 right (mirrored touch).
-    fn wheel_contact(&self, t: Touch, side: f64) -> WheelContact {
+    /// Contact quantities at a touch; `side` = +1 left, −1 right (mirrored touch, found at roll `roll`).
+    fn wheel_contact(&self, t: Touch, side: f64, roll: f64) -> WheelContact {
         let p = self.wheel.eval(t.s);
         let r = self.track.nominal_radius + p.z;
-        let contact_angle = (-p.slope).atan();
+        // The contact normal is the rail's (track frame), expressed in the wheelset frame. Where the
+        // wheel surface is smooth this equals atan(−z'(s)); at a corner of the wheel profile (LMA's
+        // 1:40/1:15 joint) the wheel slope is undefined and the rail's is the right one.
+        let contact_angle = self.rail.at(t.y).1.atan() - roll;
         let u_rail = self.rail.u_at(t.y);
         let q = self.rail_profile.eval(u_rail);
         // Convex positive: the wheel's material lies toward smaller radius (z decreasing), so κ_w = −z''/(1+z'²)^1.5;

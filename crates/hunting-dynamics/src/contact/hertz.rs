@@ -98,7 +98,7 @@ mod tests {
     /// The m, n table of wheel-rail.md §3 (computed there from the exact forms; printed to 4 digits).
     #[test]
     fn matches_the_table() {
-        let theta = [
+        let theta: [f64; 20] = [
             1.0, 2.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 35.0, 40.0, 45.0, 50.0, 55.0, 60.0, 65.0,
             70.0, 75.0, 80.0, 85.0, 90.0,
         ];
@@ -111,7 +111,7 @@ mod tests {
             0.6407, 0.6783, 0.7171, 0.7575, 0.7999, 0.8448, 0.8927, 0.9442, 1.0,
         ];
         for i in 0..theta.len() {
-            let (mi, ni, _) = hertz_mn((theta[i] as f64).to_radians().cos());
+            let (mi, ni, _) = hertz_mn(theta[i].to_radians().cos());
             // Tolerance: half a unit of the 4th printed digit, relative (0.05 % → 6e-4 with margin).
             assert!(
                 (mi / m[i] - 1.0).abs() < 6e-4,

@@ -1,5 +1,7 @@
 //! Kalker's linear creep coefficients C11, C22, C23, C33 (Kalker 1990, Table E.3) and his ν-interpolation.
 
+// Kalker's numbers, not approximations of π (3.14 is C22 at a/b = 0.5, ν = 0.5 and at 0.6, ν = 0.25).
+#[allow(clippy::approx_constant)]
 /// Rows of Kalker's table: a/b = 0.1 … 1.0, then b/a = 0.9 … 0.1 (a along the rolling direction).
 /// Each entry holds C11, C22, C23, C33 for ν = 0, 0.25, 0.5 (wheel-rail.md §4; C23 at b/a = 0.9, ν = 0.25 is Kalker's 1.59).
 const TABLE: [[[f64; 3]; 4]; 19] = [

@@ -38,7 +38,7 @@ pub fn contact_report(
     amplitudes: &[f64],
 ) -> Result<ContactReport, DynamicsError> {
     let (lo, hi) = table.range();
-    if !(step > 0.0) || (hi - lo) / step > 1e6 {
+    if step.is_nan() || step <= 0.0 || (hi - lo) / step > 1e6 {
         return Err(DynamicsError::InvalidTableGrid {
             half_range: 0.5 * (hi - lo),
             step,

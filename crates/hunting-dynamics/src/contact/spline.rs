@@ -1,4 +1,4 @@
-//! Natural cubic splines on arbitrary knots (profile files and contact tables).
+//! Cubic interpolation on arbitrary knots: natural splines (profile files) and modified Akima (contact tables).
 
 /// Coefficients `[c0, c1, c2, c3]` of the natural cubic spline through
 /// (`x[i]`, `y[i]`), one set per interval, in the local variable t = x − x[i].
@@ -42,9 +42,84 @@ pub fn natural_spline(x: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
         .collect()
 }
 
+/// Coefficients (as [`natural_spline`]) of the modified Akima ("makima") cubic Hermite
+/// interpolant (Akima, J. ACM 17 (1970) 589; weights with the |δ_{i+1} + δ_i|/2 terms of
+/// Moler's 2019 modification, which keep flat stretches flat).
+///
+/// The slope at each knot depends only on the four neighbouring divided differences, so a
+/// kink in the data (a contact point crossing a profile joint) stays local: no ringing
+/// across the table as a global spline would give. Accuracy O(h³) on smooth data.
+/// End slopes use Akima's linear extrapolation of the divided differences.
+pub fn akima_spline(x: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
+    let n = x.len();
+    debug_assert!(n >= 2 && y.len() == n);
+    let h: Vec<f64> = x.windows(2).map(|w| w[1] - w[0]).collect();
+    if n == 2 {
+        return vec![[y[0], (y[1] - y[0]) / h[0], 0.0, 0.0]];
+    }
+    // δ with two extrapolated values on each side: index k ↔ δ_{k−2}.
+    let m = n - 1;
+    let mut d = vec![0.0; m + 4];
+    for i in 0..m {
+        d[i + 2] = (y[i + 1] - y[i]) / h[i];
+    }
+    d[1] = 2.0 * d[2] - d[3];
+    d[0] = 2.0 * d[1] - d[2];
+    d[m + 2] = 2.0 * d[m + 1] - d[m];
+    d[m + 3] = 2.0 * d[m + 2] - d[m + 1];
+    let slope: Vec<f64> = (0..n)
+        .map(|i| {
+            // Knot i sits between δ_{i−1} (d[i+1]) and δ_i (d[i+2]).
+            let (dm2, dm1, d0, dp1) = (d[i], d[i + 1], d[i + 2], d[i + 3]);
+            let w1 = (dp1 - d0).abs() + 0.5 * (dp1 + d0).abs();
+            let w2 = (dm1 - dm2).abs() + 0.5 * (dm1 + dm2).abs();
+            if w1 + w2 > 0.0 {
+                (w1 * dm1 + w2 * d0) / (w1 + w2)
+            } else {
+                0.5 * (dm1 + d0)
+            }
+        })
+        .collect();
+    (0..m)
+        .map(|i| {
+            let delta = d[i + 2];
+            [
+                y[i],
+                slope[i],
+                (3.0 * delta - 2.0 * slope[i] - slope[i + 1]) / h[i],
+                (slope[i] + slope[i + 1] - 2.0 * delta) / (h[i] * h[i]),
+            ]
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Akima interpolates its knots, reproduces lines, and does not ring past a kink.
+    #[test]
+    fn akima_is_local() {
+        let x: Vec<f64> = (0..40).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = x
+            .iter()
+            .map(|&v| if v < 2.0 { 0.0 } else { v - 2.0 })
+            .collect();
+        let c = akima_spline(&x, &y);
+        for (i, ci) in c.iter().enumerate() {
+            let t = x[i + 1] - x[i];
+            assert!((ci[0] + t * (ci[1] + t * (ci[2] + t * ci[3])) - y[i + 1]).abs() < 1e-12);
+            // Away from the kink (two intervals either side) the interpolant is exact.
+            if i + 3 <= 20 || i >= 22 {
+                let v = ci[0] + 0.5 * t * (ci[1] + 0.5 * t * (ci[2] + 0.5 * t * ci[3]));
+                let xm = x[i] + 0.5 * t;
+                assert!(
+                    (v - if xm < 2.0 { 0.0 } else { xm - 2.0 }).abs() < 1e-12,
+                    "ringing at {xm}"
+                );
+            }
+        }
+    }
 
     /// A natural spline reproduces any straight line exactly, and interpolates its knots.
     #[test]

@@ -8,8 +8,9 @@
 //! states on both sides. A jump is the rigid-body image of a two-point contact:
 //! exactly at the jump both points touch; the table switches from one to the
 //! other there, with no blending (so no spurious intermediate states).
-//! Between jumps each quantity is a natural cubic spline through the nodes and
-//! the exact jump-side states; the spline pieces are re-indexed per uniform
+//! Between jumps each quantity is a modified-Akima cubic through the nodes and
+//! the exact jump-side states (local, so the kinks where a contact point crosses
+//! a profile joint do not ring through the table as a global spline would); the pieces are re-indexed per uniform
 //! cell so that [`ContactTable::at`] is an index computation, a short scan
 //! (one piece per cell, two where a jump lies inside) and 22 cubic polynomials,
 //! with no allocation. Beyond ±`half_range` the end states are held (the table
@@ -17,7 +18,7 @@
 
 use super::geometry::ContactSolver;
 use super::profile::{RailProfile, WheelProfile};
-use super::spline::natural_spline;
+use super::spline::akima_spline;
 use super::track::TrackGeometry;
 use crate::DynamicsError;
 use crate::contact::{ContactGeometry, WheelContact, WheelsetContact};
@@ -28,6 +29,9 @@ const Q: usize = 22;
 const JUMP_SUSPECT: f64 = 2e-4;
 /// Movement across a 1e-10 m interval above which it is a jump, m.
 const JUMP_CONFIRM: f64 = 5e-5;
+/// Largest wheel-point movement between neighbouring knots, m: where the contact sweeps fast
+/// (e.g. across the flange root, ~25 mm per mm of displacement) knots are added by bisection.
+const KNOT_MOVEMENT: f64 = 1e-4;
 
 /// Grid of a contact table.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -213,10 +217,20 @@ impl ContactTable {
             if x.len() < 2 || end - start < 1e-12 {
                 continue;
             }
+            let (x, v) = Self::refine_knots(
+                &solver,
+                x,
+                v,
+                s_state,
+                e_state,
+                &nodes,
+                node_y(0),
+                grid.step,
+            )?;
             let mut coeffs = vec![[[0.0; 4]; Q]; x.len() - 1];
             for q in 0..Q {
                 let column: Vec<f64> = v.iter().map(|row| row[q]).collect();
-                for (k, c) in natural_spline(&x, &column).into_iter().enumerate() {
+                for (k, c) in akima_spline(&x, &column).into_iter().enumerate() {
                     coeffs[k][q] = c;
                 }
             }
@@ -262,6 +276,60 @@ impl ContactTable {
             solver,
             name: format!("{} on {}", wheel.profile.name(), rail.profile.name()),
         })
+    }
+
+    /// Adds knots by bisection wherever the contact point moves by more than [`KNOT_MOVEMENT`] between knots.
+    #[allow(clippy::type_complexity)]
+    fn refine_knots(
+        solver: &ContactSolver,
+        x: Vec<f64>,
+        v: Vec<[f64; Q]>,
+        first: WheelsetContact,
+        last: WheelsetContact,
+        nodes: &[WheelsetContact],
+        y0: f64,
+        step: f64,
+    ) -> Result<(Vec<f64>, Vec<[f64; Q]>), DynamicsError> {
+        let state = |k: usize| -> WheelsetContact {
+            if k == 0 {
+                first
+            } else if k + 1 == x.len() {
+                last
+            } else {
+                nodes[((x[k] - y0) / step).round() as usize]
+            }
+        };
+        let mut out_x = vec![x[0]];
+        let mut out_v = vec![v[0]];
+        for k in 0..x.len() - 1 {
+            let mut extra = Vec::new();
+            Self::bisect_fast(solver, x[k], state(k), x[k + 1], state(k + 1), &mut extra)?;
+            for (y, s) in extra {
+                out_x.push(y);
+                out_v.push(pack(&s));
+            }
+            out_x.push(x[k + 1]);
+            out_v.push(v[k + 1]);
+        }
+        Ok((out_x, out_v))
+    }
+
+    fn bisect_fast(
+        solver: &ContactSolver,
+        ya: f64,
+        a: WheelsetContact,
+        yb: f64,
+        b: WheelsetContact,
+        out: &mut Vec<(f64, WheelsetContact)>,
+    ) -> Result<(), DynamicsError> {
+        if movement(&a, &b) <= KNOT_MOVEMENT || yb - ya < 1e-8 {
+            return Ok(());
+        }
+        let ym = 0.5 * (ya + yb);
+        let m = solver.solve(ym, 0.5 * (a.roll + b.roll))?;
+        Self::bisect_fast(solver, ya, a, ym, m, out)?;
+        out.push((ym, m));
+        Self::bisect_fast(solver, ym, m, yb, b, out)
     }
 
     /// Bisects [ya, yb] for jumps of the contact point (recursively, for several in one interval).

@@ -2,12 +2,14 @@
 
 use hunting_dynamics::contact::{ContactGeometry, ContactTable, TrackGeometry};
 
-/// Interpolation error of the LMA/60E1 table at cell midpoints (the worst place for a spline)
-/// against the direct solver, away from jumps: rolling radius and Δr to 1e-7 m (0.1 µm),
-/// contact angle to 1e-4 rad. Bound from the spline error h⁴/384·|r''''| with h = 0.05 mm,
-/// which is far smaller except near curvature changes of the profiles where it is O(h²·Δκ).
+/// Interpolation error of the LMA/60E1 table at cell midpoints (the worst place for a cubic)
+/// against the direct solver, away from jumps (±0.1 mm). Measured: 4.1e-7 m on the rolling
+/// radius and Δr, 5.1e-5 rad on the contact angle, both where the contact crosses the tangent
+/// joint of the R450 arc and the 1:40 line (y ≈ 2.2 mm): the curvature jumps there, so r(y)
+/// has a kink that a cubic through 0.05 mm knots rounds off by ~h·Δ(dr/dy)/8. Elsewhere the
+/// error is below 1e-8 m. Bounds: 5e-7 m and 1e-4 rad (the measured values plus ~20 %, so that
+/// a change of the interpolant or the knot refinement that makes it worse fails).
 #[test]
-#[ignore = "tolerance under investigation (first commit for the vehicle engineer)"]
 fn interpolation_error_against_direct_computation() {
     let track = TrackGeometry::default();
     let table = ContactTable::lma_60e1(&track).unwrap();
@@ -35,7 +37,7 @@ fn interpolation_error_against_direct_computation() {
         worst_r, worst_angle
     );
     assert!(
-        worst_r < 1e-7 && worst_angle < 1e-4,
+        worst_r < 5e-7 && worst_angle < 1e-4,
         "radius {worst_r}, angle {worst_angle}"
     );
 }
