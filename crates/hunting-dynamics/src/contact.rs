@@ -6,7 +6,9 @@
 //!   radius on the left wheel for a positive-conicity profile, so
 //!   `left.rolling_radius - right.rolling_radius > 0`;
 //! - `contact_angle` of each wheel is the angle between the contact normal and
-//!   the track's vertical, measured in the plane of the wheelset, **positive when
+//!   the wheelset's own vertical (the normal to the axle), measured in the plane
+//!   of the wheelset, so that the track-frame angles are `δ_L + roll` and
+//!   `δ_R − roll` (a rotation of the wheelset frame by the roll), **positive when
 //!   the normal force on the wheel pushes the wheelset toward the track centre**
 //!   (so both are positive, ≈ the cone angle, for a centred coned wheelset, and
 //!   the left one grows toward the flange angle as `y` grows);
