@@ -29,6 +29,8 @@ pub enum Command {
     Run(RunArgs),
     /// Write the HTML report of a results directory (never runs the solver).
     Report(ReportArgs),
+    /// Contact geometry of a wheel/rail pair: Δr(y), contact angles, equivalent conicity.
+    Contact(crate::commands::contact::ContactArgs),
 }
 
 #[derive(Debug, clap::Args)]

@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use crate::cli::{ArraysCommand, Cli, Command};
 
 mod arrays;
+pub mod contact;
 mod report;
 mod run;
 mod validate;
@@ -21,6 +22,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         } => arrays::show(&mut out, &name, design.as_deref()),
         Command::Validate { file } => validate::validate(&mut out, &file),
         Command::Run(args) => run::run(&mut out, &args),
+        Command::Contact(args) => contact::contact(&mut out, &args),
         Command::Report(args) => report::report(&mut out, &args.results, &args.reports),
     }
 }

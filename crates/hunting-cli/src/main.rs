@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::Parser;
 
 mod catalog;
+mod charts;
 mod cli;
 mod commands;
 mod progress;
