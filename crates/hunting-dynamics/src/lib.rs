@@ -11,5 +11,9 @@
 //!
 //! This crate knows nothing of designs, JSON runs, schedulers or charts.
 
+pub use error::DynamicsError;
+
 pub mod contact;
+mod error;
+pub mod nonlinear;
 pub mod parameters;

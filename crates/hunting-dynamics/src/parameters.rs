@@ -19,20 +19,53 @@ pub struct ParameterInfo {
 }
 
 const fn p(name: &'static str, unit: &'static str, description: &'static str) -> ParameterInfo {
-    ParameterInfo { name, unit, description, positive: true }
+    ParameterInfo {
+        name,
+        unit,
+        description,
+        positive: true,
+    }
 }
 
 /// Every parameter a design may vary. The first eight are the seed's Table 1 factors.
 pub static REGISTRY: &[ParameterInfo] = &[
     // The seed's Table 1 factors (Zeng et al. 2015), in its order.
-    p("primary.longitudinal_stiffness", "N/m", "primary suspension longitudinal stiffness, per axle box"),
-    p("primary.lateral_stiffness", "N/m", "primary suspension lateral stiffness, per axle box"),
-    p("yaw_damper.series_stiffness", "N/m", "stiffness of the spring in series with each yaw damper"),
+    p(
+        "primary.longitudinal_stiffness",
+        "N/m",
+        "primary suspension longitudinal stiffness, per axle box",
+    ),
+    p(
+        "primary.lateral_stiffness",
+        "N/m",
+        "primary suspension lateral stiffness, per axle box",
+    ),
+    p(
+        "yaw_damper.series_stiffness",
+        "N/m",
+        "stiffness of the spring in series with each yaw damper",
+    ),
     p("yaw_damper.damping", "N·s/m", "damping of each yaw damper"),
-    p("lateral_damper.series_stiffness", "N/m", "stiffness of the spring in series with each secondary lateral damper"),
-    p("lateral_damper.damping", "N·s/m", "damping of each secondary lateral damper"),
-    p("secondary.horizontal_stiffness", "N/m", "secondary (air spring) lateral and longitudinal stiffness, per air spring"),
-    p("secondary.vertical_stiffness", "N/m", "secondary (air spring) vertical stiffness, per air spring"),
+    p(
+        "lateral_damper.series_stiffness",
+        "N/m",
+        "stiffness of the spring in series with each secondary lateral damper",
+    ),
+    p(
+        "lateral_damper.damping",
+        "N·s/m",
+        "damping of each secondary lateral damper",
+    ),
+    p(
+        "secondary.horizontal_stiffness",
+        "N/m",
+        "secondary (air spring) lateral and longitudinal stiffness, per air spring",
+    ),
+    p(
+        "secondary.vertical_stiffness",
+        "N/m",
+        "secondary (air spring) vertical stiffness, per air spring",
+    ),
 ];
 
 /// Looks a parameter up by its exact name.

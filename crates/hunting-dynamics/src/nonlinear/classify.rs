@@ -1,0 +1,271 @@
+//! Classification of a run at one parameter value: sustained limit cycle or
+//! decay to the equilibrium, judged on successive observation windows.
+//!
+//! Criteria (primary observable, amplitude = (max − min)/2 of its deviation
+//! from the equilibrium x0(μ) over one window; `A_ref` = amplitude of the
+//! cycle the run started from, or the initial disturbance for the first run):
+//!
+//! 1. **Decayed** as soon as a window's amplitude is below
+//!    `decay_fraction · A_ref`.
+//! 2. **Limit cycle** as soon as the relative change of the amplitude between
+//!    successive windows is below `steady_tolerance` twice in a row.
+//! 3. Otherwise one more window is simulated, up to `max_time`. If still
+//!    undecided there, the trend of the last three windows decides: if the
+//!    changes are shrinking (|ΔA_k| < |ΔA_{k−1}|, a transient converging to
+//!    an attractor) and the Aitken extrapolation
+//!    `A_∞ = A_k − ΔA_k² / (ΔA_k − ΔA_{k−1})` stays above the decay
+//!    threshold, or if the amplitude is growing, it is a limit cycle;
+//!    otherwise (accelerating fall, the passage past a fold) it has decayed.
+//!
+//! Why this is robust near the fold: just below the fold of cycles at
+//! distance δμ, the amplitude lingers in a bottleneck for a time ∝ 1/sqrt(δμ)
+//! (normal form u' = δμ − (u − u_f)², passage time π/sqrt(δμ)), changing by a
+//! relative amount ~δμ per unit time there. Rule 2 can mistake that for a
+//! steady cycle only if `δμ · window < steady_tolerance`, i.e. much closer to
+//! the fold than the resolution for the defaults; rule 3 separates the
+//! converging approach to a stable cycle (decelerating) from the escape out of
+//! the bottleneck (accelerating).
+
+use std::ops::ControlFlow;
+
+use serde::{Deserialize, Serialize};
+
+use super::{ClassifySettings, Observable};
+
+/// The motion at one parameter value after the settling time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionState {
+    /// A sustained limit cycle (hunting).
+    LimitCycle,
+    /// The motion fell back to the equilibrium x0(μ).
+    Decayed,
+}
+
+/// Extremes of every observable and the crossings of the primary one over one window.
+#[derive(Debug, Clone)]
+pub(crate) struct Window {
+    /// Index into the state and equilibrium value of each observable.
+    observed: Vec<(usize, f64)>,
+    min: Vec<f64>,
+    max: Vec<f64>,
+    /// Times of upward crossings of the equilibrium by the primary observable.
+    crossings: Vec<f64>,
+    previous: Option<(f64, f64)>,
+    pub flange_contact: bool,
+    pub samples: usize,
+}
+
+impl Window {
+    pub(crate) fn new(observables: &[Observable], equilibrium: &[f64]) -> Self {
+        let observed: Vec<(usize, f64)> = observables
+            .iter()
+            .map(|o| (o.index, equilibrium[o.index]))
+            .collect();
+        let n = observed.len();
+        Self {
+            observed,
+            min: vec![f64::INFINITY; n],
+            max: vec![f64::NEG_INFINITY; n],
+            crossings: Vec::new(),
+            previous: None,
+            flange_contact: false,
+            samples: 0,
+        }
+    }
+
+    /// Starts a new window, keeping the last sample for crossing detection.
+    pub(crate) fn restart(&mut self) {
+        self.min.fill(f64::INFINITY);
+        self.max.fill(f64::NEG_INFINITY);
+        self.crossings.clear();
+        self.flange_contact = false;
+        self.samples = 0;
+    }
+
+    pub(crate) fn add(&mut self, t: f64, x: &[f64], flange_contact: bool) {
+        for (j, &(index, x0)) in self.observed.iter().enumerate() {
+            let d = x[index] - x0;
+            self.min[j] = self.min[j].min(d);
+            self.max[j] = self.max[j].max(d);
+        }
+        if let Some(&(index, x0)) = self.observed.first() {
+            let d = x[index] - x0;
+            if let Some((tp, dp)) = self.previous
+                && dp < 0.0
+                && d >= 0.0
+            {
+                // Linear interpolation of the crossing time between samples.
+                self.crossings.push(tp + (t - tp) * (-dp) / (d - dp));
+            }
+            self.previous = Some((t, d));
+        }
+        self.flange_contact |= flange_contact;
+        self.samples += 1;
+    }
+
+    /// (max − min)/2 of each observable's deviation from the equilibrium.
+    pub(crate) fn amplitudes(&self) -> Vec<f64> {
+        self.min
+            .iter()
+            .zip(&self.max)
+            .map(|(lo, hi)| if hi >= lo { 0.5 * (hi - lo) } else { 0.0 })
+            .collect()
+    }
+
+    /// Amplitude of the primary observable.
+    pub(crate) fn primary_amplitude(&self) -> f64 {
+        match (self.min.first(), self.max.first()) {
+            (Some(lo), Some(hi)) if hi >= lo => 0.5 * (hi - lo),
+            _ => 0.0,
+        }
+    }
+
+    /// Frequency from the upward crossings of the primary observable, Hz;
+    /// `None` with fewer than two crossings.
+    pub(crate) fn frequency(&self) -> Option<f64> {
+        match (self.crossings.first(), self.crossings.last()) {
+            (Some(first), Some(last)) if self.crossings.len() >= 2 && last > first => {
+                Some((self.crossings.len() - 1) as f64 / (last - first))
+            }
+            _ => None,
+        }
+    }
+}
+
+/// The window-by-window decision of the module docs.
+#[derive(Debug, Clone)]
+pub(crate) struct Classifier {
+    steady_tolerance: f64,
+    decay_threshold: f64,
+    history: Vec<f64>,
+}
+
+impl Classifier {
+    /// `reference` is `A_ref` of the module docs.
+    pub(crate) fn new(settings: &ClassifySettings, reference: f64) -> Self {
+        Self {
+            steady_tolerance: settings.steady_tolerance,
+            decay_threshold: settings.decay_fraction * reference.abs(),
+            history: Vec::new(),
+        }
+    }
+
+    /// Rules 1 and 2 after one more window; `Continue` when undecided.
+    pub(crate) fn judge(&mut self, amplitude: f64) -> ControlFlow<MotionState> {
+        self.history.push(amplitude);
+        if amplitude < self.decay_threshold {
+            return ControlFlow::Break(MotionState::Decayed);
+        }
+        let n = self.history.len();
+        if n >= 3 {
+            let a = &self.history[n - 3..];
+            let (d0, d1) = (a[1] - a[0], a[2] - a[1]);
+            let tol = self.steady_tolerance * a[2];
+            if d0.abs() <= tol && d1.abs() <= tol {
+                return ControlFlow::Break(MotionState::LimitCycle);
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Rule 3, when the time is up.
+    pub(crate) fn final_verdict(&self) -> MotionState {
+        let n = self.history.len();
+        if n < 3 {
+            return match self.history.last() {
+                Some(&a) if a >= self.decay_threshold => MotionState::LimitCycle,
+                _ => MotionState::Decayed,
+            };
+        }
+        let a = &self.history[n - 3..];
+        let (d0, d1) = (a[1] - a[0], a[2] - a[1]);
+        if d1 > 0.0 && d0 > 0.0 {
+            return MotionState::LimitCycle;
+        }
+        if d1.abs() < d0.abs() {
+            let limit = if d1 == d0 {
+                a[2]
+            } else {
+                a[2] - d1 * d1 / (d1 - d0)
+            };
+            if limit >= self.decay_threshold {
+                return MotionState::LimitCycle;
+            }
+        }
+        MotionState::Decayed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn settings() -> ClassifySettings {
+        ClassifySettings {
+            steady_tolerance: 1e-3,
+            decay_fraction: 0.05,
+            ..ClassifySettings::default()
+        }
+    }
+
+    fn run(amplitudes: &[f64]) -> Option<MotionState> {
+        let mut c = Classifier::new(&settings(), 1.0);
+        for &a in amplitudes {
+            if let ControlFlow::Break(s) = c.judge(a) {
+                return Some(s);
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn converging_geometric_sequence_is_a_cycle() {
+        // A = 0.5 + 0.1·0.5^k: changes halve each window, so two successive
+        // changes fall below 1e-3·0.5 once 0.1·0.5^k < 1e-3 (k ≈ 7).
+        let seq: Vec<f64> = (0..12).map(|k| 0.5 + 0.1 * 0.5f64.powi(k)).collect();
+        assert_eq!(run(&seq), Some(MotionState::LimitCycle));
+    }
+
+    #[test]
+    fn falling_below_the_threshold_is_decay() {
+        assert_eq!(run(&[0.6, 0.3, 0.1, 0.04]), Some(MotionState::Decayed));
+    }
+
+    #[test]
+    fn final_verdict_separates_converging_from_accelerating() {
+        let mut converging = Classifier::new(&settings(), 1.0);
+        // Changes -0.1, -0.05: decelerating, Aitken limit 0.4 - 0.05²/0.05 = 0.35.
+        for a in [0.55, 0.45, 0.4] {
+            let _ = converging.judge(a);
+        }
+        assert_eq!(converging.final_verdict(), MotionState::LimitCycle);
+
+        let mut escaping = Classifier::new(&settings(), 1.0);
+        // Changes -0.01, -0.05: accelerating, the escape past a fold.
+        for a in [0.7, 0.69, 0.64] {
+            let _ = escaping.judge(a);
+        }
+        assert_eq!(escaping.final_verdict(), MotionState::Decayed);
+    }
+
+    #[test]
+    fn window_measures_amplitude_and_frequency_of_a_sine() {
+        // x = 0.3 + 0.2 sin(2π·1.5 t) about the equilibrium 0.3, sampled at 1 ms.
+        let obs = [Observable::new("x", 0)];
+        let mut w = Window::new(&obs, &[0.3]);
+        for k in 0..=4000 {
+            let t = k as f64 * 1e-3;
+            w.add(
+                t,
+                &[0.3 + 0.2 * (2.0 * std::f64::consts::PI * 1.5 * t).sin()],
+                false,
+            );
+        }
+        // Sampling at 1 ms misses the peak by at most 1 − cos(π·1.5·1e-3) ≈ 1.1e-5.
+        assert!((w.primary_amplitude() - 0.2).abs() < 0.2 * 1.2e-5);
+        // Crossings from linear interpolation: error ≪ 1e-6 s on a 0.67 s period.
+        let f = w.frequency().expect("six crossings");
+        assert!((f - 1.5).abs() < 1e-5, "frequency {f}");
+    }
+}

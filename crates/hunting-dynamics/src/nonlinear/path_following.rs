@@ -1,0 +1,229 @@
+//! Path following (seed §5, Fig. 3): start on the limit cycle, lower the
+//! parameter step by step from the last state on the cycle, and bisect the
+//! fold between the lowest parameter that kept the cycle and the highest that lost it.
+
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+use super::classify::{Classifier, MotionState, Window};
+use super::integrator::integrate;
+use super::{
+    BranchPoint, NonlinearResult, NonlinearSettings, Outcome, ParametrisedSystem, RunStats,
+};
+use crate::DynamicsError;
+
+/// A classified run and where it ended.
+#[derive(Debug, Clone)]
+pub(crate) struct Classified {
+    pub point: BranchPoint,
+    pub final_state: Vec<f64>,
+}
+
+impl Classified {
+    fn primary_amplitude(&self) -> f64 {
+        self.point.amplitudes.first().copied().unwrap_or(0.0)
+    }
+}
+
+/// Simulates at fixed parameter `mu` from `start` and classifies the motion
+/// (criteria in `classify`); `reference` is the amplitude `A_ref` there.
+pub(crate) fn classify_run<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    mu: f64,
+    start: &[f64],
+    reference: f64,
+    settings: &NonlinearSettings,
+) -> Result<Classified, DynamicsError> {
+    let wall = Instant::now();
+    let c = &settings.classify;
+    let x0 = system.equilibrium(mu)?;
+    if x0.len() != system.dim() {
+        return Err(DynamicsError::StateLength {
+            expected: system.dim(),
+            found: x0.len(),
+        });
+    }
+    let observables = system.observables();
+    let mut window = Window::new(observables, &x0);
+    let mut judged = window.clone();
+    let mut classifier = Classifier::new(c, reference);
+    let mut verdict = None;
+    let mut window_end = c.settle_time + c.window;
+    // Half a sample of slack so that rounding of the sample grid never skips a window end.
+    let slack = 0.5 * settings.integrator.sample_interval;
+
+    let end = integrate(
+        system,
+        &|_| mu,
+        0.0,
+        start,
+        c.max_time,
+        &settings.integrator,
+        |t, x| {
+            if t >= c.settle_time - slack {
+                window.add(t, x, system.flange_contact(x));
+            }
+            if t >= window_end - slack {
+                let decision = classifier.judge(window.primary_amplitude());
+                judged = window.clone();
+                window.restart();
+                window.add(t, x, system.flange_contact(x));
+                window_end += c.window;
+                if let ControlFlow::Break(state) = decision {
+                    verdict = Some(state);
+                    return ControlFlow::Break(());
+                }
+            }
+            ControlFlow::Continue(())
+        },
+    )?;
+    let (state, decided_by_trend) = match verdict {
+        Some(state) => (state, false),
+        None => (classifier.final_verdict(), true),
+    };
+    let point = BranchPoint {
+        parameter: mu,
+        state,
+        amplitudes: judged.amplitudes(),
+        frequency: judged.frequency(),
+        flange_contact: judged.flange_contact,
+        decided_by_trend,
+        stats: RunStats::from_work(&end.work, wall.elapsed().as_secs_f64()),
+    };
+    Ok(Classified {
+        point,
+        final_state: end.state,
+    })
+}
+
+/// The nonlinear critical parameter of `system` by path following from `start`
+/// (seed §5): the cycle is sought at `start` from the equilibrium disturbed by
+/// `settings.disturbance`; the parameter is lowered by `settings.step` until
+/// the motion decays, each run starting from the final state of the previous
+/// cycle; the fold is then bisected to `settings.resolution`, every bisection
+/// run starting from the last state on the cycle (at the upper end of the bracket).
+pub fn follow_branch<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    start: f64,
+    settings: &NonlinearSettings,
+) -> Result<NonlinearResult, DynamicsError> {
+    settings.validate()?;
+    if !start.is_finite() {
+        return Err(DynamicsError::InvalidSetting {
+            field: "start_parameter",
+            value: start,
+            expected: "a finite parameter value",
+        });
+    }
+    let observables: Vec<String> = system
+        .observables()
+        .iter()
+        .map(|o| o.name.clone())
+        .collect();
+    let Some(primary) = system.observables().first().map(|o| o.index) else {
+        return Err(DynamicsError::InvalidSetting {
+            field: "observables",
+            value: 0.0,
+            expected: "at least one observable",
+        });
+    };
+    let mut x = system.equilibrium(start)?;
+    let x0_primary = x[primary];
+    system.disturb(&mut x, settings.disturbance);
+    let initial_deviation = (x[primary] - x0_primary).abs();
+    if !(initial_deviation.is_finite() && initial_deviation > 0.0) {
+        return Err(DynamicsError::InvalidSetting {
+            field: "disturbance",
+            value: settings.disturbance,
+            expected: "a disturbance that moves the primary observable",
+        });
+    }
+
+    let mut points = Vec::new();
+    let first = classify_run(system, start, &x, initial_deviation, settings)?;
+    points.push(first.point.clone());
+    if first.point.state == MotionState::Decayed {
+        return Ok(finish(
+            Outcome::NoLimitCycle {
+                start_parameter: start,
+            },
+            observables,
+            points,
+        ));
+    }
+
+    // Step down along the branch.
+    let mut on_cycle = first;
+    let lost = loop {
+        let hi = on_cycle.point.parameter;
+        if hi <= settings.min_parameter {
+            return Ok(finish(
+                Outcome::CycleBelowRange {
+                    lowest_parameter: hi,
+                },
+                observables,
+                points,
+            ));
+        }
+        let mu = (hi - settings.step).max(settings.min_parameter);
+        let run = classify_run(
+            system,
+            mu,
+            &on_cycle.final_state,
+            on_cycle.primary_amplitude(),
+            settings,
+        )?;
+        points.push(run.point.clone());
+        match run.point.state {
+            MotionState::LimitCycle => on_cycle = run,
+            MotionState::Decayed => break mu,
+        }
+    };
+
+    // Bisection between the highest decayed and the lowest cycle parameter.
+    let mut lo = lost;
+    while on_cycle.point.parameter - lo > settings.resolution {
+        let mid = 0.5 * (lo + on_cycle.point.parameter);
+        let run = classify_run(
+            system,
+            mid,
+            &on_cycle.final_state,
+            on_cycle.primary_amplitude(),
+            settings,
+        )?;
+        points.push(run.point.clone());
+        match run.point.state {
+            MotionState::LimitCycle => on_cycle = run,
+            MotionState::Decayed => lo = mid,
+        }
+    }
+    let hi = on_cycle.point.parameter;
+    Ok(finish(
+        Outcome::Critical {
+            parameter: 0.5 * (lo + hi),
+            bracket: [lo, hi],
+            amplitude: on_cycle.primary_amplitude(),
+            frequency: on_cycle.point.frequency,
+        },
+        observables,
+        points,
+    ))
+}
+
+fn finish(
+    outcome: Outcome,
+    observables: Vec<String>,
+    mut points: Vec<BranchPoint>,
+) -> NonlinearResult {
+    let mut stats = RunStats::default();
+    for p in &points {
+        stats.add(&p.stats);
+    }
+    points.sort_by(|a, b| b.parameter.total_cmp(&a.parameter));
+    NonlinearResult {
+        outcome,
+        observables,
+        bifurcation: points,
+        stats,
+    }
+}

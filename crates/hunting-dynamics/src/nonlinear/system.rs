@@ -1,0 +1,64 @@
+//! `ParametrisedSystem`: the dynamical-system interface that path following works on.
+
+use serde::{Deserialize, Serialize};
+
+use crate::DynamicsError;
+
+/// A named state component whose oscillation amplitude goes into the
+/// bifurcation diagram (for the car: the lateral displacement of a wheelset,
+/// a bogie frame or the car body).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Observable {
+    /// Name as printed in tables and CSV headers, e.g. `wheelset1.y`.
+    pub name: String,
+    /// Index of the component in the state vector.
+    pub index: usize,
+}
+
+impl Observable {
+    pub fn new(name: impl Into<String>, index: usize) -> Self {
+        Self {
+            name: name.into(),
+            index,
+        }
+    }
+}
+
+/// An autonomous system `dx/dt = f(μ, x)` depending on one parameter μ
+/// (for the car: the running speed, m/s).
+///
+/// Implementations must not panic on any finite state: a state where the
+/// model is not valid (a wheel lifting off, a displacement beyond the contact
+/// table) is an `Err`, which the integrator turns into an error carrying the
+/// time, the parameter and the state.
+pub trait ParametrisedSystem: Sync {
+    /// Number of state components.
+    fn dim(&self) -> usize;
+
+    /// Writes `f(μ, x)` into `dx` (both of length `dim()`).
+    fn rhs(&self, mu: f64, x: &[f64], dx: &mut [f64]) -> Result<(), DynamicsError>;
+
+    /// The equilibrium x0(μ), `f(μ, x0) = 0`. With aerodynamic loads it is
+    /// shifted away from zero and depends on μ; amplitudes are measured from it.
+    fn equilibrium(&self, mu: f64) -> Result<Vec<f64>, DynamicsError>;
+
+    /// The components whose amplitudes are recorded. The first one is the
+    /// *primary* observable: its amplitude decides the classification and its
+    /// upward crossings of the equilibrium give the frequency.
+    fn observables(&self) -> &[Observable];
+
+    /// True when the state has a wheel in flange contact. Systems without
+    /// flanges keep the default.
+    fn flange_contact(&self, _x: &[f64]) -> bool {
+        false
+    }
+
+    /// Adds an initial disturbance of size `size` to the state `x` (for the
+    /// car: `size` metres of lateral displacement of every wheelset). The
+    /// default adds `size` to the primary observable.
+    fn disturb(&self, x: &mut [f64], size: f64) {
+        if let Some(primary) = self.observables().first() {
+            x[primary.index] += size;
+        }
+    }
+}

@@ -1,0 +1,3 @@
+//! Integration tests of `hunting-dynamics`, one binary (modules per concept).
+
+mod nonlinear;

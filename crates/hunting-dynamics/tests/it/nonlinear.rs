@@ -1,0 +1,6 @@
+//! Path following, ramps and time integration against systems with known answers.
+
+mod errors;
+mod fold;
+mod normal_form;
+mod simulate;
