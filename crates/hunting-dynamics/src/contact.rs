@@ -100,5 +100,10 @@ pub struct CreepForces {
 pub trait CreepLaw: Send + Sync + std::fmt::Debug {
     /// Creep forces on the wheel for normal force `normal_force` (N, ≥ 0) at a
     /// contact with geometry `contact`. A zero or negative normal force gives zero forces.
-    fn forces(&self, normal_force: f64, contact: &WheelContact, creepages: &Creepages) -> CreepForces;
+    fn forces(
+        &self,
+        normal_force: f64,
+        contact: &WheelContact,
+        creepages: &Creepages,
+    ) -> CreepForces;
 }

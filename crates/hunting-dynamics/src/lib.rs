@@ -11,5 +11,19 @@
 //!
 //! This crate knows nothing of designs, JSON runs, schedulers or charts.
 
+pub use aero::{AeroLoads, AeroTable, Aerodynamics};
+pub use car::Car;
+pub use error::{DynamicsError, Wheel};
+pub use linear::{LinearOutcome, LinearResult, LinearSettings, linear_critical_speed};
+pub use vehicle::VehicleParams;
+pub use vehicle::linear_creep::LinearCreep;
+
+pub mod aero;
+pub mod car;
 pub mod contact;
+pub mod equilibrium;
+pub mod error;
+pub mod linear;
 pub mod parameters;
+pub mod vehicle;
+pub mod wheelset;

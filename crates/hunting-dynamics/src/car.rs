@@ -1,0 +1,346 @@
+//! The 23-DOF car (seed §2): four wheelsets (lateral, yaw), two bogie frames and
+//! the car body (lateral, vertical, roll, yaw, pitch each), and the six massless
+//! nodes of the series spring–damper elements: 52 first-order states (seed Eq. (16)).
+//!
+//! Layout (x forward): bogie 0 at +L_c, bogie 1 at −L_c; wheelset 0 at L_c + l_t
+//! (leading), 1 at L_c − l_t, 2 at −L_c + l_t, 3 at −L_c − l_t. All coordinates are
+//! deviations from the static reference (centred, at rest), in which gravity is
+//! balanced by the spring preloads; preloads act at the moved attachment points
+//! (see `kinematics::Load::apply_preload`), which gives the bodies' gravitational
+//! roll and pitch terms.
+//!
+//! Elements (attachment points at their real heights, vehicle.md §2b/§3):
+//! - primary, per axle box at (±l_t, ±d_p) and the wheelset-centre height:
+//!   springs k_px, k_py, k_pz and a vertical damper c_pz;
+//! - secondary, per air spring at (0, ±s) on the bogie and (±L_c, ±s) on the car,
+//!   at the air-spring height: k_sx = k_sy (horizontal), k_sz; vertical dampers at
+//!   ±s_d, same height; an anti-roll bar (torsion spring on relative roll);
+//! - one lateral damper per bogie on the centre line and two yaw dampers per
+//!   bogie (longitudinal, at ±s_y), each a damper c in series with a spring k
+//!   through a massless node u: with end 1 on the bogie and end 2 on the car body,
+//!   c (u̇ − ẋ₁) = k (x₂ − u) (seed Eq. (3), lower block rows).
+
+pub mod kinematics;
+pub mod state;
+
+use std::sync::Arc;
+
+use nalgebra::DMatrix;
+
+use crate::aero::{AeroLoads, Aerodynamics};
+use crate::contact::{ContactGeometry, CreepLaw};
+use crate::error::DynamicsError;
+use crate::vehicle::VehicleParams;
+use crate::wheelset::{WheelsetKinematics, WheelsetMotion, WheelsetSupport, wheelset_forces};
+use kinematics::{Load, Pose};
+
+/// Side signs: left (+y) then right.
+const SIDES: [f64; 2] = [1.0, -1.0];
+
+/// The car: parameters, aerodynamic situation, contact geometry and creep law.
+#[derive(Debug, Clone)]
+pub struct Car {
+    params: VehicleParams,
+    aero: Aerodynamics,
+    geometry: Arc<dyn ContactGeometry>,
+    creep: Arc<dyn CreepLaw>,
+    /// Longitudinal positions of the bogie centres, m.
+    bogie_x: [f64; 2],
+    /// Wheelset positions relative to their bogie centre, m (front, rear).
+    axle_dx: [f64; 2],
+}
+
+/// Intermediate results of one evaluation that callers other than `rhs` want.
+#[derive(Debug, Clone, Copy, Default)]
+struct Extras {
+    normal: [[f64; 2]; 4],
+}
+
+impl Car {
+    /// Number of first-order states.
+    pub const STATES: usize = state::STATES;
+
+    /// A car with an explicit contact geometry and creep law.
+    pub fn with_contact(
+        params: &VehicleParams,
+        aero: Aerodynamics,
+        geometry: Arc<dyn ContactGeometry>,
+        creep: Arc<dyn CreepLaw>,
+    ) -> Result<Car, DynamicsError> {
+        params.validate()?;
+        let lc = params.geometry.half_bogie_distance;
+        let lt = params.geometry.half_wheelbase;
+        Ok(Car {
+            params: params.clone(),
+            aero,
+            geometry,
+            creep,
+            bogie_x: [lc, -lc],
+            axle_dx: [lt, -lt],
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &VehicleParams {
+        &self.params
+    }
+
+    /// The aerodynamic situation.
+    pub fn aerodynamics(&self) -> &Aerodynamics {
+        &self.aero
+    }
+
+    /// The contact geometry.
+    pub fn geometry(&self) -> &Arc<dyn ContactGeometry> {
+        &self.geometry
+    }
+
+    /// The same car in another aerodynamic situation.
+    pub fn with_aerodynamics(&self, aero: Aerodynamics) -> Car {
+        Car {
+            aero,
+            ..self.clone()
+        }
+    }
+
+    /// Steady aerodynamic loads at the car body CG at `speed`.
+    pub fn aero_loads(&self, speed: f64) -> AeroLoads {
+        self.aero.loads(speed, &self.params)
+    }
+
+    /// dx = f(x) at running speed `speed` (m/s). Errors (never panics): wrong
+    /// lengths, non-finite state, non-positive speed, wheel lift (normal force ≤ 0)
+    /// with wheelset (1-based), wheel and force. Does not allocate.
+    pub fn rhs(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<(), DynamicsError> {
+        self.evaluate(speed, x, dx).map(|_| ())
+    }
+
+    /// Wheel/rail normal forces [wheelset][left, right], N, in state `x`.
+    pub fn normal_forces(&self, speed: f64, x: &[f64]) -> Result<[[f64; 2]; 4], DynamicsError> {
+        let mut dx = [0.0; state::STATES];
+        Ok(self.evaluate(speed, x, &mut dx)?.normal)
+    }
+
+    /// Whether any wheel touches its rail on the flange in state `x`.
+    pub fn flange_contact(&self, x: &[f64]) -> bool {
+        (0..4).any(|i| {
+            let c = self
+                .geometry
+                .at(x.get(state::wheelset_lateral(i)).copied().unwrap_or(0.0));
+            c.left.on_flange || c.right.on_flange
+        })
+    }
+
+    /// The 52×52 Jacobian ∂f/∂x at `x` by central differences (see `linear::jacobian`).
+    pub fn jacobian(&self, speed: f64, x: &[f64]) -> Result<DMatrix<f64>, DynamicsError> {
+        crate::linear::finite_difference_jacobian(Self::STATES, x, |x, dx| self.rhs(speed, x, dx))
+    }
+
+    /// The equilibrium under the steady aerodynamic loads at `speed` (seed §5),
+    /// by Newton iteration from the centred position.
+    pub fn equilibrium(&self, speed: f64) -> Result<Vec<f64>, DynamicsError> {
+        Ok(crate::equilibrium::car_equilibrium(self, speed, None)?.0)
+    }
+
+    fn evaluate(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<Extras, DynamicsError> {
+        use state::*;
+        if x.len() != STATES {
+            return Err(DynamicsError::StateLength {
+                expected: STATES,
+                found: x.len(),
+            });
+        }
+        if dx.len() != STATES {
+            return Err(DynamicsError::StateLength {
+                expected: STATES,
+                found: dx.len(),
+            });
+        }
+        if !(speed.is_finite() && speed > 0.0) {
+            return Err(DynamicsError::InvalidSpeed { speed });
+        }
+        if let Some((index, &value)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(DynamicsError::NonFiniteState { index, value });
+        }
+        let p = &self.params;
+        let g = p.gravity;
+        let r0 = self.geometry.nominal_radius();
+        let (pos, rest) = x.split_at(POSITIONS);
+        let (vel, nodes) = rest.split_at(POSITIONS);
+
+        // Poses: wheelsets (roll and vertical from the contact geometry), bogies, car body.
+        let mut ws_kin = [None; 4];
+        let mut pose = [Pose::default(); 7];
+        let mut rate = [Pose::default(); 7];
+        for i in 0..4 {
+            let (y, yd) = (pos[wheelset_lateral(i)], vel[wheelset_lateral(i)]);
+            let k = WheelsetKinematics::at(self.geometry.as_ref(), y);
+            pose[i] = Pose {
+                y,
+                z: k.contact.vertical,
+                roll: k.contact.roll,
+                yaw: pos[wheelset_yaw(i)],
+                pitch: 0.0,
+            };
+            rate[i] = Pose {
+                y: yd,
+                z: k.vertical_slope * yd,
+                roll: k.roll_slope * yd,
+                yaw: vel[wheelset_yaw(i)],
+                pitch: 0.0,
+            };
+            ws_kin[i] = Some(k);
+        }
+        for b in 0..2 {
+            pose[4 + b] = Pose::from_block(&pos[bogie(b)..bogie(b) + 5]);
+            rate[4 + b] = Pose::from_block(&vel[bogie(b)..bogie(b) + 5]);
+        }
+        pose[6] = Pose::from_block(&pos[CAR_BODY..CAR_BODY + 5]);
+        rate[6] = Pose::from_block(&vel[CAR_BODY..CAR_BODY + 5]);
+
+        let mut load = [Load::default(); 7];
+        let ht = p.bogie.cg_height;
+        let hc = p.car_body.cg_height;
+
+        // Primary suspension, per axle box.
+        let pr = &p.primary;
+        let p_box = p.primary_static_load();
+        for b in 0..2 {
+            for j in 0..2 {
+                let w = 2 * b + j;
+                for s in SIDES {
+                    let r_w = [0.0, s * pr.lateral_half_spacing, 0.0];
+                    let r_b = [self.axle_dx[j], s * pr.lateral_half_spacing, r0 - ht];
+                    let (d_b, d_w) = (pose[4 + b].point(r_b), pose[w].point(r_w));
+                    let (v_b, v_w) = (rate[4 + b].point(r_b), rate[w].point(r_w));
+                    let f = [
+                        pr.longitudinal_stiffness * (d_b[0] - d_w[0]),
+                        pr.lateral_stiffness * (d_b[1] - d_w[1]),
+                        pr.vertical_stiffness * (d_b[2] - d_w[2])
+                            + pr.vertical_damping * (v_b[2] - v_w[2]),
+                    ];
+                    load[w].apply(r_w, f);
+                    load[4 + b].apply(r_b, [-f[0], -f[1], -f[2]]);
+                    load[w].apply_preload(&pose[w], r_w, -p_box);
+                    load[4 + b].apply_preload(&pose[4 + b], r_b, p_box);
+                }
+            }
+        }
+
+        // Secondary suspension: air springs, vertical dampers, anti-roll bar.
+        let se = &p.secondary;
+        let p_air = p.secondary_static_load();
+        for b in 0..2 {
+            let (bg, xb) = (4 + b, self.bogie_x[b]);
+            for s in SIDES {
+                let r_b = [0.0, s * se.spring_lateral_half_spacing, se.height - ht];
+                let r_c = [xb, s * se.spring_lateral_half_spacing, se.height - hc];
+                let (d_c, d_b) = (pose[6].point(r_c), pose[bg].point(r_b));
+                let f = [
+                    se.horizontal_stiffness * (d_c[0] - d_b[0]),
+                    se.horizontal_stiffness * (d_c[1] - d_b[1]),
+                    se.vertical_stiffness * (d_c[2] - d_b[2]),
+                ];
+                load[bg].apply(r_b, f);
+                load[6].apply(r_c, [-f[0], -f[1], -f[2]]);
+                load[bg].apply_preload(&pose[bg], r_b, -p_air);
+                load[6].apply_preload(&pose[6], r_c, p_air);
+
+                let r_b = [0.0, s * se.damper_lateral_half_spacing, se.height - ht];
+                let r_c = [xb, s * se.damper_lateral_half_spacing, se.height - hc];
+                let fz = se.vertical_damping * (rate[6].point(r_c)[2] - rate[bg].point(r_b)[2]);
+                load[bg].apply(r_b, [0.0, 0.0, fz]);
+                load[6].apply(r_c, [0.0, 0.0, -fz]);
+            }
+            let m_arb = se.anti_roll_stiffness * (pose[6].roll - pose[bg].roll);
+            load[bg].moment[0] += m_arb;
+            load[6].moment[0] -= m_arb;
+        }
+
+        // Series dampers: end 1 on the bogie, end 2 on the car body.
+        let ld = &p.lateral_damper;
+        let yd = &p.yaw_damper;
+        for b in 0..2 {
+            let (bg, xb) = (4 + b, self.bogie_x[b]);
+            let r_b = [0.0, 0.0, ld.height - ht];
+            let r_c = [xb, 0.0, ld.height - hc];
+            let n = lateral_damper_node(b);
+            let u = nodes[n - 2 * POSITIONS];
+            let f = ld.series_stiffness * (pose[6].point(r_c)[1] - u);
+            load[bg].apply(r_b, [0.0, f, 0.0]);
+            load[6].apply(r_c, [0.0, -f, 0.0]);
+            dx[n] = rate[bg].point(r_b)[1] + f / ld.damping;
+
+            for (s, left) in [(1.0, true), (-1.0, false)] {
+                let r_b = [0.0, s * yd.lateral_half_spacing, yd.height - ht];
+                let r_c = [xb, s * yd.lateral_half_spacing, yd.height - hc];
+                let n = yaw_damper_node(b, left);
+                let u = nodes[n - 2 * POSITIONS];
+                let f = yd.series_stiffness * (pose[6].point(r_c)[0] - u);
+                load[bg].apply(r_b, [f, 0.0, 0.0]);
+                load[6].apply(r_c, [-f, 0.0, 0.0]);
+                dx[n] = rate[bg].point(r_b)[0] + f / yd.damping;
+            }
+        }
+
+        // Aerodynamic loads on the car body (seed Eq. (10)), already at the CG.
+        let a = self.aero.loads(speed, p);
+        load[6].force[1] += a.lateral;
+        load[6].force[2] += a.lift;
+        load[6].moment[0] += a.roll;
+        load[6].moment[1] += a.pitch;
+        load[6].moment[2] += a.yaw;
+
+        // Wheelsets: contact forces with the normal forces from their equilibrium.
+        let mut extras = Extras::default();
+        let ws = &p.wheelset;
+        let omega = speed / r0;
+        for i in 0..4 {
+            let Some(kin) = ws_kin[i].as_ref() else {
+                continue;
+            };
+            let motion = WheelsetMotion {
+                y: pose[i].y,
+                yaw: pose[i].yaw,
+                y_dot: rate[i].y,
+                yaw_dot: rate[i].yaw,
+            };
+            let support = WheelsetSupport {
+                vertical: load[i].force[2] - ws.mass * g,
+                roll: load[i].moment[0],
+                nominal_radius: r0,
+                spin_inertia: ws.spin_inertia,
+            };
+            let f = wheelset_forces(kin, &motion, speed, &support, self.creep.as_ref(), i + 1)?;
+            extras.normal[i] = f.normal;
+            dx[wheelset_lateral(i)] = vel[wheelset_lateral(i)];
+            dx[wheelset_yaw(i)] = vel[wheelset_yaw(i)];
+            dx[velocity(wheelset_lateral(i))] = (load[i].force[1] + f.lateral) / ws.mass;
+            // Yaw with the gyroscopic moment of the spinning wheelset: I_wz ψ̈ + I_wy Ω φ̇_w = M_z.
+            dx[velocity(wheelset_yaw(i))] = (load[i].moment[2] + f.yaw
+                - ws.spin_inertia * omega * rate[i].roll)
+                / ws.yaw_inertia;
+        }
+
+        // Bogies and car body: gravity at the CG, balanced in the reference by the preloads.
+        for (body, start, bp) in [
+            (4, bogie(0), &p.bogie),
+            (5, bogie(1), &p.bogie),
+            (6, CAR_BODY, &p.car_body),
+        ] {
+            let l = &load[body];
+            let acc = [
+                l.force[1] / bp.mass,
+                (l.force[2] - bp.mass * g) / bp.mass,
+                l.moment[0] / bp.roll_inertia,
+                l.moment[2] / bp.yaw_inertia,
+                l.moment[1] / bp.pitch_inertia,
+            ];
+            for k in 0..5 {
+                dx[start + k] = vel[start + k];
+                dx[velocity(start + k)] = acc[k];
+            }
+        }
+        Ok(extras)
+    }
+}

@@ -1,0 +1,84 @@
+//! The error type of the dynamics crate: every failure carries the numbers that explain it.
+
+use std::path::PathBuf;
+
+/// Which wheel of a wheelset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Wheel {
+    Left,
+    Right,
+}
+
+impl std::fmt::Display for Wheel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Wheel::Left => "left",
+            Wheel::Right => "right",
+        })
+    }
+}
+
+/// Everything that can go wrong in the dynamics crate.
+#[derive(Debug, thiserror::Error)]
+pub enum DynamicsError {
+    /// A state vector of the wrong length was passed.
+    #[error("state vector has {found} entries, expected {expected}")]
+    StateLength { expected: usize, found: usize },
+    /// A state entry is NaN or infinite.
+    #[error("state entry {index} is not finite ({value})")]
+    NonFiniteState { index: usize, value: f64 },
+    /// A wheel lost contact: its normal force is zero or negative.
+    #[error("wheel lift: wheelset {wheelset} {wheel} wheel has normal force {normal_force:.1} N")]
+    WheelLift {
+        wheelset: usize,
+        wheel: Wheel,
+        normal_force: f64,
+    },
+    /// The running speed must be positive and finite.
+    #[error("running speed {speed} m/s is not positive and finite")]
+    InvalidSpeed { speed: f64 },
+    /// Newton iteration for the equilibrium did not converge.
+    #[error(
+        "equilibrium Newton iteration diverged at {speed:.3} m/s after {iterations} iterations (residual {residual:.3e})"
+    )]
+    NewtonDiverged {
+        speed: f64,
+        iterations: usize,
+        residual: f64,
+    },
+    /// The eigenvalue solver failed.
+    #[error("eigenvalue decomposition failed at {speed:.3} m/s")]
+    EigenFailed { speed: f64 },
+    /// A parameter name not in the registry.
+    #[error("unknown parameter `{name}`")]
+    UnknownParameter { name: String },
+    /// A parameter value outside its physical range.
+    #[error("parameter `{name}` = {value} is invalid: expected {expected}")]
+    InvalidParameter {
+        name: String,
+        value: f64,
+        expected: &'static str,
+    },
+    /// A vehicle or table file could not be read or written.
+    #[error("cannot access {}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// A vehicle or table file is not valid JSON for its type (serde names the field, line and column).
+    #[error("invalid vehicle file {}: {source}", path.display())]
+    Json {
+        path: PathBuf,
+        source: serde_json::Error,
+    },
+    /// An aerodynamic coefficient table is unusable.
+    #[error("aerodynamic coefficient table row {row}: expected {expected}")]
+    InvalidAeroTable { row: usize, expected: &'static str },
+    /// A setting of an analysis is out of range.
+    #[error("setting `{field}` = {value} is invalid: expected {expected}")]
+    InvalidSetting {
+        field: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+}

@@ -1,0 +1,312 @@
+//! The linear critical speed: a scan of the largest real part of the
+//! eigenvalues over speed, bisection of the first crossing to the requested
+//! tolerance, the mode at the crossing, and root-locus data.
+
+use serde::{Deserialize, Serialize};
+
+use super::mode::{ModeShape, identify};
+use super::{Eigenvalue, StabilityModel, eigen, eigenvalues, max_real_part};
+use crate::error::DynamicsError;
+
+/// Settings of the critical-speed search (speeds in m/s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LinearSettings {
+    /// Lowest speed of the scan, m/s (default 50 km/h, where the default car must be stable).
+    pub speed_min: f64,
+    /// Highest speed of the scan, m/s (default 1600 km/h: the seed's values reach ~1300 km/h).
+    pub speed_max: f64,
+    /// Scan step, m/s (default 10 km/h).
+    pub speed_step: f64,
+    /// Width of the final bracket of the crossing, m/s (default 0.1 km/h).
+    pub tolerance: f64,
+    /// A real part above this counts as unstable, 1/s (default 1e-6: a growth time of
+    /// 11 days, i.e. neutral; it keeps rounding noise on exactly neutral modes from
+    /// reading as instability).
+    pub real_part_threshold: f64,
+}
+
+impl Default for LinearSettings {
+    fn default() -> Self {
+        LinearSettings {
+            speed_min: 50.0 / 3.6,
+            speed_max: 1600.0 / 3.6,
+            speed_step: 10.0 / 3.6,
+            tolerance: 0.1 / 3.6,
+            real_part_threshold: 1e-6,
+        }
+    }
+}
+
+impl LinearSettings {
+    fn validate(&self) -> Result<(), DynamicsError> {
+        let bad = |field, value, expected| {
+            Err(DynamicsError::InvalidSetting {
+                field,
+                value,
+                expected,
+            })
+        };
+        if !(self.speed_min.is_finite() && self.speed_min > 0.0) {
+            return bad("speed_min", self.speed_min, "a positive speed");
+        }
+        if !(self.speed_max.is_finite() && self.speed_max > self.speed_min) {
+            return bad("speed_max", self.speed_max, "a speed above speed_min");
+        }
+        if !(self.speed_step.is_finite() && self.speed_step > 0.0) {
+            return bad("speed_step", self.speed_step, "a positive step");
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return bad("tolerance", self.tolerance, "a positive tolerance");
+        }
+        if !(self.real_part_threshold.is_finite() && self.real_part_threshold >= 0.0) {
+            return bad(
+                "real_part_threshold",
+                self.real_part_threshold,
+                "a non-negative value",
+            );
+        }
+        Ok(())
+    }
+}
+
+/// The kinematic reference frequency at the crossing and its ratio to the hunting frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct KinematicCheck {
+    /// Linearised conicity ½ dΔr/dy at the equilibrium.
+    pub equivalent_conicity: f64,
+    /// Kinematic (Klingel) frequency of the rigid bogie, Hz.
+    pub kinematic_frequency_hz: f64,
+    /// Hunting frequency / kinematic frequency.
+    pub ratio: f64,
+}
+
+/// The outcome of the search.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum LinearOutcome {
+    /// The largest real part crosses zero at `speed`.
+    Critical {
+        /// Linear critical speed, m/s.
+        speed: f64,
+        /// Final bracket [stable, unstable], m/s.
+        bracket: [f64; 2],
+        /// The crossing mode.
+        mode: ModeShape,
+        kinematic: Option<KinematicCheck>,
+    },
+    /// Stable at every scanned speed up to `speed_max`.
+    StableToLimit { speed_max: f64, max_real_part: f64 },
+    /// Already unstable at the lowest speed.
+    UnstableAtMinimum { speed_min: f64, mode: ModeShape },
+}
+
+impl LinearOutcome {
+    /// The critical speed, m/s, if there is one.
+    pub fn critical_speed(&self) -> Option<f64> {
+        match self {
+            LinearOutcome::Critical { speed, .. } => Some(*speed),
+            _ => None,
+        }
+    }
+}
+
+/// Root-locus data: every eigenvalue with im ≥ 0 at every scan speed, and the
+/// tracked hunting eigenvalue (nearest-neighbour continuation from the crossing
+/// mode, or from the least-damped mode at the top speed when stable).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct RootLocus {
+    /// Scan speeds, m/s.
+    pub speeds: Vec<f64>,
+    /// Eigenvalues with im ≥ 0 at each speed.
+    pub eigenvalues: Vec<Vec<Eigenvalue>>,
+    /// The hunting eigenvalue at each speed.
+    pub tracked: Vec<Eigenvalue>,
+}
+
+/// Work counters.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct LinearStats {
+    pub scan_points: usize,
+    pub refinement_points: usize,
+    pub newton_iterations: usize,
+}
+
+/// Everything the linear analysis produces.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinearResult {
+    pub outcome: LinearOutcome,
+    pub root_locus: RootLocus,
+    /// Largest real part (1/s) at each `root_locus.speeds` entry (the seed's Fig. 2).
+    pub max_real_part: Vec<f64>,
+    pub stats: LinearStats,
+}
+
+struct Point {
+    equilibrium: Vec<f64>,
+    values: Vec<Eigenvalue>,
+}
+
+fn analyse<M: StabilityModel + ?Sized>(
+    model: &M,
+    speed: f64,
+    guess: Option<&[f64]>,
+    stats: &mut LinearStats,
+) -> Result<Point, DynamicsError> {
+    let (equilibrium, it) = model.equilibrium_near(speed, guess)?;
+    stats.newton_iterations += it;
+    let jac = model.jacobian(speed, &equilibrium)?;
+    Ok(Point {
+        values: eigenvalues(&jac, speed)?,
+        equilibrium,
+    })
+}
+
+fn dominant_mode<M: StabilityModel + ?Sized>(
+    model: &M,
+    speed: f64,
+    x: &[f64],
+) -> Result<ModeShape, DynamicsError> {
+    let jac = model.jacobian(speed, x)?;
+    let (values, vectors) = eigen(&jac, speed)?;
+    // The eigenvalue of largest real part, the one with im ≥ 0 of a pair.
+    let k = (0..values.len())
+        .max_by(|&a, &b| {
+            let key = |k: usize| (values[k].re, values[k].im >= 0.0);
+            key(a).0.total_cmp(&key(b).0).then(key(a).1.cmp(&key(b).1))
+        })
+        .unwrap_or(0);
+    Ok(identify(&model.bodies(), values[k], &vectors[k]))
+}
+
+/// The linear critical speed of `model` (seed §5): the lowest speed in the
+/// scan range where the largest real part of the Jacobian's eigenvalues at the
+/// equilibrium exceeds the threshold, refined by bisection to `tolerance`.
+pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
+    model: &M,
+    settings: &LinearSettings,
+) -> Result<LinearResult, DynamicsError> {
+    settings.validate()?;
+    let mut stats = LinearStats::default();
+    let thr = settings.real_part_threshold;
+    let n_steps = ((settings.speed_max - settings.speed_min) / settings.speed_step).ceil() as usize;
+    let mut locus = RootLocus::default();
+    let mut max_re = Vec::with_capacity(n_steps + 1);
+    let mut last_eq: Option<Vec<f64>> = None;
+    let mut crossing: Option<usize> = None;
+    let mut equilibria = Vec::with_capacity(n_steps + 1);
+    for k in 0..=n_steps {
+        let v = (settings.speed_min + k as f64 * settings.speed_step).min(settings.speed_max);
+        let point = analyse(model, v, last_eq.as_deref(), &mut stats)?;
+        stats.scan_points += 1;
+        let m = max_real_part(&point.values);
+        locus.speeds.push(v);
+        locus.eigenvalues.push(
+            point
+                .values
+                .iter()
+                .copied()
+                .filter(|e| e.im >= 0.0)
+                .collect(),
+        );
+        max_re.push(m);
+        equilibria.push(point.equilibrium.clone());
+        last_eq = Some(point.equilibrium);
+        if m > thr && crossing.is_none() {
+            crossing = Some(k);
+        }
+    }
+
+    let outcome = match crossing {
+        Some(0) => LinearOutcome::UnstableAtMinimum {
+            speed_min: locus.speeds[0],
+            mode: dominant_mode(model, locus.speeds[0], &equilibria[0])?,
+        },
+        None => LinearOutcome::StableToLimit {
+            speed_max: settings.speed_max,
+            max_real_part: *max_re.last().unwrap_or(&f64::NAN),
+        },
+        Some(k) => {
+            let (mut lo, mut hi) = (locus.speeds[k - 1], locus.speeds[k]);
+            let (mut f_lo, mut f_hi) = (max_re[k - 1] - thr, max_re[k] - thr);
+            let mut guess = equilibria[k - 1].clone();
+            while hi - lo > settings.tolerance {
+                let mid = 0.5 * (lo + hi);
+                let point = analyse(model, mid, Some(&guess), &mut stats)?;
+                stats.refinement_points += 1;
+                let f = max_real_part(&point.values) - thr;
+                if f > 0.0 {
+                    (hi, f_hi) = (mid, f);
+                } else {
+                    (lo, f_lo) = (mid, f);
+                    guess = point.equilibrium;
+                }
+            }
+            // Linear interpolation of the crossing inside the final bracket.
+            let speed = if f_hi > f_lo {
+                lo + (hi - lo) * (-f_lo) / (f_hi - f_lo)
+            } else {
+                0.5 * (lo + hi)
+            };
+            let (x, it) = model.equilibrium_near(speed, Some(&guess))?;
+            stats.newton_iterations += it;
+            let mode = dominant_mode(model, speed, &x)?;
+            let kinematic = model.kinematic_reference(speed, &x).map(|mut c| {
+                c.ratio = mode.frequency_hz / c.kinematic_frequency_hz;
+                c
+            });
+            LinearOutcome::Critical {
+                speed,
+                bracket: [lo, hi],
+                mode,
+                kinematic,
+            }
+        }
+    };
+
+    // Track the hunting eigenvalue through the scan by nearest neighbour.
+    let start_k = match crossing {
+        Some(k) => k,
+        None => locus.speeds.len() - 1,
+    };
+    let pick_start = |vals: &[Eigenvalue]| {
+        vals.iter()
+            .copied()
+            .max_by(|a, b| a.re.total_cmp(&b.re))
+            .unwrap_or(Eigenvalue {
+                re: f64::NAN,
+                im: f64::NAN,
+            })
+    };
+    let mut tracked = vec![
+        Eigenvalue {
+            re: f64::NAN,
+            im: f64::NAN
+        };
+        locus.speeds.len()
+    ];
+    tracked[start_k] = pick_start(&locus.eigenvalues[start_k]);
+    let nearest = |vals: &[Eigenvalue], prev: Eigenvalue| {
+        vals.iter()
+            .copied()
+            .min_by(|a, b| {
+                let d = |e: &Eigenvalue| (e.re - prev.re).hypot(e.im - prev.im);
+                d(a).total_cmp(&d(b))
+            })
+            .unwrap_or(prev)
+    };
+    for k in (0..start_k).rev() {
+        tracked[k] = nearest(&locus.eigenvalues[k], tracked[k + 1]);
+    }
+    for k in start_k + 1..locus.speeds.len() {
+        tracked[k] = nearest(&locus.eigenvalues[k], tracked[k - 1]);
+    }
+    locus.tracked = tracked;
+
+    Ok(LinearResult {
+        outcome,
+        root_locus: locus,
+        max_real_part: max_re,
+        stats,
+    })
+}

@@ -1,0 +1,6 @@
+//! Integration tests of the dynamics crate (one binary).
+
+mod car_invariants;
+mod common;
+mod oracle;
+mod report;

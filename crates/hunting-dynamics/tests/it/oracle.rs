@@ -1,0 +1,201 @@
+//! The analytic oracle (a sprung single wheelset, Routh–Hurwitz) and the
+//! Klingel check of a free wheelset, both through the same wheelset force
+//! routine and the same linear-stability code as the car.
+//!
+//! Oracle derivation. A wheelset (mass m, yaw inertia I, no spin inertia) on a
+//! lateral spring k_y and a yaw spring k_ψ to the ground, load W, wheels with
+//! rolling radii r0 ± λ y, zero contact angle, a roll φ_w = σ y imposed by the
+//! geometry, contacts at ±e, and linear creep (f11, f22, f23 = f33 = 0). To
+//! first order the routine's creepages are ξx = ∓λ y / r0 ∓ e ψ̇ / V and
+//! ξy = ((1 + r0 σ) ẏ − V ψ) / V on both wheels, the normal forces are W/2, and
+//! their lateral components add to −W σ y (seed Eq. (14)). So
+//!   m ÿ + (α / V) ẏ + K_y y − 2 f22 ψ = 0,   α = 2 f22 (1 + r0 σ),  K_y = k_y + W σ,
+//!   I ψ̈ + (γ / V) ψ̇ + k_ψ ψ + K_ψy y = 0,    γ = 2 f11 e²,         K_ψy = 2 f11 e λ / r0,
+//! with characteristic polynomial a4 s⁴ + a3 s³ + a2 s² + a1 s + a0:
+//!   a4 = m I, a3 = b3 / V with b3 = m γ + I α, a2 = p + q / V² with p = m k_ψ + I K_y, q = α γ,
+//!   a1 = b1 / V with b1 = α k_ψ + γ K_y, a0 = K_y k_ψ + 2 f22 K_ψy.
+//! All a_i > 0, so by Routh–Hurwitz the system is stable iff a3 a2 a1 > a4 a1² + a3² a0,
+//! i.e. (times V²) b3 b1 q / V² > D with D = a4 b1² + b3² a0 − b3 b1 p. For D > 0
+//! the critical speed is V_c = sqrt(b3 b1 q / D); for D ≤ 0 it is stable at every speed.
+
+use std::sync::Arc;
+
+use hunting_dynamics::linear::{
+    LinearSettings, StabilityModel, eigenvalues, linear_critical_speed,
+};
+use hunting_dynamics::wheelset::single::SingleWheelset;
+use hunting_dynamics::{LinearCreep, LinearOutcome};
+
+use crate::common::Cone;
+
+struct Oracle {
+    m: f64,
+    i: f64,
+    ky: f64,
+    kpsi: f64,
+    w: f64,
+    f11: f64,
+    f22: f64,
+    e: f64,
+    r0: f64,
+    lambda: f64,
+    sigma: f64,
+}
+
+impl Oracle {
+    fn critical_speed(&self) -> Option<f64> {
+        let alpha = 2.0 * self.f22 * (1.0 + self.r0 * self.sigma);
+        let gamma = 2.0 * self.f11 * self.e * self.e;
+        let k_y = self.ky + self.w * self.sigma;
+        let k_psiy = 2.0 * self.f11 * self.e * self.lambda / self.r0;
+        let b3 = self.m * gamma + self.i * alpha;
+        let p = self.m * self.kpsi + self.i * k_y;
+        let q = alpha * gamma;
+        let b1 = alpha * self.kpsi + gamma * k_y;
+        let a0 = k_y * self.kpsi + 2.0 * self.f22 * k_psiy;
+        let d = self.m * self.i * b1 * b1 + b3 * b3 * a0 - b3 * b1 * p;
+        (d > 0.0).then(|| (b3 * b1 * q / d).sqrt())
+    }
+
+    fn model(&self) -> SingleWheelset {
+        let cone = Cone {
+            conicity: self.lambda,
+            r0: self.r0,
+            e: self.e,
+            contact_angle: 0.0,
+            roll_per_y: self.sigma,
+        };
+        SingleWheelset {
+            mass: self.m,
+            yaw_inertia: self.i,
+            spin_inertia: 0.0,
+            lateral_stiffness: self.ky,
+            yaw_stiffness: self.kpsi,
+            vertical_load: self.w,
+            geometry: Arc::new(cone),
+            creep: Arc::new(LinearCreep {
+                f11: self.f11,
+                f22: self.f22,
+                f23: 0.0,
+                f33: 0.0,
+            }),
+        }
+    }
+}
+
+fn oracle(ky: f64, kpsi: f64, sigma: f64) -> Oracle {
+    Oracle {
+        m: 2200.0,
+        i: 990.0,
+        ky,
+        kpsi,
+        w: 1.2e5,
+        f11: 1.0e7,
+        f22: 9.0e6,
+        e: 0.7465,
+        r0: 0.43,
+        lambda: 0.15,
+        sigma,
+    }
+}
+
+#[test]
+fn sprung_wheelset_matches_the_routh_hurwitz_critical_speed() {
+    for (ky, kpsi, sigma) in [
+        (2.0e6, 5.0e6, 0.1),
+        (1.0e6, 2.0e6, 0.2),
+        (5.0e5, 1.0e6, 0.0),
+    ] {
+        let o = oracle(ky, kpsi, sigma);
+        let exact = o
+            .critical_speed()
+            .expect("these springs give a finite critical speed");
+        let settings = LinearSettings {
+            speed_min: 5.0,
+            speed_max: 300.0,
+            speed_step: 5.0,
+            // 1e-3 m/s bracket: well inside the 0.1 % (≥ 0.03 m/s) asked of the match.
+            tolerance: 1e-3,
+            ..Default::default()
+        };
+        let result = linear_critical_speed(&o.model(), &settings).unwrap();
+        let LinearOutcome::Critical { speed, .. } = result.outcome else {
+            panic!(
+                "expected a crossing for k_y = {ky}, got {:?}",
+                result.outcome
+            );
+        };
+        // Issue 4: match the closed form to 0.1 %.
+        assert!(
+            (speed - exact).abs() < 1e-3 * exact,
+            "k_y {ky}: {speed} m/s vs exact {exact} m/s"
+        );
+    }
+}
+
+#[test]
+fn stiff_yaw_spring_is_stable_to_the_limit_as_routh_hurwitz_says() {
+    let o = oracle(5.0e6, 2.7e7, 0.1);
+    assert!(o.critical_speed().is_none());
+    let settings = LinearSettings {
+        speed_min: 5.0,
+        speed_max: 300.0,
+        speed_step: 10.0,
+        ..Default::default()
+    };
+    let result = linear_critical_speed(&o.model(), &settings).unwrap();
+    assert!(
+        matches!(result.outcome, LinearOutcome::StableToLimit { .. }),
+        "{:?}",
+        result.outcome
+    );
+}
+
+#[test]
+fn free_wheelset_oscillates_at_the_klingel_wavelength() {
+    // vehicle.md §5: a free wheelset with large creep coefficients has the
+    // kinematic wavelength 2π sqrt(r0 e / λ) at every speed. With f = 1e10 N the
+    // creep "springs" are ~1e3× stiffer than the inertial terms at 60 m/s
+    // (m ω² ≈ 2200·(60·0.68)² ≈ 4e6 vs f λ / r0 ≈ 3e9), so the frequency agrees to
+    // a few 1e-4: test to 1e-3.
+    let (r0, e, lambda) = (0.43, 0.7465, 0.15);
+    let cone = Cone {
+        conicity: lambda,
+        r0,
+        e,
+        contact_angle: 0.0,
+        roll_per_y: 0.0,
+    };
+    let free = SingleWheelset {
+        mass: 2200.0,
+        yaw_inertia: 990.0,
+        spin_inertia: 0.0,
+        lateral_stiffness: 0.0,
+        yaw_stiffness: 0.0,
+        vertical_load: 1.2e5,
+        geometry: Arc::new(cone),
+        creep: Arc::new(LinearCreep {
+            f11: 1e10,
+            f22: 1e10,
+            f23: 0.0,
+            f33: 0.0,
+        }),
+    };
+    let wavelength = 2.0 * std::f64::consts::PI * (r0 * e / lambda).sqrt();
+    for v in [10.0, 30.0, 60.0] {
+        let x = [0.0; 4];
+        let jac = free.jacobian(v, &x).unwrap();
+        let values = eigenvalues(&jac, v).unwrap();
+        let kinematic = values
+            .iter()
+            .filter(|l| l.im > 0.0)
+            .map(|l| l.frequency_hz())
+            .next()
+            .unwrap();
+        let expected = v / wavelength;
+        assert!(
+            (kinematic - expected).abs() < 1e-3 * expected,
+            "{v} m/s: {kinematic} Hz vs {expected} Hz"
+        );
+    }
+}
