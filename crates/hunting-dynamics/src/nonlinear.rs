@@ -35,6 +35,7 @@
 //!
 //! [`DynamicsError`]: crate::DynamicsError
 
+pub use car::{CarSystem, nonlinear_critical_speed};
 pub use classify::MotionState;
 pub use path_following::follow_branch;
 pub use ramp::{RampResult, RampSample, ramp};
@@ -43,6 +44,7 @@ pub use settings::{ClassifySettings, IntegratorSettings, Method, NonlinearSettin
 pub use simulate::{InitialState, TimeHistory, simulate};
 pub use system::{Observable, ParametrisedSystem};
 
+mod car;
 mod classify;
 mod integrator;
 mod path_following;

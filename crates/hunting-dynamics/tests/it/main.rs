@@ -1,3 +1,7 @@
-//! Integration tests of `hunting-dynamics`, one binary (modules per concept).
+//! Integration tests of the dynamics crate (one binary).
 
+mod car_invariants;
+mod common;
 mod nonlinear;
+mod oracle;
+mod report;
