@@ -1,5 +1,6 @@
 //! Path following, ramps and time integration against systems with known answers.
 
+mod car;
 mod errors;
 mod fold;
 mod normal_form;

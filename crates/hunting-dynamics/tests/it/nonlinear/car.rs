@@ -1,0 +1,166 @@
+//! The default car's nonlinear critical speed: not above the linear one, the
+//! same from different starts on the branch, converged in step and tolerance,
+//! and matched by a slow ramp-down.
+//!
+//! Times below are for the test profile (hunting-dynamics at opt-level 3) on
+//! one core: one nonlinear critical speed of the default car takes ≈ 7 s.
+
+use std::sync::Arc;
+
+use hunting_dynamics::contact::{ContactMaterial, ContactTable, KalkerShe, TrackGeometry};
+use hunting_dynamics::nonlinear::{
+    CarSystem, IntegratorSettings, MotionState, NonlinearResult, NonlinearSettings, Outcome,
+    RampSettings, nonlinear_critical_speed, ramp,
+};
+use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
+
+const KMH: f64 = 1.0 / 3.6;
+
+/// The default car (LMA on 60E1, Kalker + Shen–Hedrick–Elkins creep) in an
+/// aerodynamic situation, as `Car::new` builds it.
+fn default_car(aero: Aerodynamics) -> Car {
+    let p = VehicleParams::crh2_default();
+    let wr = &p.wheel_rail;
+    let track = TrackGeometry {
+        gauge: wr.track_gauge,
+        rail_inclination: wr.rail_inclination,
+        flange_back_spacing: wr.back_to_back,
+        nominal_radius: wr.nominal_radius,
+        ..TrackGeometry::default()
+    };
+    let table = Arc::new(ContactTable::lma_60e1(&track).expect("contact table"));
+    let creep = Arc::new(KalkerShe::new(ContactMaterial {
+        young_modulus: wr.young_modulus,
+        poisson_ratio: wr.poisson_ratio,
+        friction: wr.friction,
+    }));
+    Car::with_contact(&p, aero, table, creep).expect("default car")
+}
+
+fn linear(car: &Car) -> f64 {
+    linear_critical_speed(car, &LinearSettings::default())
+        .expect("linear analysis")
+        .outcome
+        .critical_speed()
+        .expect("the default car has a linear critical speed")
+}
+
+fn critical(result: &NonlinearResult) -> f64 {
+    match result.outcome {
+        Outcome::Critical { parameter, .. } => parameter,
+        ref other => panic!("expected a nonlinear critical speed, got {other:?}"),
+    }
+}
+
+#[test]
+fn nonlinear_critical_speed_is_below_the_linear_one() {
+    let car = default_car(Aerodynamics::None);
+    let vc = linear(&car);
+    let result = nonlinear_critical_speed(&car, Some(vc), &NonlinearSettings::default())
+        .expect("path following");
+    let vn = critical(&result);
+    // Seed §5/Fig. 3: the fold of the subcritical branch lies below the Hopf point.
+    assert!(vn <= vc, "nonlinear {} km/h above linear {} km/h", vn / KMH, vc / KMH);
+    // The start (above Vc) and every point down to the bracket are cycles of
+    // finite amplitude (a subcritical branch: the amplitude does not shrink to
+    // zero at the fold, unlike a supercritical one).
+    let cycles: Vec<_> = result
+        .bifurcation
+        .iter()
+        .filter(|p| p.state == MotionState::LimitCycle)
+        .collect();
+    assert!(cycles.len() >= 3);
+    let lowest = cycles.last().expect("a cycle");
+    assert!(lowest.amplitudes[0] > 0.3 * cycles[0].amplitudes[0]);
+    // Hunting frequencies of a CRH car are ≈ 1–3 Hz (vehicle.md §5).
+    let f = lowest.frequency.expect("frequency");
+    assert!((0.5..5.0).contains(&f), "frequency {f} Hz");
+}
+
+#[test]
+#[ignore = "≈ 20 s: two more nonlinear critical speeds"]
+fn different_starts_on_the_branch_give_the_same_speed() {
+    let car = default_car(Aerodynamics::None);
+    let vc = linear(&car);
+    let base = NonlinearSettings::default();
+    let reference = critical(&nonlinear_critical_speed(&car, Some(vc), &base).expect("base"));
+    // A disturbance to the other side, and a start 15 % above Vc: the motion
+    // lands on the same cycle, so the fold is the same within the resolution.
+    for settings in [
+        NonlinearSettings {
+            disturbance: -6e-3,
+            ..base.clone()
+        },
+        NonlinearSettings {
+            start_margin: 0.15,
+            ..base.clone()
+        },
+    ] {
+        let vn = critical(&nonlinear_critical_speed(&car, Some(vc), &settings).expect("variant"));
+        assert!(
+            (vn - reference).abs() <= base.resolution,
+            "{} km/h vs {} km/h",
+            vn / KMH,
+            reference / KMH
+        );
+    }
+}
+
+#[test]
+#[ignore = "≈ 25 s: two more nonlinear critical speeds"]
+fn halving_the_step_and_tightening_the_tolerance_change_less_than_the_resolution() {
+    let car = default_car(Aerodynamics::None);
+    let vc = linear(&car);
+    let base = NonlinearSettings::default();
+    let reference = critical(&nonlinear_critical_speed(&car, Some(vc), &base).expect("base"));
+    for settings in [
+        NonlinearSettings {
+            step: 0.5 * base.step,
+            ..base.clone()
+        },
+        NonlinearSettings {
+            integrator: IntegratorSettings {
+                rtol: 0.1 * base.integrator.rtol,
+                atol: 0.1 * base.integrator.atol,
+                ..base.integrator.clone()
+            },
+            ..base.clone()
+        },
+    ] {
+        let vn = critical(&nonlinear_critical_speed(&car, Some(vc), &settings).expect("variant"));
+        assert!(
+            (vn - reference).abs() <= base.resolution,
+            "{} km/h vs {} km/h",
+            vn / KMH,
+            reference / KMH
+        );
+    }
+}
+
+#[test]
+fn slow_ramp_down_collapses_just_below_the_fold() {
+    let car = default_car(Aerodynamics::None);
+    let vc = linear(&car);
+    let settings = NonlinearSettings::default();
+    let result = nonlinear_critical_speed(&car, Some(vc), &settings).expect("path following");
+    let Outcome::Critical { bracket, .. } = result.outcome else {
+        panic!("expected a fold, got {:?}", result.outcome);
+    };
+    let ramp_settings = RampSettings {
+        start_parameter: bracket[1] + 15.0 * KMH,
+        end_parameter: bracket[0] - 40.0 * KMH,
+        ..RampSettings::default()
+    };
+    let r = ramp(&CarSystem::new(&car), &ramp_settings).expect("ramp");
+    let collapse = r.collapse_parameter.expect("the ramp collapses");
+    // The cycle exists down to the fold, so the ramp cannot lose it above the
+    // bracket; it lags the fold by the slow passage plus the decay to 5 %
+    // (Haberman 1979: delay ∝ rate^(2/3)); 20 km/h bounds that at 0.5 km/h per s.
+    assert!(collapse <= bracket[1], "collapse {} km/h", collapse / KMH);
+    assert!(
+        collapse >= bracket[0] - 20.0 * KMH,
+        "collapse {} km/h, bracket {:?} km/h",
+        collapse / KMH,
+        [bracket[0] / KMH, bracket[1] / KMH]
+    );
+}
