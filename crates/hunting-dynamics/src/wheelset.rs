@@ -260,6 +260,7 @@ pub(crate) mod test_geometry {
                 wheel_profile_position: 0.0,
                 rail_profile_position: 0.0,
                 on_flange: false,
+                ..Default::default()
             };
             WheelsetContact {
                 left: wheel(self.r0 + self.conicity * y, self.e),

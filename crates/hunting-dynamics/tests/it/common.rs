@@ -39,6 +39,7 @@ impl ContactGeometry for Cone {
             wheel_profile_position: 0.0,
             rail_profile_position: 0.0,
             on_flange: y.abs() > 8e-3,
+            ..Default::default()
         };
         WheelsetContact {
             left: wheel(self.r0 + self.conicity * y, self.e),

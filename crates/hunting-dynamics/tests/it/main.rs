@@ -1,6 +1,20 @@
-//! Integration tests of the dynamics crate (one binary).
+//! Integration tests of hunting-dynamics (one binary): contact against published
+//! reference data (files in `tests/data/`), the car's invariants and the analytic oracle.
 
 mod car_invariants;
 mod common;
+mod conicity;
+mod manchester;
 mod oracle;
+mod profiles;
 mod report;
+mod table;
+
+use std::path::PathBuf;
+
+/// Path of a file under `tests/data/`.
+pub fn data(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(path)
+}

@@ -42,3 +42,37 @@ fn conical_car_critical_speeds() {
         }
     }
 }
+
+#[test]
+#[ignore = "prints report numbers"]
+fn default_car_critical_speeds() {
+    use hunting_dynamics::{Car, VehicleParams};
+    let p = VehicleParams::crh2_default();
+    let t = std::time::Instant::now();
+    let table = Car::contact_table(&p).unwrap();
+    println!("contact table built in {:.2} s", t.elapsed().as_secs_f64());
+    for (name, aero) in [
+        ("A", Aerodynamics::None),
+        ("B", Aerodynamics::crosswind(5.4)),
+        ("C", Aerodynamics::crosswind(10.7)),
+    ] {
+        let car = Car::with_contact(&p, aero, table.clone(), Car::creep_law(&p)).unwrap();
+        let t = std::time::Instant::now();
+        let r = linear_critical_speed(&car, &LinearSettings::default()).unwrap();
+        println!(
+            "default car {name}: {} ({:?}) in {:.2} s",
+            describe(&r.outcome),
+            r.stats,
+            t.elapsed().as_secs_f64()
+        );
+        if let LinearOutcome::Critical { mode, .. } = &r.outcome {
+            println!(
+                "  participation {:?}",
+                mode.participation
+                    .iter()
+                    .map(|b| format!("{} {:.2}", b.body, b.share))
+                    .collect::<Vec<_>>()
+            );
+        }
+    }
+}
