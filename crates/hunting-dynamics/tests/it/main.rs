@@ -4,6 +4,7 @@
 mod car_invariants;
 mod common;
 mod conicity;
+mod default_car;
 mod manchester;
 mod oracle;
 mod profiles;
