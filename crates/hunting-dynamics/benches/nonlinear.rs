@@ -5,31 +5,13 @@
 //! evaluations, steps and simulated seconds per speed), since criterion only
 //! reports the total.
 
-use std::hint::black_box;
-use std::sync::Arc;
-
 use criterion::{Criterion, criterion_group, criterion_main};
-use hunting_dynamics::contact::{ContactMaterial, ContactTable, KalkerShe, TrackGeometry};
 use hunting_dynamics::nonlinear::{NonlinearSettings, nonlinear_critical_speed};
 use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
+use std::hint::black_box;
 
 fn default_car() -> Car {
-    let p = VehicleParams::crh2_default();
-    let wr = &p.wheel_rail;
-    let track = TrackGeometry {
-        gauge: wr.track_gauge,
-        rail_inclination: wr.rail_inclination,
-        flange_back_spacing: wr.back_to_back,
-        nominal_radius: wr.nominal_radius,
-        ..TrackGeometry::default()
-    };
-    let table = Arc::new(ContactTable::lma_60e1(&track).expect("contact table"));
-    let creep = Arc::new(KalkerShe::new(ContactMaterial {
-        young_modulus: wr.young_modulus,
-        poisson_ratio: wr.poisson_ratio,
-        friction: wr.friction,
-    }));
-    Car::with_contact(&p, Aerodynamics::None, table, creep).expect("default car")
+    Car::new(&VehicleParams::crh2_default(), Aerodynamics::None).expect("default car")
 }
 
 fn bench(c: &mut Criterion) {

@@ -28,7 +28,10 @@ use std::sync::Arc;
 use nalgebra::DMatrix;
 
 use crate::aero::{AeroLoads, Aerodynamics};
-use crate::contact::{ContactGeometry, CreepLaw};
+use crate::contact::{
+    ContactGeometry, ContactMaterial, ContactTable, CreepLaw, KalkerShe, RailProfile,
+    TrackGeometry, WheelProfile,
+};
 use crate::error::DynamicsError;
 use crate::vehicle::VehicleParams;
 use crate::wheelset::{WheelsetKinematics, WheelsetMotion, WheelsetSupport, wheelset_forces};
@@ -59,6 +62,62 @@ struct Extras {
 impl Car {
     /// Number of first-order states.
     pub const STATES: usize = state::STATES;
+
+    /// The car with the contact table of its wheel/rail pair (`params.wheel_rail`)
+    /// and the Kalker + Shen–Hedrick–Elkins creep law (seed Eqs. (4)–(9)).
+    /// Building the table costs a few hundred contact solutions; callers that
+    /// vary only suspension parameters should build it once with
+    /// [`Car::contact_table`] and use [`Car::with_contact`].
+    pub fn new(params: &VehicleParams, aero: Aerodynamics) -> Result<Car, DynamicsError> {
+        params.validate()?;
+        let table = Self::contact_table(params)?;
+        Self::with_contact(params, aero, table, Self::creep_law(params))
+    }
+
+    /// The contact table of the wheel/rail pair of `params`.
+    pub fn contact_table(params: &VehicleParams) -> Result<Arc<ContactTable>, DynamicsError> {
+        let wr = &params.wheel_rail;
+        let wheel = match wr.wheel_profile.as_str() {
+            "LMA" => WheelProfile::lma(),
+            "S1002" => WheelProfile::s1002(),
+            other => {
+                return Err(DynamicsError::UnknownProfile {
+                    field: "wheel_rail.wheel_profile",
+                    name: other.to_string(),
+                    expected: "LMA or S1002",
+                });
+            }
+        };
+        let rail = match wr.rail_profile.as_str() {
+            "60E1" | "UIC60" => RailProfile::uic60(),
+            other => {
+                return Err(DynamicsError::UnknownProfile {
+                    field: "wheel_rail.rail_profile",
+                    name: other.to_string(),
+                    expected: "60E1",
+                });
+            }
+        };
+        let track = TrackGeometry {
+            gauge: wr.track_gauge,
+            rail_inclination: wr.rail_inclination,
+            flange_back_spacing: wr.back_to_back,
+            nominal_radius: wr.nominal_radius,
+            ..TrackGeometry::default()
+        };
+        track.validate()?;
+        Ok(Arc::new(ContactTable::build(&wheel, &rail, &track)?))
+    }
+
+    /// The creep law of `params`: Kalker's linear theory with Shen–Hedrick–Elkins saturation.
+    pub fn creep_law(params: &VehicleParams) -> Arc<KalkerShe> {
+        let wr = &params.wheel_rail;
+        Arc::new(KalkerShe::new(ContactMaterial {
+            young_modulus: wr.young_modulus,
+            poisson_ratio: wr.poisson_ratio,
+            friction: wr.friction,
+        }))
+    }
 
     /// A car with an explicit contact geometry and creep law.
     pub fn with_contact(

@@ -390,7 +390,7 @@ impl VehicleParams {
                 nominal_radius: 0.43,
                 track_gauge: 1.435,
                 back_to_back: 1.353,
-                rail_inclination: 0.025,
+                rail_inclination: (1.0f64 / 40.0).atan(),
                 young_modulus: 2.1e11,
                 poisson_ratio: 0.3,
                 friction: 0.3,

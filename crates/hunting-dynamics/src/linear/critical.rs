@@ -125,11 +125,16 @@ pub struct RootLocus {
 }
 
 /// Work counters.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct LinearStats {
     pub scan_points: usize,
     pub refinement_points: usize,
     pub newton_iterations: usize,
+    /// Speed (m/s) at which the scan stopped above the crossing because the
+    /// equilibrium could not be found, if it did.
+    pub scan_stopped_at: Option<f64>,
+    /// Why it stopped.
+    pub scan_stop_reason: Option<String>,
 }
 
 /// Everything the linear analysis produces.
@@ -197,7 +202,18 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
     let mut equilibria = Vec::with_capacity(n_steps + 1);
     for k in 0..=n_steps {
         let v = (settings.speed_min + k as f64 * settings.speed_step).min(settings.speed_max);
-        let point = analyse(model, v, last_eq.as_deref(), &mut stats)?;
+        let point = match analyse(model, v, last_eq.as_deref(), &mut stats) {
+            Ok(point) => point,
+            // Past the crossing the scan only feeds the root locus: where the
+            // equilibrium is lost (e.g. a strong crosswind pushes the wheelsets
+            // into a contact jump at very high speed) it stops there, and says so.
+            Err(err) if crossing.is_some() => {
+                stats.scan_stopped_at = Some(v);
+                stats.scan_stop_reason = Some(err.to_string());
+                break;
+            }
+            Err(err) => return Err(err),
+        };
         stats.scan_points += 1;
         let m = max_real_part(&point.values);
         locus.speeds.push(v);

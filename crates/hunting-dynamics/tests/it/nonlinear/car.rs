@@ -5,9 +5,6 @@
 //! Times below are for the test profile (hunting-dynamics at opt-level 3) on
 //! one core: one nonlinear critical speed of the default car takes ≈ 7 s.
 
-use std::sync::Arc;
-
-use hunting_dynamics::contact::{ContactMaterial, ContactTable, KalkerShe, TrackGeometry};
 use hunting_dynamics::nonlinear::{
     CarSystem, IntegratorSettings, MotionState, NonlinearResult, NonlinearSettings, Outcome,
     RampSettings, nonlinear_critical_speed, ramp,
@@ -16,25 +13,9 @@ use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_
 
 const KMH: f64 = 1.0 / 3.6;
 
-/// The default car (LMA on 60E1, Kalker + Shen–Hedrick–Elkins creep) in an
-/// aerodynamic situation, as `Car::new` builds it.
+/// The default car (LMA on 60E1, Kalker + Shen–Hedrick–Elkins creep) in an aerodynamic situation.
 fn default_car(aero: Aerodynamics) -> Car {
-    let p = VehicleParams::crh2_default();
-    let wr = &p.wheel_rail;
-    let track = TrackGeometry {
-        gauge: wr.track_gauge,
-        rail_inclination: wr.rail_inclination,
-        flange_back_spacing: wr.back_to_back,
-        nominal_radius: wr.nominal_radius,
-        ..TrackGeometry::default()
-    };
-    let table = Arc::new(ContactTable::lma_60e1(&track).expect("contact table"));
-    let creep = Arc::new(KalkerShe::new(ContactMaterial {
-        young_modulus: wr.young_modulus,
-        poisson_ratio: wr.poisson_ratio,
-        friction: wr.friction,
-    }));
-    Car::with_contact(&p, aero, table, creep).expect("default car")
+    Car::new(&VehicleParams::crh2_default(), aero).expect("default car")
 }
 
 fn linear(car: &Car) -> f64 {
@@ -60,7 +41,12 @@ fn nonlinear_critical_speed_is_below_the_linear_one() {
         .expect("path following");
     let vn = critical(&result);
     // Seed §5/Fig. 3: the fold of the subcritical branch lies below the Hopf point.
-    assert!(vn <= vc, "nonlinear {} km/h above linear {} km/h", vn / KMH, vc / KMH);
+    assert!(
+        vn <= vc,
+        "nonlinear {} km/h above linear {} km/h",
+        vn / KMH,
+        vc / KMH
+    );
     // The start (above Vc) and every point down to the bracket are cycles of
     // finite amplitude (a subcritical branch: the amplitude does not shrink to
     // zero at the fold, unlike a supercritical one).
@@ -146,13 +132,24 @@ fn slow_ramp_down_collapses_just_below_the_fold() {
     let Outcome::Critical { bracket, .. } = result.outcome else {
         panic!("expected a fold, got {:?}", result.outcome);
     };
+    // The ramp starts above the linear critical speed, where the equilibrium
+    // is unstable, so it is on the cycle when the speed begins to fall (below
+    // Vc an 8 mm disturbance may lie inside the basin of the equilibrium).
     let ramp_settings = RampSettings {
-        start_parameter: bracket[1] + 15.0 * KMH,
+        start_parameter: 1.05 * vc,
         end_parameter: bracket[0] - 40.0 * KMH,
         ..RampSettings::default()
     };
     let r = ramp(&CarSystem::new(&car), &ramp_settings).expect("ramp");
     let collapse = r.collapse_parameter.expect("the ramp collapses");
+    eprintln!(
+        "ramp collapse {:.2} km/h, fold bracket [{:.2}, {:.2}] km/h, {:.0} s simulated, {:.2} s wall",
+        collapse / KMH,
+        bracket[0] / KMH,
+        bracket[1] / KMH,
+        r.stats.simulated_time,
+        r.stats.wall_time
+    );
     // The cycle exists down to the fold, so the ramp cannot lose it above the
     // bracket; it lags the fold by the slow passage plus the decay to 5 %
     // (Haberman 1979: delay ∝ rate^(2/3)); 20 km/h bounds that at 0.5 km/h per s.
