@@ -1,10 +1,94 @@
-//! The crate's error type: every failure of the dynamics crate, with the numbers that explain it.
+//! The error type of the dynamics crate: every failure carries the numbers that explain it.
 
 use std::path::PathBuf;
 
-/// Errors of the dynamics crate.
+/// Which wheel of a wheelset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Wheel {
+    Left,
+    Right,
+}
+
+impl std::fmt::Display for Wheel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Wheel::Left => "left",
+            Wheel::Right => "right",
+        })
+    }
+}
+
+/// Everything that can go wrong in the dynamics crate.
 #[derive(Debug, thiserror::Error)]
 pub enum DynamicsError {
+    /// A state vector of the wrong length was passed.
+    #[error("state vector has {found} entries, expected {expected}")]
+    StateLength { expected: usize, found: usize },
+    /// A state entry is NaN or infinite.
+    #[error("state entry {index} is not finite ({value})")]
+    NonFiniteState { index: usize, value: f64 },
+    /// A wheel lost contact: its normal force is zero or negative.
+    #[error("wheel lift: wheelset {wheelset} {wheel} wheel has normal force {normal_force:.1} N")]
+    WheelLift {
+        wheelset: usize,
+        wheel: Wheel,
+        normal_force: f64,
+    },
+    /// The running speed must be positive and finite.
+    #[error("running speed {speed} m/s is not positive and finite")]
+    InvalidSpeed { speed: f64 },
+    /// Newton iteration for the equilibrium did not converge.
+    #[error(
+        "equilibrium Newton iteration diverged at {speed:.3} m/s after {iterations} iterations (residual {residual:.3e})"
+    )]
+    NewtonDiverged {
+        speed: f64,
+        iterations: usize,
+        residual: f64,
+    },
+    /// The eigenvalue solver failed.
+    #[error("eigenvalue decomposition failed at {speed:.3} m/s")]
+    EigenFailed { speed: f64 },
+    /// A parameter name not in the registry.
+    #[error("unknown parameter `{name}`")]
+    UnknownParameter { name: String },
+    /// A parameter value outside its physical range.
+    #[error("parameter `{name}` = {value} is invalid: expected {expected}")]
+    InvalidParameter {
+        name: String,
+        value: f64,
+        expected: &'static str,
+    },
+    /// A vehicle or table file could not be read or written.
+    #[error("cannot access {}: {source}", path.display())]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// A vehicle or table file is not valid JSON for its type (serde names the field, line and column).
+    #[error("invalid vehicle file {}: {source}", path.display())]
+    Json {
+        path: PathBuf,
+        source: serde_json::Error,
+    },
+    /// An aerodynamic coefficient table is unusable.
+    #[error("aerodynamic coefficient table row {row}: expected {expected}")]
+    InvalidAeroTable { row: usize, expected: &'static str },
+    /// A setting of an analysis is out of range.
+    #[error("setting `{field}` = {value} is invalid: expected {expected}")]
+    InvalidSetting {
+        field: &'static str,
+        value: f64,
+        expected: &'static str,
+    },
+
+    /// A wheel or rail profile name that has no built-in profile.
+    #[error("`{field}` = `{name}` is not a known profile: expected {expected}")]
+    UnknownProfile {
+        field: &'static str,
+        name: String,
+        expected: &'static str,
+    },
     // contact
     /// A profile file could not be read at all.
     #[error("cannot read profile file {path}: {source}")]
@@ -72,4 +156,77 @@ pub enum DynamicsError {
         "equivalent conicity undefined at amplitude {amplitude} m from {points} Δr samples (need increasing y, a restoring Δr and 2·amplitude inside the data)"
     )]
     InvalidConicityInput { points: usize, amplitude: f64 },
+
+    // Time integration (nonlinear analysis): failures carry the time, the
+    // parameter (for the car: speed, m/s) and the largest state component.
+    /// A state component left the domain in which the model is valid.
+    #[error("state component {index} = {value} is outside the model's domain (|x| <= {limit})")]
+    StateOutOfDomain {
+        index: usize,
+        value: f64,
+        limit: f64,
+    },
+
+    /// The adaptive integrator's step size collapsed (step below its floor).
+    #[error(
+        "integration step size collapsed at t = {time} s, parameter {parameter} \
+         (largest state component {largest_index} = {largest_value})"
+    )]
+    StepSizeTooSmall {
+        time: f64,
+        parameter: f64,
+        largest_index: usize,
+        largest_value: f64,
+    },
+
+    /// The integrator needed more steps than allowed for one run.
+    #[error(
+        "integration exceeded {steps} steps at t = {time} s, parameter {parameter} \
+         (largest state component {largest_index} = {largest_value})"
+    )]
+    TooManySteps {
+        time: f64,
+        parameter: f64,
+        steps: usize,
+        largest_index: usize,
+        largest_value: f64,
+    },
+
+    /// The explicit integrator detected stiffness (Hairer's test in DOP853/DOPRI5).
+    #[error(
+        "explicit integrator detected stiffness at t = {time} s, parameter {parameter} \
+         (step size limited by stability, not accuracy)"
+    )]
+    Stiff { time: f64, parameter: f64 },
+
+    /// The state or its derivative became NaN or infinite.
+    #[error("non-finite {what} component {index} at t = {time} s, parameter {parameter}")]
+    NonFinite {
+        what: &'static str,
+        time: f64,
+        parameter: f64,
+        index: usize,
+    },
+
+    /// The system's right-hand side failed (e.g. a wheel lifted) during integration.
+    #[error(
+        "the equations of motion failed at t = {time} s, parameter {parameter} \
+         (largest state component {largest_index} = {largest_value}): {source}"
+    )]
+    SystemFailed {
+        time: f64,
+        parameter: f64,
+        largest_index: usize,
+        largest_value: f64,
+        source: Box<DynamicsError>,
+    },
+
+    /// The integrator library reported a failure not covered above
+    /// (bad input, dense output outside the last step).
+    #[error("integrator failed at t = {time} s, parameter {parameter}: {message}")]
+    Integrator {
+        time: f64,
+        parameter: f64,
+        message: String,
+    },
 }

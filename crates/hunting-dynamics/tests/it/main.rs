@@ -1,8 +1,15 @@
-//! Integration tests of hunting-dynamics against published reference data (files in `tests/data/`).
+//! Integration tests of hunting-dynamics (one binary): contact against published
+//! reference data (files in `tests/data/`), the car's invariants and the analytic oracle.
 
+mod car_invariants;
+mod common;
 mod conicity;
+mod default_car;
 mod manchester;
+mod nonlinear;
+mod oracle;
 mod profiles;
+mod report;
 mod table;
 
 use std::path::PathBuf;
