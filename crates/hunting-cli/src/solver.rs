@@ -1,18 +1,376 @@
-//! The `JobSolver` the CLI runs: the dynamics crate's linear and nonlinear analyses.
-//! Until the dynamics lands, every job fails with a clear message (the lead wires it).
+//! The `JobSolver` the CLI runs: a design job mapped onto the dynamics crate's linear and
+//! nonlinear analyses, and the design's `solver` settings (km/h and mm at this edge, SI inside).
+//!
+//! The design's `solver` object (all keys optional, unknown keys are errors):
+//! ```json
+//! { "vehicle": "vehicles/my-car.json",
+//!   "linear":    { "speed_min_kmh": 50, "speed_max_kmh": 1600, "speed_step_kmh": 10, "tolerance_kmh": 0.1 },
+//!   "nonlinear": { "step_kmh": 10, "resolution_kmh": 1, "min_speed_kmh": 50, "max_speed_kmh": 1500,
+//!                  "start_speed_kmh": null, "start_margin": 0.05, "disturbance_mm": 8,
+//!                  "integrator": { "rtol": 1e-6, "atol": 1e-8 }, "classify": { "settle_time": 3 } } }
+//! ```
+//! Defaults are those of `LinearSettings::default()` / `NonlinearSettings::default()` in the
+//! dynamics crate, which document their reasons.
 
-use hunting_design::{JobInput, JobOutput, JobSolver};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
 
-/// The vehicle-dynamics solver.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct DynamicsSolver;
+use anyhow::Context;
+use hunting_design::{Analysis, JobInput, JobOutput, JobSolver};
+use hunting_dynamics::contact::ContactTable;
+use hunting_dynamics::linear::RootLocus;
+use hunting_dynamics::nonlinear::{
+    ClassifySettings, IntegratorSettings, MotionState, NonlinearResult, NonlinearSettings, Outcome,
+    nonlinear_critical_speed,
+};
+use hunting_dynamics::vehicle::WheelRailParams;
+use hunting_dynamics::{
+    Aerodynamics, Car, LinearOutcome, LinearResult, LinearSettings, VehicleParams,
+    linear_critical_speed,
+};
+use serde::Deserialize;
+use serde_json::{Value, json};
+
+/// km/h → m/s.
+const KMH: f64 = 1.0 / 3.6;
+
+/// The design's `solver` object.
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSpec {
+    /// A vehicle file (JSON, `VehicleParams`), relative to the working directory; default the
+    /// built-in CRH2-type car.
+    pub vehicle: Option<PathBuf>,
+    pub linear: LinearSpec,
+    pub nonlinear: NonlinearSpec,
+}
+
+/// Linear search settings at the edge (km/h).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LinearSpec {
+    pub speed_min_kmh: Option<f64>,
+    pub speed_max_kmh: Option<f64>,
+    pub speed_step_kmh: Option<f64>,
+    pub tolerance_kmh: Option<f64>,
+}
+
+/// Path-following settings at the edge (km/h, mm); integrator and classifier in SI (s).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NonlinearSpec {
+    pub step_kmh: Option<f64>,
+    pub resolution_kmh: Option<f64>,
+    pub min_speed_kmh: Option<f64>,
+    pub max_speed_kmh: Option<f64>,
+    pub start_speed_kmh: Option<f64>,
+    pub start_margin: Option<f64>,
+    pub disturbance_mm: Option<f64>,
+    pub integrator: Option<IntegratorSettings>,
+    pub classify: Option<ClassifySettings>,
+}
+
+impl SolverSpec {
+    /// Parses the design's `solver` object; errors name the field.
+    pub fn from_value(value: &Value) -> anyhow::Result<SolverSpec> {
+        if value.is_null() {
+            return Ok(SolverSpec::default());
+        }
+        serde_json::from_value(value.clone()).context(
+            "field `solver`: expected { vehicle?, linear?: {speed_min_kmh, speed_max_kmh, \
+             speed_step_kmh, tolerance_kmh}, nonlinear?: {step_kmh, resolution_kmh, min_speed_kmh, \
+             max_speed_kmh, start_speed_kmh, start_margin, disturbance_mm, integrator, classify} }",
+        )
+    }
+
+    pub fn linear_settings(&self) -> LinearSettings {
+        let d = LinearSettings::default();
+        let l = &self.linear;
+        LinearSettings {
+            speed_min: l.speed_min_kmh.map_or(d.speed_min, |v| v * KMH),
+            speed_max: l.speed_max_kmh.map_or(d.speed_max, |v| v * KMH),
+            speed_step: l.speed_step_kmh.map_or(d.speed_step, |v| v * KMH),
+            tolerance: l.tolerance_kmh.map_or(d.tolerance, |v| v * KMH),
+            ..d
+        }
+    }
+
+    pub fn nonlinear_settings(&self) -> NonlinearSettings {
+        let d = NonlinearSettings::default();
+        let n = &self.nonlinear;
+        NonlinearSettings {
+            integrator: n.integrator.clone().unwrap_or(d.integrator.clone()),
+            classify: n.classify.clone().unwrap_or(d.classify.clone()),
+            start_parameter: n.start_speed_kmh.map(|v| v * KMH).or(d.start_parameter),
+            start_margin: n.start_margin.unwrap_or(d.start_margin),
+            disturbance: n.disturbance_mm.map_or(d.disturbance, |v| v * 1e-3),
+            step: n.step_kmh.map_or(d.step, |v| v * KMH),
+            resolution: n.resolution_kmh.map_or(d.resolution, |v| v * KMH),
+            min_parameter: n.min_speed_kmh.map_or(d.min_parameter, |v| v * KMH),
+            max_parameter: n.max_speed_kmh.map_or(d.max_parameter, |v| v * KMH),
+        }
+    }
+
+    /// The base vehicle: the file named by `vehicle`, or the built-in CRH2-type car.
+    pub fn base_vehicle(&self) -> anyhow::Result<VehicleParams> {
+        match &self.vehicle {
+            None => Ok(VehicleParams::crh2_default()),
+            Some(path) => VehicleParams::from_json_file(path)
+                .with_context(|| format!("field `solver.vehicle`: reading {}", path.display())),
+        }
+    }
+}
+
+/// The vehicle-dynamics solver for design jobs.
+#[derive(Debug)]
+pub struct DynamicsSolver {
+    base: VehicleParams,
+    linear: LinearSettings,
+    nonlinear: NonlinearSettings,
+    /// Contact tables by wheel/rail pair: a table takes ~0.5 s to build and the design
+    /// factors rarely change the wheel/rail pair, so each is built once per run.
+    tables: Mutex<Vec<(WheelRailParams, Arc<ContactTable>)>>,
+}
+
+impl DynamicsSolver {
+    /// A solver for the design's `solver` object (validated here, before any job runs).
+    pub fn new(solver: &Value) -> anyhow::Result<DynamicsSolver> {
+        let spec = SolverSpec::from_value(solver)?;
+        let base = spec.base_vehicle()?;
+        base.validate()
+            .context("field `solver.vehicle`: invalid vehicle")?;
+        let linear = spec.linear_settings();
+        let nonlinear = spec.nonlinear_settings();
+        nonlinear
+            .validate()
+            .context("field `solver.nonlinear`: invalid settings")?;
+        Ok(DynamicsSolver {
+            base,
+            linear,
+            nonlinear,
+            tables: Mutex::new(Vec::new()),
+        })
+    }
+
+    /// The base vehicle every job starts from (before the design's parameters are applied).
+    pub fn base_vehicle(&self) -> &VehicleParams {
+        &self.base
+    }
+
+    fn car(&self, job: &JobInput) -> Result<Car, String> {
+        let mut params = self.base.clone();
+        for (name, value) in &job.parameters {
+            params
+                .set(name, *value)
+                .map_err(|e| format!("parameter {name} = {value}: {e}"))?;
+        }
+        params
+            .validate()
+            .map_err(|e| format!("invalid vehicle: {e}"))?;
+        let table = self.table(&params)?;
+        Car::with_contact(
+            &params,
+            aerodynamics(job.situation.crosswind_ms),
+            table,
+            Car::creep_law(&params),
+        )
+        .map_err(|e| format!("building the car: {e}"))
+    }
+
+    fn table(&self, params: &VehicleParams) -> Result<Arc<ContactTable>, String> {
+        let mut tables = self.tables.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((_, t)) = tables.iter().find(|(wr, _)| *wr == params.wheel_rail) {
+            return Ok(t.clone());
+        }
+        let table = Car::contact_table(params).map_err(|e| format!("contact table: {e}"))?;
+        tables.push((params.wheel_rail.clone(), table.clone()));
+        Ok(table)
+    }
+}
+
+/// The situation's aerodynamics: `None` = no aerodynamic load at all (seed situation A).
+pub fn aerodynamics(crosswind_ms: Option<f64>) -> Aerodynamics {
+    match crosswind_ms {
+        None => Aerodynamics::None,
+        Some(u) => Aerodynamics::crosswind(u),
+    }
+}
 
 impl JobSolver for DynamicsSolver {
-    fn solve(
-        &self,
-        _job: &JobInput,
-        _linear: Option<&serde_json::Value>,
-    ) -> Result<JobOutput, String> {
-        Err("dynamics solver not wired yet".to_string())
+    fn solve(&self, job: &JobInput, linear: Option<&Value>) -> Result<JobOutput, String> {
+        let car = self.car(job)?;
+        match job.analysis {
+            Analysis::Linear => {
+                let result =
+                    linear_critical_speed(&car, &self.linear).map_err(|e| e.to_string())?;
+                linear_output(&result, &self.linear)
+            }
+            Analysis::Nonlinear => {
+                let linear_kmh = linear
+                    .and_then(|v| v.get("critical_speed_kmh"))
+                    .and_then(Value::as_f64);
+                let result =
+                    nonlinear_critical_speed(&car, linear_kmh.map(|v| v * KMH), &self.nonlinear)
+                        .map_err(|e| e.to_string())?;
+                nonlinear_output(&result, linear_kmh, &self.nonlinear)
+            }
+        }
     }
+}
+
+/// The job record of a linear result (docs/results-format.md), speeds in km/h.
+pub fn linear_output(r: &LinearResult, s: &LinearSettings) -> Result<JobOutput, String> {
+    let limit_kmh = s.speed_max / KMH;
+    let result = match &r.outcome {
+        LinearOutcome::Critical {
+            speed,
+            bracket,
+            mode,
+            kinematic,
+        } => json!({
+            "critical_speed_kmh": speed / KMH,
+            "outcome": "critical",
+            "search_limit_kmh": limit_kmh,
+            "bracket_kmh": [bracket[0] / KMH, bracket[1] / KMH],
+            "frequency_hz": mode.frequency_hz,
+            "damping_ratio": mode.damping_ratio,
+            "mode": mode.kind,
+            "participation": mode.participation,
+            "kinematic": kinematic,
+        }),
+        LinearOutcome::StableToLimit {
+            speed_max,
+            max_real_part,
+        } => json!({
+            "critical_speed_kmh": null,
+            "outcome": "stable_to_limit",
+            "search_limit_kmh": speed_max / KMH,
+            "max_real_part_at_limit": max_real_part,
+        }),
+        LinearOutcome::UnstableAtMinimum { speed_min, mode } => {
+            return Err(format!(
+                "unstable already at the lowest speed searched, {:.1} km/h (mode {:?}, {:.2} Hz, \
+                 damping ratio {:.4}): the linear critical speed is below the search range",
+                speed_min / KMH,
+                mode.kind,
+                mode.frequency_hz,
+                mode.damping_ratio
+            ));
+        }
+    };
+    Ok(JobOutput {
+        result,
+        detail: Some(linear_detail(&r.root_locus, &r.max_real_part)),
+        stats: serde_json::to_value(&r.stats).map_err(|e| e.to_string())?,
+    })
+}
+
+/// Root locus and largest real part against speed, for the report's Figs. 2 and 4.
+pub fn linear_detail(rl: &RootLocus, max_real_part: &[f64]) -> Value {
+    let speeds_kmh: Vec<f64> = rl.speeds.iter().map(|v| v / KMH).collect();
+    let eigenvalues: Vec<Vec<[f64; 2]>> = rl
+        .eigenvalues
+        .iter()
+        .map(|vs| vs.iter().map(|e| [e.re, e.im]).collect())
+        .collect();
+    let hunting: Vec<[f64; 2]> = rl.tracked.iter().map(|e| [e.re, e.im]).collect();
+    json!({
+        "root_locus": { "speeds_kmh": speeds_kmh, "eigenvalues": eigenvalues },
+        "max_real_part": { "speeds_kmh": speeds_kmh, "values": max_real_part },
+        "hunting": hunting,
+    })
+}
+
+/// The job record of a nonlinear result, speeds in km/h, amplitudes in m.
+pub fn nonlinear_output(
+    r: &NonlinearResult,
+    linear_kmh: Option<f64>,
+    s: &NonlinearSettings,
+) -> Result<JobOutput, String> {
+    let result = match &r.outcome {
+        Outcome::Critical {
+            parameter,
+            bracket,
+            amplitude,
+            frequency,
+        } => json!({
+            "critical_speed_kmh": parameter / KMH,
+            "outcome": "critical",
+            "bracket_kmh": [bracket[0] / KMH, bracket[1] / KMH],
+            "amplitude_at_fold_mm": amplitude * 1e3,
+            "frequency_hz": frequency,
+            "linear_critical_speed_kmh": linear_kmh,
+        }),
+        Outcome::NoLimitCycle { start_parameter } if linear_kmh.is_none() => json!({
+            "critical_speed_kmh": null,
+            "outcome": "stable_to_limit",
+            "search_limit_kmh": start_parameter / KMH,
+            "note": format!(
+                "no limit cycle from a {:.1} mm disturbance at {:.0} km/h (linear: stable to its limit)",
+                s.disturbance * 1e3, start_parameter / KMH),
+        }),
+        Outcome::NoLimitCycle { start_parameter } => {
+            return Err(format!(
+                "no limit cycle at the start speed {:.1} km/h, above the linear critical speed \
+                 {:.1} km/h, from a {:.1} mm disturbance",
+                start_parameter / KMH,
+                linear_kmh.unwrap_or(f64::NAN),
+                s.disturbance * 1e3
+            ));
+        }
+        Outcome::CycleBelowRange { lowest_parameter } => {
+            return Err(format!(
+                "the limit cycle survives down to the lowest speed tried, {:.1} km/h: the \
+                 nonlinear critical speed is below the search range",
+                lowest_parameter / KMH
+            ));
+        }
+    };
+    Ok(JobOutput {
+        result,
+        detail: Some(nonlinear_detail(r, linear_kmh)),
+        stats: serde_json::to_value(&r.stats).map_err(|e| e.to_string())?,
+    })
+}
+
+/// The bifurcation diagram (seed Fig. 3) as the report reads it.
+pub fn nonlinear_detail(r: &NonlinearResult, linear_kmh: Option<f64>) -> Value {
+    let points: Vec<Value> = r
+        .bifurcation
+        .iter()
+        .map(|p| {
+            let amplitudes: serde_json::Map<String, Value> = r
+                .observables
+                .iter()
+                .zip(&p.amplitudes)
+                .map(|(name, a)| (name.clone(), json!(a)))
+                .collect();
+            json!({
+                "speed_kmh": p.parameter / KMH,
+                "amplitudes_m": amplitudes,
+                "frequency_hz": p.frequency,
+                "flange_contact": p.flange_contact,
+                "state": match p.state { MotionState::LimitCycle => "limit_cycle", MotionState::Decayed => "decayed" },
+                "decided_by_trend": p.decided_by_trend,
+                "simulated_time_s": p.stats.simulated_time,
+            })
+        })
+        .collect();
+    json!({ "bifurcation": points, "linear_critical_speed_kmh": linear_kmh })
+}
+
+/// `vehicle.json` for the results directory: every parameter with value, unit and source.
+pub fn write_vehicle_json(params: &VehicleParams, dir: &Path) -> anyhow::Result<()> {
+    let entries: Vec<Value> = params
+        .entries()
+        .iter()
+        .map(|e| {
+            json!({ "name": e.info.name, "value": e.value, "unit": e.info.unit,
+                    "description": e.info.description, "source": e.source })
+        })
+        .collect();
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let path = dir.join("vehicle.json");
+    let text = serde_json::to_string_pretty(&entries)?;
+    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
 }

@@ -24,10 +24,12 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         program: env!("CARGO_BIN_NAME").to_string(),
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
+    let solver = DynamicsSolver::new(&design.solver)
+        .with_context(|| format!("{}: invalid solver settings", file.display()))?;
+    crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
     quiet_worker_panics();
-    let summary =
-        hunting_design::run(&design, &DynamicsSolver, &dir, &options, &Reporter::new())
-            .with_context(|| format!("running design {} into {}", file.display(), dir.display()))?;
+    let summary = hunting_design::run(&design, &solver, &dir, &options, &Reporter::new())
+        .with_context(|| format!("running design {} into {}", file.display(), dir.display()))?;
     if !summary.unreadable_lines.is_empty() {
         eprintln!(
             "warning: {} has unreadable lines {:?} (left in place, ignored)",
