@@ -31,6 +31,17 @@ pub enum Command {
     Report(ReportArgs),
     /// Contact geometry of a wheel/rail pair: Δr(y), contact angles, equivalent conicity.
     Contact(crate::commands::contact::ContactArgs),
+    /// The vehicle's parameters.
+    Vehicle {
+        #[command(subcommand)]
+        command: VehicleCommand,
+    },
+    /// Linear critical speed, hunting mode and root locus of one car in one situation.
+    Linear(crate::commands::car::CarArgs),
+    /// Nonlinear critical speed (path following) and bifurcation diagram of one car.
+    Nonlinear(crate::commands::car::CarArgs),
+    /// A time history at one speed from an initial disturbance.
+    Simulate(crate::commands::car::SimulateArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -40,6 +51,19 @@ pub struct ReportArgs {
     /// Reports root; the report goes to DIR/<design>/index.html.
     #[arg(long, value_name = "DIR", default_value = "reports")]
     pub reports: PathBuf,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum VehicleCommand {
+    /// Print every parameter with its value, unit and source.
+    Show {
+        /// A vehicle file (JSON) instead of the built-in CRH2-type car.
+        #[arg(long, value_name = "FILE")]
+        vehicle: Option<PathBuf>,
+        /// Print the whole parameter set as JSON (a starting point for a vehicle file).
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 #[derive(Debug, Subcommand)]

@@ -2,9 +2,10 @@
 
 use std::process::ExitCode;
 
-use crate::cli::{ArraysCommand, Cli, Command};
+use crate::cli::{ArraysCommand, Cli, Command, VehicleCommand};
 
 mod arrays;
+pub mod car;
 pub mod contact;
 mod report;
 mod run;
@@ -23,6 +24,12 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Validate { file } => validate::validate(&mut out, &file),
         Command::Run(args) => run::run(&mut out, &args),
         Command::Contact(args) => contact::contact(&mut out, &args),
+        Command::Vehicle {
+            command: VehicleCommand::Show { vehicle, json },
+        } => car::vehicle_show(&mut out, vehicle.as_ref(), json),
+        Command::Linear(args) => car::linear(&mut out, &args),
+        Command::Nonlinear(args) => car::nonlinear(&mut out, &args),
+        Command::Simulate(args) => car::simulate_cmd(&mut out, &args),
         Command::Report(args) => report::report(&mut out, &args.results, &args.reports),
     }
 }

@@ -1,0 +1,437 @@
+//! One-car commands for engineers who are not running a design: `hunting vehicle show`,
+//! `hunting linear`, `hunting nonlinear`, `hunting simulate`.
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use hunting_dynamics::nonlinear::{
+    CarSystem, InitialState, IntegratorSettings, MotionState, Outcome, nonlinear_critical_speed,
+    simulate,
+};
+use hunting_dynamics::{Car, LinearOutcome, VehicleParams, linear_critical_speed};
+
+use crate::charts;
+use crate::solver::{SolverSpec, aerodynamics};
+
+/// km/h → m/s.
+const KMH: f64 = 1.0 / 3.6;
+
+/// The car and situation shared by the one-car commands.
+#[derive(Debug, clap::Args)]
+pub struct CarArgs {
+    /// A vehicle file (JSON; `hunting vehicle show --json` prints the default one to edit).
+    #[arg(long, value_name = "FILE")]
+    pub vehicle: Option<PathBuf>,
+    /// Override a parameter, e.g. `--set yaw_damper.damping=200900` (SI units; repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Crosswind speed, m/s (toward +y). Omitted: no aerodynamic load at all (situation A).
+    #[arg(long, value_name = "M/S")]
+    pub crosswind: Option<f64>,
+    /// Solver settings as in a design's `solver` object (JSON file; see docs/design-format.md).
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<PathBuf>,
+    /// Output folder for CSV files and charts.
+    #[arg(long, value_name = "DIR", default_value = "reports/car")]
+    pub out: PathBuf,
+}
+
+impl CarArgs {
+    fn spec(&self) -> anyhow::Result<SolverSpec> {
+        let mut spec = match &self.settings {
+            None => SolverSpec::default(),
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("reading {}", path.display()))?;
+                let value: serde_json::Value = serde_json::from_str(&text)
+                    .with_context(|| format!("{}: malformed JSON", path.display()))?;
+                SolverSpec::from_value(&value).with_context(|| path.display().to_string())?
+            }
+        };
+        if self.vehicle.is_some() {
+            spec.vehicle = self.vehicle.clone();
+        }
+        Ok(spec)
+    }
+
+    fn params(&self, spec: &SolverSpec) -> anyhow::Result<VehicleParams> {
+        let mut params = spec.base_vehicle()?;
+        for item in &self.set {
+            let Some((name, value)) = item.split_once('=') else {
+                bail!("--set {item}: expected NAME=VALUE");
+            };
+            let value: f64 = value
+                .trim()
+                .parse()
+                .with_context(|| format!("--set {item}: the value is not a number"))?;
+            params
+                .set(name.trim(), value)
+                .with_context(|| format!("--set {item}"))?;
+        }
+        params.validate().context("invalid vehicle")?;
+        Ok(params)
+    }
+
+    fn car(&self, params: &VehicleParams) -> anyhow::Result<Car> {
+        Car::new(params, aerodynamics(self.crosswind)).context("building the car")
+    }
+
+    fn situation(&self) -> String {
+        match self.crosswind {
+            None => "no aerodynamic load".to_string(),
+            Some(u) => format!("crosswind {u} m/s"),
+        }
+    }
+
+    fn out_dir(&self) -> anyhow::Result<&std::path::Path> {
+        std::fs::create_dir_all(&self.out)
+            .with_context(|| format!("creating {}", self.out.display()))?;
+        Ok(&self.out)
+    }
+}
+
+/// `hunting vehicle show`: every parameter with value, unit and source.
+pub fn vehicle_show(
+    out: &mut impl Write,
+    vehicle: Option<&PathBuf>,
+    json: bool,
+) -> anyhow::Result<ExitCode> {
+    let params = match vehicle {
+        None => VehicleParams::crh2_default(),
+        Some(path) => VehicleParams::from_json_file(path)
+            .with_context(|| format!("reading {}", path.display()))?,
+    };
+    if json {
+        writeln!(out, "{}", serde_json::to_string_pretty(&params)?)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    writeln!(
+        out,
+        "{:<36} {:>16} {:<8} source",
+        "parameter", "value", "unit"
+    )?;
+    for e in params.entries() {
+        writeln!(
+            out,
+            "{:<36} {:>16} {:<8} {}",
+            e.info.name,
+            format!("{}", e.value),
+            e.info.unit,
+            e.source
+        )?;
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `hunting linear`: linear critical speed, hunting mode and root locus of one car.
+pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> {
+    let spec = args.spec()?;
+    let params = args.params(&spec)?;
+    let car = args.car(&params)?;
+    let settings = spec.linear_settings();
+    let r = linear_critical_speed(&car, &settings).context("linear critical speed")?;
+    writeln!(out, "situation: {}", args.situation())?;
+    match &r.outcome {
+        LinearOutcome::Critical {
+            speed,
+            mode,
+            kinematic,
+            ..
+        } => {
+            writeln!(out, "linear critical speed: {:.1} km/h", speed / KMH)?;
+            writeln!(
+                out,
+                "hunting mode: {:?}, {:.3} Hz, damping ratio {:.2e}",
+                mode.kind, mode.frequency_hz, mode.damping_ratio
+            )?;
+            let shares: Vec<String> = mode
+                .participation
+                .iter()
+                .map(|b| format!("{} {:.0}%", b.body, 100.0 * b.share))
+                .collect();
+            writeln!(out, "kinetic-energy shares: {}", shares.join(", "))?;
+            if let Some(k) = kinematic {
+                writeln!(
+                    out,
+                    "equivalent conicity {:.4}; kinematic bogie frequency {:.3} Hz; ratio {:.3}",
+                    k.equivalent_conicity, k.kinematic_frequency_hz, k.ratio
+                )?;
+            }
+        }
+        LinearOutcome::StableToLimit { speed_max, .. } => {
+            writeln!(
+                out,
+                "stable up to the top of the search range, {:.0} km/h",
+                speed_max / KMH
+            )?;
+        }
+        LinearOutcome::UnstableAtMinimum { speed_min, mode } => {
+            writeln!(
+                out,
+                "unstable already at {:.0} km/h ({:?}, {:.3} Hz)",
+                speed_min / KMH,
+                mode.kind,
+                mode.frequency_hz
+            )?;
+        }
+    }
+    let dir = args.out_dir()?;
+    let v: Vec<f64> = r.root_locus.speeds.iter().map(|s| s / KMH).collect();
+    let re: Vec<f64> = r.root_locus.tracked.iter().map(|e| e.re).collect();
+    let im: Vec<f64> = r.root_locus.tracked.iter().map(|e| e.im).collect();
+    charts::write_csv(
+        &dir.join("root_locus.csv"),
+        &[
+            "speed_kmh",
+            "hunting_re_per_s",
+            "hunting_im_rad_per_s",
+            "max_real_part_per_s",
+        ],
+        &[&v, &re, &im, &r.max_real_part],
+    )?;
+    let marker: Vec<(f64, String)> = r
+        .outcome
+        .critical_speed()
+        .map(|s| (s / KMH, "V_c".to_string()))
+        .into_iter()
+        .collect();
+    let a = charts::write(
+        dir,
+        "max_real_part",
+        "Largest real part of the eigenvalues",
+        "running speed / (km/h)",
+        "max Re λ / (1/s)",
+        vec![charts::line("max Re λ", &v, &r.max_real_part)],
+        marker,
+    )?;
+    let b = charts::write(
+        dir,
+        "root_locus",
+        "Root locus of the hunting eigenvalue",
+        "Re λ / (1/s)",
+        "Im λ / (rad/s)",
+        vec![charts::line("hunting eigenvalue", &re, &im)],
+        vec![(0.0, "Re = 0".to_string())],
+    )?;
+    writeln!(out, "wrote {a}, {b}, root_locus.csv")?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `hunting nonlinear`: nonlinear critical speed by path following and the bifurcation diagram.
+pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> {
+    let spec = args.spec()?;
+    let params = args.params(&spec)?;
+    let car = args.car(&params)?;
+    let linear =
+        linear_critical_speed(&car, &spec.linear_settings()).context("linear critical speed")?;
+    let vc = linear.outcome.critical_speed();
+    let r = nonlinear_critical_speed(&car, vc, &spec.nonlinear_settings())
+        .context("nonlinear critical speed")?;
+    writeln!(out, "situation: {}", args.situation())?;
+    match vc {
+        Some(v) => writeln!(out, "linear critical speed: {:.1} km/h", v / KMH)?,
+        None => writeln!(out, "linear: stable up to the top of the search range")?,
+    }
+    match &r.outcome {
+        Outcome::Critical {
+            parameter,
+            bracket,
+            amplitude,
+            frequency,
+        } => {
+            writeln!(
+                out,
+                "nonlinear critical speed: {:.1} km/h (bracket {:.1}–{:.1} km/h)",
+                parameter / KMH,
+                bracket[0] / KMH,
+                bracket[1] / KMH
+            )?;
+            writeln!(
+                out,
+                "limit cycle at the fold: amplitude {:.2} mm{}",
+                amplitude * 1e3,
+                frequency
+                    .map(|f| format!(", {f:.3} Hz"))
+                    .unwrap_or_default()
+            )?;
+        }
+        Outcome::NoLimitCycle { start_parameter } => writeln!(
+            out,
+            "no limit cycle at the start speed {:.1} km/h",
+            start_parameter / KMH
+        )?,
+        Outcome::CycleBelowRange { lowest_parameter } => writeln!(
+            out,
+            "the limit cycle survives down to {:.1} km/h",
+            lowest_parameter / KMH
+        )?,
+    }
+    writeln!(
+        out,
+        "work: {} rhs evaluations, {} steps, {:.0} s simulated, {:.1} s wall",
+        r.stats.rhs_evaluations, r.stats.steps_accepted, r.stats.simulated_time, r.stats.wall_time
+    )?;
+    let dir = args.out_dir()?;
+    let mut pts: Vec<_> = r.bifurcation.iter().collect();
+    pts.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+    let v: Vec<f64> = pts.iter().map(|p| p.parameter / KMH).collect();
+    let mut header = vec![
+        "speed_kmh".to_string(),
+        "limit_cycle".to_string(),
+        "flange_contact".to_string(),
+        "frequency_hz".to_string(),
+    ];
+    header.extend(r.observables.iter().map(|o| format!("{o}_amplitude_mm")));
+    let state: Vec<f64> = pts
+        .iter()
+        .map(|p| f64::from(u8::from(p.state == MotionState::LimitCycle)))
+        .collect();
+    let flange: Vec<f64> = pts
+        .iter()
+        .map(|p| f64::from(u8::from(p.flange_contact)))
+        .collect();
+    let freq: Vec<f64> = pts
+        .iter()
+        .map(|p| p.frequency.unwrap_or(f64::NAN))
+        .collect();
+    let amps: Vec<Vec<f64>> = (0..r.observables.len())
+        .map(|j| {
+            pts.iter()
+                .map(|p| p.amplitudes.get(j).copied().unwrap_or(f64::NAN) * 1e3)
+                .collect()
+        })
+        .collect();
+    let mut cols: Vec<&[f64]> = vec![&v, &state, &flange, &freq];
+    cols.extend(amps.iter().map(|a| a.as_slice()));
+    let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    charts::write_csv(&dir.join("bifurcation.csv"), &header_refs, &cols)?;
+    let series = r
+        .observables
+        .iter()
+        .zip(&amps)
+        .take(4)
+        .map(|(name, a)| {
+            let mut s = charts::line(name, &v, a);
+            s.style = hunting_report::chart::SeriesStyle::LineAndPoints;
+            s
+        })
+        .collect();
+    let mut markers = Vec::new();
+    if let Some(v) = vc {
+        markers.push((v / KMH, "linear V_c".to_string()));
+    }
+    if let Some(v) = r.critical() {
+        markers.push((v / KMH, "nonlinear V_n".to_string()));
+    }
+    let c = charts::write(
+        dir,
+        "bifurcation",
+        &format!("Bifurcation diagram — {}", args.situation()),
+        "running speed / (km/h)",
+        "lateral amplitude / mm",
+        series,
+        markers,
+    )?;
+    writeln!(out, "wrote {c}, bifurcation.csv")?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// Arguments of `hunting simulate` beyond the car.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub car: CarArgs,
+    /// Running speed, km/h.
+    #[arg(long)]
+    pub speed_kmh: f64,
+    /// Initial lateral displacement of every wheelset from the equilibrium, mm.
+    #[arg(long, default_value_t = 3.0)]
+    pub disturbance_mm: f64,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 10.0)]
+    pub duration_s: f64,
+    /// Output interval, s.
+    #[arg(long, default_value_t = 0.005)]
+    pub output_interval_s: f64,
+}
+
+/// `hunting simulate`: a time history at one speed from a disturbance.
+pub fn simulate_cmd(out: &mut impl Write, args: &SimulateArgs) -> anyhow::Result<ExitCode> {
+    let spec = args.car.spec()?;
+    let params = args.car.params(&spec)?;
+    let car = args.car.car(&params)?;
+    let integrator: IntegratorSettings = spec.nonlinear_settings().integrator;
+    let h = simulate(
+        &CarSystem::new(&car),
+        args.speed_kmh * KMH,
+        &InitialState::Disturbed {
+            size: args.disturbance_mm * 1e-3,
+        },
+        args.duration_s,
+        args.output_interval_s,
+        &integrator,
+    )
+    .with_context(|| {
+        format!(
+            "simulating {} s at {} km/h",
+            args.duration_s, args.speed_kmh
+        )
+    })?;
+    let dir = args.car.out_dir()?;
+    let names: Vec<String> = h.observables.iter().map(|o| o.name.clone()).collect();
+    let series_mm: Vec<Vec<f64>> = (0..names.len())
+        .map(|j| {
+            h.observable(j)
+                .unwrap_or_default()
+                .iter()
+                .map(|x| x * 1e3)
+                .collect()
+        })
+        .collect();
+    let mut header = vec!["time_s".to_string()];
+    header.extend(names.iter().map(|n| format!("{n}_mm")));
+    let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut cols: Vec<&[f64]> = vec![&h.time];
+    cols.extend(series_mm.iter().map(|s| s.as_slice()));
+    charts::write_csv(&dir.join("time_history.csv"), &header_refs, &cols)?;
+    let series = names
+        .iter()
+        .zip(&series_mm)
+        .take(4)
+        .map(|(n, s)| charts::line(n, &h.time, s))
+        .collect();
+    let c = charts::write(
+        dir,
+        "time_history",
+        &format!(
+            "Wheelset lateral displacement at {} km/h — {}",
+            args.speed_kmh,
+            args.car.situation()
+        ),
+        "time / s",
+        "lateral displacement / mm",
+        series,
+        vec![],
+    )?;
+    let last: Vec<String> = names
+        .iter()
+        .zip(&series_mm)
+        .map(|(n, s)| format!("{n} {:+.3} mm", s.last().copied().unwrap_or(f64::NAN)))
+        .collect();
+    writeln!(
+        out,
+        "simulated {} s at {} km/h ({}); final: {}",
+        args.duration_s,
+        args.speed_kmh,
+        args.car.situation(),
+        last.join(", ")
+    )?;
+    writeln!(
+        out,
+        "wrote {c}, time_history.csv ({} rhs evaluations, {:.2} s wall)",
+        h.stats.rhs_evaluations, h.stats.wall_time
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
