@@ -12,6 +12,8 @@ use crate::catalog::Registry;
 /// Validates the design file and summarises it.
 pub fn validate(out: &mut impl Write, file: &Path) -> anyhow::Result<ExitCode> {
     let design = Design::from_file(file, &Registry).context("invalid design")?;
+    crate::solver::DynamicsSolver::new(&design.solver)
+        .with_context(|| format!("{}: invalid solver settings", file.display()))?;
     summarise(out, file, &design)?;
     Ok(ExitCode::SUCCESS)
 }
