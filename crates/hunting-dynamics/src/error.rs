@@ -66,7 +66,7 @@ pub enum DynamicsError {
         source: std::io::Error,
     },
     /// A vehicle or table file is not valid JSON for its type (serde names the field, line and column).
-    #[error("invalid vehicle file {}: {source}", path.display())]
+    #[error("invalid file {}: {source}", path.display())]
     Json {
         path: PathBuf,
         source: serde_json::Error,

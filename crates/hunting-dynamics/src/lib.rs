@@ -10,6 +10,20 @@
 //! - lateral wheelset displacement y > 0 moves the wheelset toward the left rail.
 //!
 //! This crate knows nothing of designs, JSON runs, schedulers or charts.
+//!
+//! The car's linear critical speed in a crosswind (seed §5):
+//!
+//! ```no_run
+//! use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
+//!
+//! let params = VehicleParams::crh2_default();
+//! let car = Car::new(&params, Aerodynamics::crosswind(10.7))?;
+//! let result = linear_critical_speed(&car, &LinearSettings::default())?;
+//! if let Some(v) = result.outcome.critical_speed() {
+//!     println!("linear critical speed {:.1} km/h", v * 3.6);
+//! }
+//! # Ok::<(), hunting_dynamics::DynamicsError>(())
+//! ```
 
 pub use aero::{AeroLoads, AeroTable, Aerodynamics};
 pub use car::Car;

@@ -56,6 +56,20 @@ pub struct AeroTable {
     coefficients: Vec<AeroCoefficients>,
 }
 
+impl AeroTableSpec {
+    /// Reads a user table from JSON; errors name the file (and, through serde, the field and line).
+    pub fn from_json_file(path: &std::path::Path) -> Result<AeroTableSpec, DynamicsError> {
+        let text = std::fs::read_to_string(path).map_err(|source| DynamicsError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        serde_json::from_str(&text).map_err(|source| DynamicsError::Json {
+            path: path.to_path_buf(),
+            source,
+        })
+    }
+}
+
 impl AeroTable {
     /// Label of the table (the built-in one says ILLUSTRATIVE).
     pub fn label(&self) -> &str {
@@ -231,6 +245,33 @@ mod tests {
         assert_eq!(a.side, -b.side);
         assert_eq!(a.roll, -b.roll);
         assert_eq!(a.lift, b.lift);
+    }
+
+    #[test]
+    fn user_table_round_trips_through_json() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("aero.json");
+        let row = |b: f64, side: f64| AeroRowSpec {
+            yaw_angle_deg: b,
+            drag: 0.1,
+            side,
+            lift: 0.0,
+            roll: 0.0,
+            pitch: 0.0,
+            yaw: 0.0,
+        };
+        let spec = AeroTableSpec {
+            label: "wind tunnel".into(),
+            rows: vec![row(0.0, 0.0), row(10.0, 0.4)],
+        };
+        std::fs::write(&path, serde_json::to_string(&spec).unwrap()).unwrap();
+        let table = AeroTable::from_spec(&AeroTableSpec::from_json_file(&path).unwrap()).unwrap();
+        assert!((table.at(5f64.to_radians()).side - 0.2).abs() < 1e-12);
+        std::fs::write(&path, "{\"label\": \"x\", \"rowz\": []}").unwrap();
+        let msg = AeroTableSpec::from_json_file(&path)
+            .unwrap_err()
+            .to_string();
+        assert!(msg.contains("aero.json") && msg.contains("rowz"), "{msg}");
     }
 
     #[test]
