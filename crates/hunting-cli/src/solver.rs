@@ -329,7 +329,7 @@ pub fn nonlinear_output(
     Ok(JobOutput {
         result,
         detail: Some(nonlinear_detail(r, linear_kmh)),
-        stats: serde_json::to_value(&r.stats).map_err(|e| e.to_string())?,
+        stats: serde_json::to_value(r.stats).map_err(|e| e.to_string())?,
     })
 }
 
