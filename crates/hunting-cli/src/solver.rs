@@ -152,6 +152,19 @@ impl DynamicsSolver {
         })
     }
 
+    /// Every setting a job's result depends on besides its parameters, resolved (defaults
+    /// filled in, SI): it replaces the design's `solver` object before the run, so that the
+    /// input hash of `--resume` changes when a default or the base vehicle changes, and the
+    /// resolved design on disk says exactly what was solved.
+    pub fn resolved_settings(&self) -> Value {
+        json!({
+            "vehicle": self.base,
+            "linear": self.linear,
+            "nonlinear": self.nonlinear,
+            "units": "SI: speeds in m/s, lengths in m, times in s",
+        })
+    }
+
     /// The base vehicle every job starts from (before the design's parameters are applied).
     pub fn base_vehicle(&self) -> &VehicleParams {
         &self.base

@@ -15,7 +15,7 @@ use crate::solver::DynamicsSolver;
 /// Runs a design; exit code 1 when any job failed.
 pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
     let file = design_path(&args.design);
-    let design = Design::from_file(&file, &Registry).context("invalid design")?;
+    let mut design = Design::from_file(&file, &Registry).context("invalid design")?;
     let threads = args.threads.map_or(design.threads, usize::from);
     let dir = args.results.join(&design.output);
     let options = RunOptions {
@@ -26,6 +26,7 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
     };
     let solver = DynamicsSolver::new(&design.solver)
         .with_context(|| format!("{}: invalid solver settings", file.display()))?;
+    design.solver = solver.resolved_settings();
     crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
     quiet_worker_panics();
     let summary = hunting_design::run(&design, &solver, &dir, &options, &Reporter::new())
