@@ -33,6 +33,28 @@
 //! such as a wheel lifting off — ends the run with a [`DynamicsError`]
 //! carrying the time, the parameter and the largest state component.
 //!
+//! ## The car
+//!
+//! [`CarSystem`] wraps a [`Car`](crate::Car): the parameter is the speed in
+//! m/s, the observables are the lateral displacements of the four wheelsets
+//! (the leading one is primary), the two bogies and the body.
+//! [`nonlinear_critical_speed`] starts 5 % above the linear critical speed
+//! with every wheelset displaced 8 mm. Above Vc the equilibrium is unstable,
+//! so the motion has to go to the cycle. Starting below Vc with a large
+//! disturbance is not reliable for this car: at 265 km/h (Vn ≈ 250 km/h) an
+//! 8 mm start decayed, because it lay inside the basin of the equilibrium.
+//!
+//! Choice of method, measured on the default car (situation A, one nonlinear
+//! critical speed, 243 s simulated): DOPRI5 at rtol 1e-6 took 77 513 steps
+//! (319 per simulated second, h ≈ 3 ms) and 638 k rhs evaluations in 7.1 s;
+//! at rtol 1e-7 it took 80 552 steps (+4 %); DOP853 at rtol 1e-6 took
+//! 61 919 steps with 39 953 rejected and 1.37 M rhs evaluations in 17.6 s.
+//! The step barely depends on the tolerance, so it is set by stability: the
+//! car is mildly stiff (|λ|max ≈ 1e3 /s from the series damper nodes and the
+//! creep forces). An explicit method still beats an implicit one at this
+//! stiffness ratio, and DOPRI5 is the cheaper of the two explicit methods.
+//! All three runs gave the same critical speed, 250.26 km/h.
+//!
 //! [`DynamicsError`]: crate::DynamicsError
 
 pub use car::{CarSystem, nonlinear_critical_speed};

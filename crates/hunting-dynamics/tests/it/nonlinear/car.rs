@@ -64,7 +64,7 @@ fn nonlinear_critical_speed_is_below_the_linear_one() {
 }
 
 #[test]
-#[ignore = "≈ 20 s: two more nonlinear critical speeds"]
+#[ignore = "≈ 30 s: three nonlinear critical speeds"]
 fn different_starts_on_the_branch_give_the_same_speed() {
     let car = default_car(Aerodynamics::None);
     let vc = linear(&car);
@@ -93,7 +93,7 @@ fn different_starts_on_the_branch_give_the_same_speed() {
 }
 
 #[test]
-#[ignore = "≈ 25 s: two more nonlinear critical speeds"]
+#[ignore = "≈ 30 s: three nonlinear critical speeds"]
 fn halving_the_step_and_tightening_the_tolerance_change_less_than_the_resolution() {
     let car = default_car(Aerodynamics::None);
     let vc = linear(&car);
