@@ -182,6 +182,7 @@ pub fn follow_branch<S: ParametrisedSystem + ?Sized>(
 
     // Bisection between the highest decayed and the lowest cycle parameter.
     let mut lo = lost;
+    let mut lo_by_trend = points.last().is_some_and(|p| p.decided_by_trend);
     while on_cycle.point.parameter - lo > settings.resolution {
         let mid = 0.5 * (lo + on_cycle.point.parameter);
         let run = classify_run(
@@ -194,7 +195,10 @@ pub fn follow_branch<S: ParametrisedSystem + ?Sized>(
         points.push(run.point.clone());
         match run.point.state {
             MotionState::LimitCycle => on_cycle = run,
-            MotionState::Decayed => lo = mid,
+            MotionState::Decayed => {
+                lo = mid;
+                lo_by_trend = run.point.decided_by_trend;
+            }
         }
     }
     let hi = on_cycle.point.parameter;
@@ -204,6 +208,7 @@ pub fn follow_branch<S: ParametrisedSystem + ?Sized>(
             bracket: [lo, hi],
             amplitude: on_cycle.primary_amplitude(),
             frequency: on_cycle.point.frequency,
+            by_trend: lo_by_trend || on_cycle.point.decided_by_trend,
         },
         observables,
         points,

@@ -76,6 +76,12 @@ pub enum Outcome {
         amplitude: f64,
         /// Frequency of that cycle, Hz.
         frequency: Option<f64>,
+        /// True when either end of the bracket was classified by the
+        /// end-of-time trend rule (`classify` docs) rather than by a settled
+        /// amplitude: the fold is then near the Hopf point, transients outlast
+        /// `max_time`, and the speed is less certain than the resolution
+        /// (measured on the default car in crosswind: a few km/h).
+        by_trend: bool,
     },
     /// No limit cycle at the start: the motion decayed there.
     NoLimitCycle {

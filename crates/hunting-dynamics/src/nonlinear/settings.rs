@@ -103,9 +103,13 @@ pub struct ClassifySettings {
     /// Length of one observation window, s. Default 2 s: estimate, ≥ 3 periods
     /// of a hunting cycle at ≥ 1.5 Hz, so (max − min)/2 over it is the amplitude.
     pub window: f64,
-    /// Most time simulated at one parameter value, s. Default 40 s: estimate;
-    /// near the fold the transient is slow (time ∝ 1/sqrt(distance), see the
-    /// module docs) and this bounds the cost of one speed.
+    /// Most time simulated at one parameter value, s. Default 100 s, measured
+    /// on the default car: near the fold the transient is slow (time ∝
+    /// 1/sqrt(distance), `classify` docs). In situation A, 40 s and 100 s give
+    /// the same speed within 0.6 km/h. In crosswind (B, C) the fold lies within
+    /// a few km/h of the Hopf point, where the damping is weak on both sides,
+    /// and the speed still moves by 3–11 km/h between 40, 100 and 250 s
+    /// (`Outcome::Critical::by_trend` flags those cases).
     pub max_time: f64,
     /// A cycle is steady when the primary amplitude changes by less than this
     /// fraction between successive windows, twice in a row. Default 2e-3.
@@ -120,7 +124,7 @@ impl Default for ClassifySettings {
         Self {
             settle_time: 3.0,
             window: 2.0,
-            max_time: 40.0,
+            max_time: 100.0,
             steady_tolerance: 2e-3,
             decay_fraction: 0.05,
         }

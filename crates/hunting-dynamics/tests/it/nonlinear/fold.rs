@@ -83,6 +83,7 @@ fn subcritical_fold_is_found_at_minus_a_quarter() {
         parameter,
         bracket,
         amplitude,
+        by_trend,
         ..
     } = result.outcome
     else {
@@ -91,6 +92,8 @@ fn subcritical_fold_is_found_at_minus_a_quarter() {
     // The bracket is narrower than the resolution, so the midpoint is within
     // resolution/2 of any point inside it, the fold included.
     assert!(bracket[1] - bracket[0] <= s.resolution);
+    // Both ends were decided on settled amplitudes, not by the trend rule.
+    assert!(!by_trend);
     assert!(
         (parameter - (-0.25)).abs() <= 0.5 * s.resolution,
         "fold at {parameter}, bracket {bracket:?}"
