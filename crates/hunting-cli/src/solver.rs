@@ -306,9 +306,13 @@ pub fn nonlinear_output(
             bracket,
             amplitude,
             frequency,
+            by_trend,
         } => json!({
             "critical_speed_kmh": parameter / KMH,
             "outcome": "critical",
+            // True when a run at the bracket ended undecided at classify.max_time and the
+            // amplitude trend decided it: the fold is then less certain than the bracket says.
+            "decided_by_trend": by_trend,
             "bracket_kmh": [bracket[0] / KMH, bracket[1] / KMH],
             "amplitude_at_fold_mm": amplitude * 1e3,
             "frequency_hz": frequency,

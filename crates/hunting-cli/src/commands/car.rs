@@ -240,10 +240,16 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             bracket,
             amplitude,
             frequency,
+            by_trend,
         } => {
+            let caveat = if *by_trend {
+                "; decided by the amplitude trend at the time limit, less certain"
+            } else {
+                ""
+            };
             writeln!(
                 out,
-                "nonlinear critical speed: {:.1} km/h (bracket {:.1}–{:.1} km/h)",
+                "nonlinear critical speed: {:.1} km/h (bracket {:.1}–{:.1} km/h{caveat})",
                 parameter / KMH,
                 bracket[0] / KMH,
                 bracket[1] / KMH
