@@ -144,9 +144,11 @@ pub fn draw_all(
                 fi + 1,
                 f.label
             );
+            // The chart's own title stays short (long factor labels would overflow it);
+            // the label goes on the level axis and the full title into the caption.
             let chart = LineChart {
-                title: title.clone(),
-                x_label: format!("Level of factor {} (values in the factor table)", fi + 1),
+                title: format!("Average {word} critical speed vs factor {}", fi + 1),
+                x_label: format!("Level of factor {}: {}", fi + 1, f.label),
                 y_label: format!("Average {word} critical speed (km/h)"),
                 series,
                 vertical_markers: vec![],
