@@ -2,6 +2,7 @@
 //! and an end-to-end run.
 
 mod arrays;
+mod car;
 mod designs;
 mod run;
 mod support;

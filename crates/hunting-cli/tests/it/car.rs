@@ -1,0 +1,83 @@
+//! The one-car commands through the real binary: `contact`, `vehicle show`, `linear`.
+
+use crate::support::{hunting, root};
+
+#[test]
+fn contact_prints_the_en15302_conicity_and_writes_its_data() {
+    let out_dir = tempfile::tempdir().unwrap();
+    let out = hunting(
+        &root(),
+        &[
+            "contact",
+            "--wheel",
+            "s1002",
+            "--out",
+            out_dir.path().to_str().unwrap(),
+        ],
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(out.stdout.contains("S1002 on 60E1"), "{}", out.stdout);
+    for file in [
+        "contact.csv",
+        "conicity.csv",
+        "delta_r.png",
+        "delta_r.svg",
+        "conicity.png",
+    ] {
+        assert!(out_dir.path().join(file).is_file(), "{file}");
+    }
+    // conicity.csv: amplitudes 0.5..7 mm; tan γe positive and finite at each (a coned
+    // profile on an inclined rail has Δr increasing with y, so γe > 0 everywhere).
+    let csv = std::fs::read_to_string(out_dir.path().join("conicity.csv")).unwrap();
+    let rows: Vec<(f64, f64)> = csv
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (a, c) = l.split_once(',').unwrap();
+            (a.parse().unwrap(), c.parse().unwrap())
+        })
+        .collect();
+    assert_eq!(rows.len(), 14);
+    assert!(rows.iter().all(|&(_, c)| c.is_finite() && c > 0.0), "{csv}");
+}
+
+#[test]
+fn bad_profile_file_is_an_error_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("wheel.txt");
+    std::fs::write(&file, "0 0\n1 nan\n").unwrap();
+    let out = hunting(&root(), &["contact", "--wheel", file.to_str().unwrap()]);
+    assert_eq!(out.code, 2);
+    assert!(out.stderr.contains("wheel.txt"), "{}", out.stderr);
+}
+
+#[test]
+fn vehicle_show_lists_every_registry_parameter_and_its_json_round_trips() {
+    let out = hunting(&root(), &["vehicle", "show"]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    for name in hunting_dynamics::parameters::REGISTRY
+        .iter()
+        .map(|p| p.name)
+    {
+        assert!(out.stdout.contains(name), "{name} missing");
+    }
+    let json = hunting(&root(), &["vehicle", "show", "--json"]);
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("car.json");
+    std::fs::write(&file, &json.stdout).unwrap();
+    let again = hunting(
+        &root(),
+        &["vehicle", "show", "--vehicle", file.to_str().unwrap()],
+    );
+    assert_eq!(
+        again.stdout, out.stdout,
+        "a vehicle file written by --json reads back the same"
+    );
+}
+
+#[test]
+fn linear_with_an_unknown_parameter_is_a_clear_error() {
+    let out = hunting(&root(), &["linear", "--set", "yaw_damper.dampng=1"]);
+    assert_eq!(out.code, 2);
+    assert!(out.stderr.contains("yaw_damper.dampng"), "{}", out.stderr);
+}
