@@ -221,6 +221,43 @@ pub enum DynamicsError {
         source: Box<DynamicsError>,
     },
 
+    // Shooting and continuation of periodic orbits (`nonlinear::shooting`).
+    /// Newton's method for a periodic orbit did not converge.
+    #[error(
+        "shooting Newton iteration for a periodic orbit diverged at parameter {parameter} \
+         after {iterations} iterations (scaled residual {residual:.3e})"
+    )]
+    ShootingDiverged {
+        parameter: f64,
+        iterations: usize,
+        residual: f64,
+    },
+    /// The shooting Jacobian [M − I, f, ∂φ/∂μ; phase; arclength] was singular.
+    #[error("shooting Jacobian singular at parameter {parameter}, Newton iteration {iteration}")]
+    ShootingSingular { parameter: f64, iteration: usize },
+    /// No two upward crossings of the equilibrium by the primary observable were seen.
+    #[error(
+        "no periodic orbit to start from at parameter {parameter}: {crossings} upward \
+         crossings of the equilibrium between t = {settle_time} s and {end_time} s"
+    )]
+    NoCycleCrossing {
+        parameter: f64,
+        crossings: usize,
+        settle_time: f64,
+        end_time: f64,
+    },
+    /// Continuation could not make a step of at least the minimum size.
+    #[error(
+        "continuation stalled at parameter {parameter} after {points} points \
+         (step {step:.3e} below the minimum): {source}"
+    )]
+    ContinuationStalled {
+        parameter: f64,
+        points: usize,
+        step: f64,
+        source: Box<DynamicsError>,
+    },
+
     /// The integrator library reported a failure not covered above
     /// (bad input, dense output outside the last step).
     #[error("integrator failed at t = {time} s, parameter {parameter}: {message}")]

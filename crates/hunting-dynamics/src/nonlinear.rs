@@ -17,6 +17,12 @@
 //!   are described on the function and in [`ClassifySettings`].
 //! - [`ramp`]: the parameter decreasing continuously; where the envelope collapses.
 //! - [`simulate`]: a time history from a disturbance.
+//! - [`fold_by_shooting`]: the second method — periodic orbits by single
+//!   shooting (Newton on (x0, T) with a Poincaré-section phase condition and
+//!   a finite-difference monodromy matrix), pseudo-arclength continuation
+//!   through the fold, Floquet multipliers for stability; started from a
+//!   cycle found by time integration ([`ShootingStart::by_simulation`]). It
+//!   does not depend on slow transients near the fold, unlike path following.
 //!
 //! Classification of one run (at one parameter value): after
 //! `settle_time`, windows of length `window` give the amplitude
@@ -59,19 +65,23 @@
 
 pub use car::{CarSystem, nonlinear_critical_speed};
 pub use classify::MotionState;
+pub use continuation::{BranchEnd, Fold, ShootingResult, fold_by_shooting};
 pub use path_following::follow_branch;
 pub use ramp::{RampResult, RampSample, ramp};
 pub use result::{BranchPoint, NonlinearResult, Outcome, RunStats};
 pub use settings::{ClassifySettings, IntegratorSettings, Method, NonlinearSettings, RampSettings};
+pub use shooting::{Multiplier, Orbit, ShootingSettings, ShootingStart};
 pub use simulate::{InitialState, TimeHistory, simulate};
 pub use system::{Observable, ParametrisedSystem};
 
 mod car;
 mod classify;
+mod continuation;
 mod integrator;
 mod path_following;
 mod ramp;
 mod result;
 mod settings;
+mod shooting;
 mod simulate;
 mod system;

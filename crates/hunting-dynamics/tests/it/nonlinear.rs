@@ -4,4 +4,5 @@ mod car;
 mod errors;
 mod fold;
 mod normal_form;
+mod shooting;
 mod simulate;

@@ -1,0 +1,642 @@
+//! Periodic orbits by single shooting: Newton's method on (x0, T, μ) with a
+//! Poincaré-section phase condition, the monodromy matrix by finite
+//! differences of the flow, and Floquet multipliers.
+//!
+//! Method (Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed.,
+//! §7.3 and §7.5; Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd
+//! ed., §10.3.1): a periodic orbit of period T through x0 solves
+//! φ(T, x0; μ) − x0 = 0, where φ is the flow. The period is fixed by a phase
+//! condition; here a Poincaré section through the equilibrium,
+//! g = x0[p] − x_e[p](μ) = 0, with p the primary observable (the orbit is
+//! started on an upward crossing of it, so the corrector stays there).
+//! Newton's matrix is
+//!
+//! ```text
+//! [ M − I        f(φ)   ∂φ/∂μ      ]
+//! [ e_pᵀ         0      −∂x_e[p]/∂μ ]
+//! [ last row: e_μᵀ (fixed μ) or the arclength tangent (continuation) ]
+//! ```
+//!
+//! with M = ∂φ/∂x0 the monodromy matrix, here by forward differences of the
+//! flow (one integration per state component, Seydel §7.5.1). The
+//! eigenvalues of M are the Floquet multipliers: one is 1 (the direction
+//! along the orbit), and the orbit is stable when all others lie inside the
+//! unit circle (Seydel §7.4; Kuznetsov §1.5).
+//!
+//! To save integrations the Jacobian is kept between Newton iterations (chord
+//! method) while the scaled residual falls by at least a factor
+//! `1 / chord_contraction` per iteration, and rebuilt otherwise.
+
+use std::ops::ControlFlow;
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use super::integrator::{Work, integrate};
+use super::{IntegratorSettings, ParametrisedSystem};
+use crate::DynamicsError;
+
+/// Settings of shooting and of the continuation in the parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ShootingSettings {
+    /// Integrator for the flow. Default DOPRI5 at rtol 1e-10, atol 1e-12:
+    /// finite differences of the flow with step `fd_step` lose
+    /// rtol / fd_step ≈ 1e-4 of relative accuracy in M, which Newton tolerates.
+    /// The sample interval only sets the resolution of the amplitudes.
+    pub integrator: IntegratorSettings,
+    /// Relative finite-difference step for the monodromy matrix: component j
+    /// is perturbed by `fd_step` × (s_x + |x_j|), s_x the size of the start
+    /// orbit (`ShootingSettings` docs of `scaled`). Default 1e-6 ≈ sqrt of the
+    /// flow's error 1e-10 × a safety factor 100 (Seydel §7.5.1: truncation
+    /// O(h) against rounding O(ε/h)).
+    pub fd_step: f64,
+    /// Newton converges when the scaled max-norm residual is below this.
+    /// Scaled: the state by s_x, the period by the start period. Default 1e-8:
+    /// 1e-8 of the orbit size, 100× above the flow's error.
+    pub newton_tolerance: f64,
+    /// Most Newton iterations per point. Default 12.
+    pub max_newton_iterations: usize,
+    /// The Jacobian is reused while the residual shrinks by at least this
+    /// factor per iteration. Default 0.3 (estimate: a chord step that contracts
+    /// less costs more than rebuilding, which takes n + 2 integrations).
+    pub chord_contraction: f64,
+    /// The monodromy matrix for the Floquet multipliers is rebuilt at the
+    /// converged orbit unless the chord Jacobian was built where the scaled
+    /// residual was below this (its error in M, hence in the multipliers, is
+    /// of the order of that residual). Default 1e-6.
+    pub floquet_residual: f64,
+    /// Scale of the parameter in the arclength, in its unit (m/s for the car).
+    /// Default `None`: 0.1 × max(|μ_start|, 1) (for the car ≈ 9 m/s, for the
+    /// normal form 0.1): the parameter and the orbit shape then change by
+    /// comparable scaled amounts along the branch.
+    pub parameter_scale: Option<f64>,
+    /// First continuation step, scaled arclength. Default 0.05.
+    pub initial_step: f64,
+    /// Smallest step before continuation stops, scaled. Default 1e-4.
+    pub min_step: f64,
+    /// Largest step, scaled. Default 0.1 (the fold is located by a quadratic
+    /// through the three points around it, so its error shrinks with this).
+    pub max_step: f64,
+    /// Step growth after a point that converged in at most 3 iterations. Default 1.4.
+    pub step_growth: f64,
+    /// Most points on the branch. Default 200.
+    pub max_points: usize,
+    /// Points computed past the fold (on the unstable branch). Default 10.
+    pub points_after_fold: usize,
+    /// Continuation stops below this parameter (m/s for the car). Default −∞.
+    pub min_parameter: f64,
+    /// Continuation stops when the primary amplitude falls below this
+    /// fraction of the start's (the unstable branch shrinking to the Hopf
+    /// point, where the orbit degenerates). Default 0.05.
+    pub min_amplitude_fraction: f64,
+}
+
+impl Default for ShootingSettings {
+    fn default() -> Self {
+        Self {
+            integrator: IntegratorSettings {
+                rtol: 1e-10,
+                atol: 1e-12,
+                ..IntegratorSettings::default()
+            },
+            fd_step: 1e-6,
+            newton_tolerance: 1e-8,
+            max_newton_iterations: 12,
+            chord_contraction: 0.3,
+            floquet_residual: 1e-6,
+            parameter_scale: None,
+            initial_step: 0.05,
+            min_step: 1e-4,
+            max_step: 0.1,
+            step_growth: 1.4,
+            max_points: 200,
+            points_after_fold: 10,
+            min_parameter: f64::NEG_INFINITY,
+            min_amplitude_fraction: 0.05,
+        }
+    }
+}
+
+fn positive(field: &'static str, value: f64) -> Result<(), DynamicsError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(DynamicsError::InvalidSetting {
+            field,
+            value,
+            expected: "a positive finite number",
+        })
+    }
+}
+
+impl ShootingSettings {
+    /// Checks the ranges of every field.
+    pub fn validate(&self) -> Result<(), DynamicsError> {
+        self.integrator.validate()?;
+        positive("shooting.fd_step", self.fd_step)?;
+        positive("shooting.newton_tolerance", self.newton_tolerance)?;
+        positive("shooting.floquet_residual", self.floquet_residual)?;
+        if self.max_newton_iterations == 0 {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.max_newton_iterations",
+                value: 0.0,
+                expected: "at least one iteration",
+            });
+        }
+        if !(self.chord_contraction > 0.0 && self.chord_contraction < 1.0) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.chord_contraction",
+                value: self.chord_contraction,
+                expected: "a factor in (0, 1)",
+            });
+        }
+        if let Some(scale) = self.parameter_scale {
+            positive("shooting.parameter_scale", scale)?;
+        }
+        positive("shooting.initial_step", self.initial_step)?;
+        positive("shooting.min_step", self.min_step)?;
+        positive("shooting.max_step", self.max_step)?;
+        if self.min_step > self.initial_step || self.initial_step > self.max_step {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.initial_step",
+                value: self.initial_step,
+                expected: "min_step <= initial_step <= max_step",
+            });
+        }
+        if !(self.step_growth.is_finite() && self.step_growth >= 1.0) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.step_growth",
+                value: self.step_growth,
+                expected: "a factor of at least 1",
+            });
+        }
+        if self.max_points < 3 {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.max_points",
+                value: self.max_points as f64,
+                expected: "at least 3 points",
+            });
+        }
+        if self.min_parameter.is_nan() {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.min_parameter",
+                value: self.min_parameter,
+                expected: "a number (or -infinity)",
+            });
+        }
+        if !(0.0..1.0).contains(&self.min_amplitude_fraction) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.min_amplitude_fraction",
+                value: self.min_amplitude_fraction,
+                expected: "a fraction in [0, 1)",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// A guess of a periodic orbit: a state near it, on (or near) an upward
+/// crossing of the equilibrium by the primary observable, and its period.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShootingStart {
+    /// Parameter (for the car: speed, m/s).
+    pub parameter: f64,
+    /// State near the orbit.
+    pub state: Vec<f64>,
+    /// Period guess, in the system's time unit (s for the car).
+    pub period: f64,
+}
+
+impl ShootingStart {
+    /// The start from time integration: integrates from `initial` at
+    /// `parameter` for `settle_time`, then takes the state at the next upward
+    /// crossing of the equilibrium by the primary observable (linear
+    /// interpolation between samples) and the time to the crossing after it as
+    /// the period. Fails with `NoCycleCrossing` when two crossings are not
+    /// seen before `settle_time + search_time` (the motion decayed, or the
+    /// period is longer).
+    pub fn by_simulation<S: ParametrisedSystem + ?Sized>(
+        system: &S,
+        parameter: f64,
+        initial: &[f64],
+        settle_time: f64,
+        search_time: f64,
+        integrator: &IntegratorSettings,
+    ) -> Result<Self, DynamicsError> {
+        let p = primary_index(system)?;
+        let centre = system.equilibrium(parameter)?[p];
+        let mut previous: Option<(f64, Vec<f64>)> = None;
+        let mut first: Option<(f64, Vec<f64>)> = None;
+        let mut period = None;
+        let mut crossings = 0;
+        let end = settle_time + search_time;
+        integrate(
+            system,
+            &|_| parameter,
+            0.0,
+            initial,
+            end,
+            integrator,
+            |t, x| {
+                if t >= settle_time
+                    && let Some((t0, x0)) = &previous
+                {
+                    let (d0, d1) = (x0[p] - centre, x[p] - centre);
+                    if d0 < 0.0 && d1 >= 0.0 {
+                        crossings += 1;
+                        let s = -d0 / (d1 - d0);
+                        let tc = t0 + s * (t - t0);
+                        match &first {
+                            None => {
+                                let xc = x0.iter().zip(x).map(|(a, b)| a + s * (b - a)).collect();
+                                first = Some((tc, xc));
+                            }
+                            Some((t_first, _)) => {
+                                period = Some(tc - t_first);
+                                return ControlFlow::Break(());
+                            }
+                        }
+                    }
+                }
+                previous = Some((t, x.to_vec()));
+                ControlFlow::Continue(())
+            },
+        )?;
+        match (first, period) {
+            (Some((_, state)), Some(period)) => Ok(Self {
+                parameter,
+                state,
+                period,
+            }),
+            _ => Err(DynamicsError::NoCycleCrossing {
+                parameter,
+                crossings,
+                settle_time,
+                end_time: end,
+            }),
+        }
+    }
+}
+
+/// Index of the primary observable in the state.
+pub(crate) fn primary_index<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+) -> Result<usize, DynamicsError> {
+    system
+        .observables()
+        .first()
+        .map(|o| o.index)
+        .ok_or(DynamicsError::InvalidSetting {
+            field: "observables",
+            value: 0.0,
+            expected: "at least one observable (the primary one sets the phase condition)",
+        })
+}
+
+/// A Floquet multiplier, ρ = re + i·im.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Multiplier {
+    pub re: f64,
+    pub im: f64,
+}
+
+impl Multiplier {
+    pub fn modulus(&self) -> f64 {
+        self.re.hypot(self.im)
+    }
+}
+
+/// A periodic orbit solved by shooting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Orbit {
+    /// Parameter (for the car: speed, m/s).
+    pub parameter: f64,
+    /// Period, s for the car.
+    pub period: f64,
+    /// State on the Poincaré section x[p] = x_e[p](μ), moving upward.
+    pub state: Vec<f64>,
+    /// (max − min)/2 of each observable over one period (sampled at the
+    /// integrator's `sample_interval`), same order as the system's observables.
+    pub amplitudes: Vec<f64>,
+    /// The multiplier nearest 1 (the trivial one; its distance from 1 measures
+    /// the finite-difference error of M).
+    pub trivial_multiplier: Multiplier,
+    /// Largest modulus among the other multipliers: < 1 for a stable orbit.
+    pub max_multiplier: f64,
+    /// All other multipliers < 1 in modulus.
+    pub stable: bool,
+    /// Newton iterations used.
+    pub newton_iterations: usize,
+}
+
+/// The extra equation closing Newton's system.
+pub(crate) enum Closure<'a> {
+    /// μ fixed at the current value.
+    FixedParameter,
+    /// Pseudo-arclength: tangent · W (y − predicted) = 0 with y = (x, T, μ),
+    /// W the diagonal of `weights`, `tangent` a unit vector in scaled coordinates.
+    Arclength {
+        tangent: &'a [f64],
+        predicted: &'a [f64],
+    },
+}
+
+/// Scales of (x, T, μ) in the arclength and the residual norm.
+#[derive(Debug, Clone)]
+pub(crate) struct Scales {
+    /// Size of the start orbit: Euclidean norm of x0 − x_e(μ0).
+    pub state: f64,
+    pub period: f64,
+    pub parameter: f64,
+}
+
+impl Scales {
+    /// Weights w_i with ŷ_i = w_i y_i for y = (x, T, μ).
+    pub fn weights(&self, n: usize) -> Vec<f64> {
+        let mut w = vec![1.0 / self.state; n];
+        w.push(1.0 / self.period);
+        w.push(1.0 / self.parameter);
+        w
+    }
+}
+
+/// One integration over a period: the end state and, if asked, the amplitudes.
+struct Flow {
+    end: Vec<f64>,
+    amplitudes: Vec<f64>,
+}
+
+fn flow<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    mu: f64,
+    x: &[f64],
+    period: f64,
+    settings: &IntegratorSettings,
+    centre: Option<&[f64]>,
+    work: &mut Work,
+) -> Result<Flow, DynamicsError> {
+    if !(period.is_finite() && period > 0.0) {
+        return Err(DynamicsError::InvalidSetting {
+            field: "shooting period",
+            value: period,
+            expected: "a positive period (Newton drove it out of range)",
+        });
+    }
+    let observables = system.observables();
+    let mut lo = vec![f64::INFINITY; observables.len()];
+    let mut hi = vec![f64::NEG_INFINITY; observables.len()];
+    let local;
+    let integrator = if centre.is_some() {
+        settings
+    } else {
+        // Only the end state is needed: one sample, at the end.
+        local = IntegratorSettings {
+            sample_interval: period,
+            ..settings.clone()
+        };
+        &local
+    };
+    let end = integrate(system, &|_| mu, 0.0, x, period, integrator, |_, xs| {
+        if centre.is_some() {
+            for (k, o) in observables.iter().enumerate() {
+                lo[k] = lo[k].min(xs[o.index]);
+                hi[k] = hi[k].max(xs[o.index]);
+            }
+        }
+        ControlFlow::Continue(())
+    })?;
+    work.add(&end.work);
+    let amplitudes = match centre {
+        Some(_) => lo.iter().zip(&hi).map(|(l, h)| (h - l) / 2.0).collect(),
+        None => Vec::new(),
+    };
+    Ok(Flow {
+        end: end.state,
+        amplitudes,
+    })
+}
+
+/// Newton's method for a periodic orbit from the guess y = (x, T, μ).
+/// Returns the orbit and the monodromy matrix's multipliers.
+pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    guess: (&[f64], f64, f64),
+    closure: &Closure<'_>,
+    scales: &Scales,
+    settings: &ShootingSettings,
+    work: &mut Work,
+) -> Result<Orbit, DynamicsError> {
+    let n = system.dim();
+    let p = primary_index(system)?;
+    let weights = scales.weights(n);
+    let mut x = guess.0.to_vec();
+    let (mut period, mut mu) = (guess.1, guess.2);
+    // (Newton matrix, M, scaled residual where they were built)
+    let mut jacobian: Option<(DMatrix<f64>, DMatrix<f64>, f64)> = None;
+    let mut previous_residual = f64::INFINITY;
+    let mut residual = f64::INFINITY;
+    for iteration in 0..=settings.max_newton_iterations {
+        let eq = system.equilibrium(mu)?;
+        let base = flow(
+            system,
+            mu,
+            &x,
+            period,
+            &settings.integrator,
+            Some(&eq),
+            work,
+        )?;
+        // Residual F = (φ − x, x_p − x_e,p(μ), closure).
+        let mut f = DVector::zeros(n + 2);
+        for i in 0..n {
+            f[i] = base.end[i] - x[i];
+        }
+        f[n] = x[p] - eq[p];
+        f[n + 1] = match closure {
+            Closure::FixedParameter => 0.0,
+            Closure::Arclength { tangent, predicted } => {
+                let y = x.iter().copied().chain([period, mu]);
+                y.zip(predicted.iter())
+                    .enumerate()
+                    .map(|(i, (yi, pi))| tangent[i] * weights[i] * (yi - pi))
+                    .sum()
+            }
+        };
+        residual = (0..n + 1)
+            .map(|i| (f[i] * weights[i.min(n - 1)]).abs())
+            .fold(f[n + 1].abs(), f64::max);
+        if residual < settings.newton_tolerance {
+            let monodromy = match jacobian {
+                Some((_, m, built_at)) if built_at < settings.floquet_residual => m,
+                _ => {
+                    newton_matrix(
+                        system, &x, period, mu, &base.end, closure, scales, settings, work,
+                    )?
+                    .1
+                }
+            };
+            let (multipliers, vectors) = crate::linear::eigen(&monodromy, mu)?;
+            let mut velocity = vec![0.0; n];
+            system.rhs(mu, &x, &mut velocity)?;
+            let trivial = trivial_index(&vectors, &velocity);
+            return Ok(orbit(
+                mu,
+                period,
+                x,
+                base.amplitudes,
+                &multipliers,
+                trivial,
+                iteration,
+            ));
+        }
+        if iteration == settings.max_newton_iterations {
+            break;
+        }
+        if jacobian.is_none() || residual > settings.chord_contraction * previous_residual {
+            let (a, m) = newton_matrix(
+                system, &x, period, mu, &base.end, closure, scales, settings, work,
+            )?;
+            jacobian = Some((a, m, residual));
+        }
+        previous_residual = residual;
+        let a = &jacobian.as_ref().expect("built above").0;
+        let delta = a
+            .clone()
+            .lu()
+            .solve(&(-f))
+            .ok_or(DynamicsError::ShootingSingular {
+                parameter: mu,
+                iteration,
+            })?;
+        for i in 0..n {
+            x[i] += delta[i];
+        }
+        period += delta[n];
+        mu += delta[n + 1];
+        if !(delta.iter().all(|d| d.is_finite()) && period > 0.0) {
+            break;
+        }
+    }
+    Err(DynamicsError::ShootingDiverged {
+        parameter: mu,
+        iterations: settings.max_newton_iterations,
+        residual,
+    })
+}
+
+/// Newton's matrix (module docs) and the monodromy matrix M, by forward differences.
+#[allow(clippy::too_many_arguments)]
+fn newton_matrix<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    x: &[f64],
+    period: f64,
+    mu: f64,
+    end: &[f64],
+    closure: &Closure<'_>,
+    scales: &Scales,
+    settings: &ShootingSettings,
+    work: &mut Work,
+) -> Result<(DMatrix<f64>, DMatrix<f64>), DynamicsError> {
+    let n = system.dim();
+    let p = primary_index(system)?;
+    let mut a = DMatrix::zeros(n + 2, n + 2);
+    let mut m = DMatrix::zeros(n, n);
+    let mut xp = x.to_vec();
+    for j in 0..n {
+        let h = settings.fd_step * (scales.state + x[j].abs());
+        xp[j] = x[j] + h;
+        let perturbed = flow(system, mu, &xp, period, &settings.integrator, None, work)?;
+        xp[j] = x[j];
+        for i in 0..n {
+            m[(i, j)] = (perturbed.end[i] - end[i]) / h;
+            a[(i, j)] = m[(i, j)] - if i == j { 1.0 } else { 0.0 };
+        }
+    }
+    // ∂φ/∂T = f(φ).
+    let mut fe = vec![0.0; n];
+    system.rhs(mu, end, &mut fe)?;
+    for i in 0..n {
+        a[(i, n)] = fe[i];
+    }
+    a[(n, p)] = 1.0;
+    match closure {
+        Closure::FixedParameter => a[(n + 1, n + 1)] = 1.0,
+        Closure::Arclength { tangent, .. } => {
+            let hmu = settings.fd_step * (scales.parameter + mu.abs());
+            let shifted = flow(
+                system,
+                mu + hmu,
+                x,
+                period,
+                &settings.integrator,
+                None,
+                work,
+            )?;
+            let e0 = system.equilibrium(mu)?[p];
+            let e1 = system.equilibrium(mu + hmu)?[p];
+            for i in 0..n {
+                a[(i, n + 1)] = (shifted.end[i] - end[i]) / hmu;
+            }
+            a[(n, n + 1)] = -(e1 - e0) / hmu;
+            let weights = scales.weights(n);
+            for j in 0..n + 2 {
+                a[(n + 1, j)] = tangent[j] * weights[j];
+            }
+        }
+    }
+    Ok((a, m))
+}
+
+/// The trivial multiplier's index: its eigenvector is the flow direction
+/// f(x0) (Seydel §7.4), so it is the eigenvector most nearly parallel to it.
+/// (Near a fold the radial multiplier approaches 1 too, so "the multiplier
+/// nearest 1" would be ambiguous there.)
+fn trivial_index(vectors: &[crate::linear::Eigenvector], velocity: &[f64]) -> usize {
+    let f_norm = velocity.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let alignment = |v: &crate::linear::Eigenvector| {
+        let (re, im) = v
+            .iter()
+            .zip(velocity)
+            .fold((0.0, 0.0), |(r, i), (c, f)| (r + c.0 * f, i + c.1 * f));
+        let v_norm = v.iter().map(|c| c.0 * c.0 + c.1 * c.1).sum::<f64>().sqrt();
+        re.hypot(im) / (v_norm * f_norm)
+    };
+    vectors
+        .iter()
+        .enumerate()
+        .max_by(|a, b| alignment(a.1).total_cmp(&alignment(b.1)))
+        .map_or(0, |(k, _)| k)
+}
+
+/// The orbit record, with the trivial multiplier split off.
+fn orbit(
+    mu: f64,
+    period: f64,
+    state: Vec<f64>,
+    amplitudes: Vec<f64>,
+    multipliers: &[crate::linear::Eigenvalue],
+    trivial: usize,
+    newton_iterations: usize,
+) -> Orbit {
+    let max_multiplier = multipliers
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != trivial)
+        .map(|(_, e)| e.re.hypot(e.im))
+        .fold(0.0, f64::max);
+    let t = multipliers.get(trivial);
+    Orbit {
+        parameter: mu,
+        period,
+        state,
+        amplitudes,
+        trivial_multiplier: Multiplier {
+            re: t.map_or(f64::NAN, |e| e.re),
+            im: t.map_or(f64::NAN, |e| e.im),
+        },
+        max_multiplier,
+        stable: max_multiplier < 1.0,
+        newton_iterations,
+    }
+}

@@ -1,0 +1,156 @@
+//! Shooting and pseudo-arclength continuation on the subcritical Hopf normal
+//! form (fold at μ = −1/4, r = sqrt(1/2)): the fold, both branches against
+//! the analytic radius, and the Floquet multipliers against the analytic ones.
+
+use hunting_dynamics::DynamicsError;
+use hunting_dynamics::nonlinear::{
+    BranchEnd, IntegratorSettings, ShootingSettings, ShootingStart, fold_by_shooting,
+};
+
+use super::normal_form::{Kind, NormalForm};
+
+/// Settings in the normal form's time unit (period 1 for ω = 2π).
+fn settings() -> ShootingSettings {
+    ShootingSettings {
+        integrator: IntegratorSettings {
+            rtol: 1e-10,
+            atol: 1e-12,
+            // 1000 samples per period: peak error < 1 − cos(π/1000) ≈ 5e-6 relative.
+            sample_interval: 1e-3,
+            ..IntegratorSettings::default()
+        },
+        // μ runs 0.1 → −0.25 → 0 and r 1.05 → 0.71 → 0.05: comparable in scaled units.
+        parameter_scale: Some(0.5),
+        // Spacing Δr ≤ 0.03 around the fold: the quadratic's error there is
+        // ≈ |μ'''| Δr³ / 6 = 17 · 2.7e-5 / 6 ≈ 8e-5 (μ = r⁴ − r², μ''' = 24 r).
+        max_step: 0.03,
+        initial_step: 0.02,
+        points_after_fold: 40,
+        ..ShootingSettings::default()
+    }
+}
+
+fn start(system: &NormalForm, mu: f64) -> ShootingStart {
+    let mut x = system.centre(mu).to_vec();
+    x[0] += 0.3;
+    // At μ = 0.1 the cycle attracts at rate |μ + 3r² − 5r⁴| ≈ 2.4 per unit time: 20 units settle it.
+    ShootingStart::by_simulation(system, mu, &x, 20.0, 5.0, &settings().integrator)
+        .expect("start by simulation")
+}
+
+#[test]
+fn the_start_by_simulation_has_the_period_of_the_normal_form() {
+    let system = NormalForm::shifted(Kind::Subcritical);
+    let s = start(&system, 0.1);
+    // θ' = ω = 2π: period 1; sampled crossings interpolated linearly, error ≪ the sample interval.
+    assert!((s.period - 1.0).abs() < 1e-4, "period {}", s.period);
+}
+
+#[test]
+fn shooting_finds_the_fold_and_both_branches_of_the_subcritical_normal_form() {
+    let system = NormalForm::shifted(Kind::Subcritical);
+    let result = fold_by_shooting(&system, &start(&system, 0.1), &settings()).expect("shooting");
+    let fold = result.fold.expect("a fold");
+    let gain = system.observable_gain(0);
+    eprintln!(
+        "fold μ = {:.6}, r = {:.5}, {} points, end {:?}, {} rhs evaluations",
+        fold.parameter,
+        fold.amplitude / gain,
+        result.branch.len(),
+        result.end,
+        result.stats.rhs_evaluations
+    );
+    // Kuznetsov §8.3: the cycles fold at μ = −1/4, r = sqrt(1/2).
+    assert!(
+        (fold.parameter + 0.25).abs() < 1e-3,
+        "fold at {}",
+        fold.parameter
+    );
+    assert!((fold.amplitude / gain - 0.5f64.sqrt()).abs() < 1e-2);
+    // Past the fold the unstable branch shrinks toward the Hopf point at μ = 0.
+    assert!(
+        matches!(result.end, BranchEnd::PastFold | BranchEnd::Collapsed),
+        "{:?}",
+        result.end
+    );
+
+    let mut unstable = 0;
+    for orbit in &result.branch {
+        let mu = orbit.parameter;
+        let r = orbit.amplitudes[0] / gain;
+        // Every point lies on μ = r⁴ − r² (cycles of r' = μr + r³ − r⁵);
+        // error budget: amplitude sampling 5e-6 relative, Newton 1e-8.
+        assert!((mu - (r.powi(4) - r * r)).abs() < 2e-5, "μ {mu}, r {r}");
+        // The other observables carry the same r times their gains.
+        for (k, gain_k) in [
+            (1, system.observable_gain(1)),
+            (2, system.observable_gain(3)),
+        ] {
+            assert!((orbit.amplitudes[k] / gain_k - r).abs() < 1e-4 * r.max(0.1));
+        }
+        // Period 2π/ω = 1 on every cycle of the normal form.
+        assert!((orbit.period - 1.0).abs() < 1e-7, "period {}", orbit.period);
+        // r(μ) of the branch the point is on (skipping the fold, where r(μ) is ill-conditioned).
+        if (mu + 0.25).abs() > 0.01 {
+            let root = (1.0 + 4.0 * mu).sqrt();
+            let analytic = if r * r > 0.5 {
+                ((1.0 + root) / 2.0).sqrt()
+            } else {
+                ((1.0 - root) / 2.0).sqrt()
+            };
+            assert!((r - analytic).abs() < 1e-4, "μ {mu}: r {r} vs {analytic}");
+        }
+        // Floquet multipliers: the trivial one is 1 (to the finite-difference
+        // error, rtol/fd_step ≈ 1e-4); the radial one is exp(λ T) with
+        // λ = μ + 3r² − 5r⁴, T = 1, the transverse ones e^−2 and e^−5.
+        let t = orbit.trivial_multiplier;
+        assert!(
+            (t.re - 1.0).abs() < 1e-3 && t.im.abs() < 1e-3,
+            "μ {mu}, r {r}, it {}: {t:?}, max {}",
+            orbit.newton_iterations,
+            orbit.max_multiplier
+        );
+        let lambda = mu + 3.0 * r * r - 5.0 * r.powi(4);
+        let expected = lambda.exp().max((-2.0f64).exp());
+        assert!(
+            (orbit.max_multiplier - expected).abs() < 1e-3,
+            "μ {mu}, r {r}: multiplier {} vs {expected}",
+            orbit.max_multiplier
+        );
+        if (r * r - 0.5).abs() > 0.01 {
+            assert_eq!(orbit.stable, r * r > 0.5, "μ {mu}, r {r}");
+        }
+        if !orbit.stable {
+            unstable += 1;
+        }
+    }
+    assert!(unstable >= 10, "{unstable} unstable points");
+}
+
+#[test]
+fn shooting_rejects_a_start_of_the_wrong_length_and_bad_settings() {
+    let system = NormalForm::new(Kind::Subcritical);
+    let bad = ShootingStart {
+        parameter: 0.1,
+        state: vec![1.0; 3],
+        period: 1.0,
+    };
+    assert!(matches!(
+        fold_by_shooting(&system, &bad, &settings()),
+        Err(DynamicsError::StateLength {
+            expected: 4,
+            found: 3
+        })
+    ));
+    let s = ShootingSettings {
+        fd_step: -1.0,
+        ..settings()
+    };
+    assert!(matches!(
+        fold_by_shooting(&system, &start(&system, 0.1), &s),
+        Err(DynamicsError::InvalidSetting {
+            field: "shooting.fd_step",
+            ..
+        })
+    ));
+}
