@@ -9,7 +9,11 @@
 //! equations plus tangent · (y − y_pred) = 0, which passes the fold where a
 //! natural-parameter continuation breaks down. Step control: halve after a
 //! failed correction, grow by `step_growth` after one that took ≤ 3 Newton
-//! iterations, stop below `min_step`.
+//! iterations, stop below `min_step`. When the fold is passed with a step
+//! cap above `fold_step`, the branch is recomputed from the point before it
+//! with the cap divided by 4, until the three points around the fold are
+//! spaced by at most `fold_step` (needed on the car, whose branch turns
+//! sharply at the fold).
 //!
 //! The fold is where μ along the branch turns from decreasing to increasing.
 //! It is located by the quadratic μ(a) through the three points around the
@@ -149,6 +153,10 @@ pub fn fold_by_shooting<S: ParametrisedSystem + ?Sized>(
     };
     let mut branch = vec![first, second];
     let mut fold_index: Option<usize> = None;
+    // Largest step now: `max_step`, cut by 4 each time a fold is passed with
+    // a step above `fold_step` (the branch is then recomputed from the point
+    // before the fold, so the three points around it are close).
+    let mut step_cap = settings.max_step;
     let end = loop {
         let k = branch.len();
         if let Some(i) = fold_index
@@ -206,13 +214,20 @@ pub fn fold_by_shooting<S: ParametrisedSystem + ?Sized>(
             return Err(stalled(b.parameter, k, ds, e));
         };
         if orbit.newton_iterations <= 3 {
-            ds = (ds * settings.step_growth).min(settings.max_step);
+            ds = (ds * settings.step_growth).min(step_cap);
         }
         let falling_before = b.parameter < a.parameter;
         let rising_now = orbit.parameter > b.parameter;
         branch.push(orbit);
         if fold_index.is_none() && falling_before && rising_now {
-            fold_index = Some(k - 1);
+            if step_cap > settings.fold_step && k >= 3 {
+                // Back to the point before the fold, finer steps.
+                branch.truncate(k - 1);
+                step_cap = (step_cap / 4.0).max(settings.min_step);
+                ds = ds.min(step_cap);
+            } else {
+                fold_index = Some(k - 1);
+            }
         }
     };
     let fold = fold_index.map(|i| locate_fold(&branch[i - 1], &branch[i], &branch[i + 1]));

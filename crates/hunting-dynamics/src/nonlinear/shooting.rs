@@ -78,6 +78,8 @@ pub struct ShootingSettings {
     /// Largest step, scaled. Default 0.1 (the fold is located by a quadratic
     /// through the three points around it, so its error shrinks with this).
     pub max_step: f64,
+    /// Largest step around the fold, scaled (continuation docs). Default 0.01.
+    pub fold_step: f64,
     /// Step growth after a point that converged in at most 3 iterations. Default 1.4.
     pub step_growth: f64,
     /// Most points on the branch. Default 200.
@@ -110,6 +112,7 @@ impl Default for ShootingSettings {
             min_step: 1e-4,
             max_step: 0.1,
             step_growth: 1.4,
+            fold_step: 0.01,
             max_points: 200,
             points_after_fold: 10,
             min_parameter: f64::NEG_INFINITY,
@@ -157,6 +160,7 @@ impl ShootingSettings {
         positive("shooting.initial_step", self.initial_step)?;
         positive("shooting.min_step", self.min_step)?;
         positive("shooting.max_step", self.max_step)?;
+        positive("shooting.fold_step", self.fold_step)?;
         if self.min_step > self.initial_step || self.initial_step > self.max_step {
             return Err(DynamicsError::InvalidSetting {
                 field: "shooting.initial_step",
@@ -479,7 +483,7 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             let (multipliers, vectors) = crate::linear::eigen(&monodromy, mu)?;
             let mut velocity = vec![0.0; n];
             system.rhs(mu, &x, &mut velocity)?;
-            let trivial = trivial_index(&vectors, &velocity);
+            let trivial = trivial_index(&multipliers, &vectors, &velocity);
             return Ok(orbit(
                 mu,
                 period,
@@ -588,11 +592,23 @@ fn newton_matrix<S: ParametrisedSystem + ?Sized>(
     Ok((a, m))
 }
 
-/// The trivial multiplier's index: its eigenvector is the flow direction
-/// f(x0) (Seydel §7.4), so it is the eigenvector most nearly parallel to it.
-/// (Near a fold the radial multiplier approaches 1 too, so "the multiplier
-/// nearest 1" would be ambiguous there.)
-fn trivial_index(vectors: &[crate::linear::Eigenvector], velocity: &[f64]) -> usize {
+/// Multipliers farther than this from 1 are never taken as the trivial one.
+/// Measured on the default car with rtol 1e-8 and fd_step 1e-5: the trivial
+/// multiplier from the finite-difference M lies within 0.92–1.14.
+const TRIVIAL_WINDOW: f64 = 0.25;
+
+/// The trivial multiplier's index: among the multipliers within
+/// `TRIVIAL_WINDOW` of 1, the one whose eigenvector is most nearly parallel
+/// to the flow direction f(x0) (Seydel §7.4); the one nearest 1 if none is
+/// that close. (Near a fold the radial multiplier approaches 1 too, so
+/// "nearest 1" alone is ambiguous there; the eigenvector alone picked wrong
+/// ones on the car, where f(x0) mixes components of different units.)
+fn trivial_index(
+    multipliers: &[crate::linear::Eigenvalue],
+    vectors: &[crate::linear::Eigenvector],
+    velocity: &[f64],
+) -> usize {
+    let distance = |e: &crate::linear::Eigenvalue| (e.re - 1.0).hypot(e.im);
     let f_norm = velocity.iter().map(|v| v * v).sum::<f64>().sqrt();
     let alignment = |v: &crate::linear::Eigenvector| {
         let (re, im) = v
@@ -602,11 +618,13 @@ fn trivial_index(vectors: &[crate::linear::Eigenvector], velocity: &[f64]) -> us
         let v_norm = v.iter().map(|c| c.0 * c.0 + c.1 * c.1).sum::<f64>().sqrt();
         re.hypot(im) / (v_norm * f_norm)
     };
-    vectors
-        .iter()
-        .enumerate()
-        .max_by(|a, b| alignment(a.1).total_cmp(&alignment(b.1)))
-        .map_or(0, |(k, _)| k)
+    let nearest = (0..multipliers.len())
+        .min_by(|&a, &b| distance(&multipliers[a]).total_cmp(&distance(&multipliers[b])))
+        .unwrap_or(0);
+    (0..multipliers.len())
+        .filter(|&k| distance(&multipliers[k]) < TRIVIAL_WINDOW)
+        .max_by(|&a, &b| alignment(&vectors[a]).total_cmp(&alignment(&vectors[b])))
+        .unwrap_or(nearest)
 }
 
 /// The orbit record, with the trivial multiplier split off.

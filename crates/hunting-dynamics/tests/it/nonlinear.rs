@@ -5,4 +5,5 @@ mod errors;
 mod fold;
 mod normal_form;
 mod shooting;
+mod shooting_car;
 mod simulate;
