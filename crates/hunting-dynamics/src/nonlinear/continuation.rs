@@ -9,7 +9,8 @@
 //! equations plus tangent · (y − y_pred) = 0, which passes the fold where a
 //! natural-parameter continuation breaks down. Step control: halve after a
 //! failed correction, grow by `step_growth` after one that took ≤ 3 Newton
-//! iterations, stop below `min_step`. When the fold is passed with a step
+//! iterations, stop below `min_step`; a corrected point farther than the
+//! step from its prediction counts as failed (it jumped to another branch). When the fold is passed with a step
 //! cap above `fold_step`, the branch is recomputed from the point before it
 //! with the cap divided by 4, until the three points around the fold are
 //! spaced by at most `fold_step` (needed on the car, whose branch turns
@@ -196,9 +197,22 @@ pub fn fold_by_shooting<S: ParametrisedSystem + ?Sized>(
                 predicted: &predicted,
             };
             match correct(system, guess, &closure, &scales, settings, &mut work) {
-                Ok(orbit) => {
+                // Accepted only near the prediction: a corrector that moved
+                // farther than the step itself has jumped to another branch
+                // (measured on the car in crosswind: past the sharp fold a
+                // long step converged onto the equilibrium, which satisfies
+                // the shooting equations with any period). Seydel §4.6.
+                Ok(orbit) if distance(&scaled(&orbit, &weights), &predicted, &weights) <= ds => {
                     accepted = Some(orbit);
                     break;
+                }
+                Ok(orbit) => {
+                    last_error = Some(DynamicsError::ShootingDiverged {
+                        parameter: orbit.parameter,
+                        iterations: orbit.newton_iterations,
+                        residual: distance(&scaled(&orbit, &weights), &predicted, &weights),
+                    });
+                    ds /= 2.0;
                 }
                 Err(e) => {
                     last_error = Some(e);
@@ -251,6 +265,16 @@ fn stalled(parameter: f64, points: usize, step: f64, source: DynamicsError) -> D
         step,
         source: Box::new(source),
     }
+}
+
+/// Euclidean distance between scaled `a` and raw `b` (scaled by `weights`).
+fn distance(a: &[f64], b: &[f64], weights: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .zip(weights)
+        .map(|((a, b), w)| (a - b * w).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// y = (x, T, μ) of an orbit in scaled coordinates.

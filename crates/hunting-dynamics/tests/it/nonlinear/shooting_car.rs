@@ -66,7 +66,24 @@ fn both_folds(aero: Aerodynamics, label: &str) -> (f64, f64, f64) {
     let shooting = car_settings(0.5 * vc);
     let result = fold_by_shooting(&system, &start, &shooting).expect("shooting");
     let shoot_time = clock.elapsed().as_secs_f64();
-    let fold = result.fold.expect("a fold by shooting");
+    for o in &result.branch {
+        eprintln!(
+            "  {:.3} km/h  A {:.3} mm  f {:.3} Hz  max|ρ| {:.4}  trivial {:.4}  stable {}  it {}",
+            o.parameter / KMH,
+            o.amplitudes[0] * 1e3,
+            1.0 / o.period,
+            o.max_multiplier,
+            o.trivial_multiplier.re,
+            o.stable,
+            o.newton_iterations
+        );
+    }
+    let Some(fold) = result.fold else {
+        panic!(
+            "{label}: no fold by shooting, continuation ended {:?}",
+            result.end
+        );
+    };
     eprintln!(
         "{label}: Vc {:.2} km/h; shooting fold {:.2} km/h (amplitude {:.2} mm, {} points, \
          {} rhs evaluations, {:.1} s); path following {:.2} km/h (by trend: {}, {:.1} s)",
@@ -83,18 +100,6 @@ fn both_folds(aero: Aerodynamics, label: &str) -> (f64, f64, f64) {
         ),
         path_time
     );
-    for o in &result.branch {
-        eprintln!(
-            "  {:.3} km/h  A {:.3} mm  f {:.3} Hz  max|ρ| {:.4}  trivial {:.4}  stable {}  it {}",
-            o.parameter / KMH,
-            o.amplitudes[0] * 1e3,
-            1.0 / o.period,
-            o.max_multiplier,
-            o.trivial_multiplier.re,
-            o.stable,
-            o.newton_iterations
-        );
-    }
     (vc, fold.parameter, vn_path)
 }
 
@@ -117,6 +122,16 @@ fn situation_a_shooting_fold_matches_path_following() {
 #[test]
 #[ignore = "≈ minutes: shooting continuation plus path following of the car"]
 fn situation_c_shooting_fold_is_below_the_linear_critical_speed() {
-    let (vc, shoot, _path) = both_folds(Aerodynamics::crosswind(10.7), "C");
+    let (vc, shoot, path) = both_folds(Aerodynamics::crosswind(10.7), "C");
     assert!(shoot < vc);
+    // The cycle exists down to the shooting fold, so path following from it
+    // cannot lose it above (resolution 1 km/h); it may keep it below, where
+    // the decay is too slow for `max_time` and the trend rule decides (measured:
+    // shooting 310.3 km/h, path following 304.5 km/h by trend).
+    assert!(
+        path <= shoot + 1.0 * KMH,
+        "{} vs {} km/h",
+        path / KMH,
+        shoot / KMH
+    );
 }
