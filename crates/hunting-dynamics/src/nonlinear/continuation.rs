@@ -24,6 +24,20 @@
 //! multipliers tell the branches apart: above the fold the stable cycle has
 //! all nontrivial multipliers inside the unit circle, past it one leaves
 //! through +1 (Kuznetsov §1.5, §4.3).
+//!
+//! Measured on the default car (tests/it/nonlinear/shooting_car.rs, rtol
+//! 1e-8, fd_step 1e-5, 2-core machine with two such runs at once):
+//! situation A, fold 251.02 km/h at 3.22 mm (path following 250.27 km/h),
+//! 26 points, 4.9e7 rhs evaluations, 534 s; situation C, fold 310.29 km/h at
+//! 1.38 mm, 0.25 km/h below the linear 310.54 km/h (path following 304.50
+//! km/h, decided by trend), 15 points, 6.2e6 rhs evaluations, 69 s. In C the
+//! stable branch is nearly flat (1.39 mm from 320 to 310.3 km/h) and turns
+//! sharply; the unstable branch runs almost vertically at 310.3–310.5 km/h
+//! down to the Hopf point with multipliers ≈ 1, which is why transients near
+//! it are so slow. On the car the finite-difference M is noisy (the trivial
+//! multiplier comes out 0.92–1.18 instead of 1), so `stable` is unreliable
+//! where the largest multiplier is within ≈ 0.2 of 1; the fold itself comes
+//! from the turn in μ, not from the multipliers.
 
 use std::time::Instant;
 
