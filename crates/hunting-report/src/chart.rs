@@ -220,7 +220,7 @@ fn draw<DB: DrawingBackend>(
     if any_label {
         c.configure_series_labels()
             .position(legend_at)
-            .background_style(WHITE.mix(0.9))
+            .background_style(WHITE.mix(style::LEGEND_OPACITY))
             .border_style(style::AXIS)
             .label_font((FONT, 14))
             .draw()

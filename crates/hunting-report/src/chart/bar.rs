@@ -115,7 +115,7 @@ fn draw<DB: DrawingBackend>(
     }
     f.configure_series_labels()
         .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
+        .background_style(WHITE.mix(style::LEGEND_OPACITY))
         .border_style(style::AXIS)
         .label_font((FONT, 14))
         .draw()

@@ -31,6 +31,8 @@ pub(crate) const GRID: RGBColor = RGBColor(215, 215, 215);
 pub(crate) const LIGHT_GRID: RGBColor = RGBColor(244, 244, 244);
 pub(crate) const AXIS: RGBColor = RGBColor(90, 90, 90);
 pub(crate) const MARKER: RGBColor = RGBColor(110, 110, 110);
+/// Opacity of the white legend background, the same on every chart.
+pub(crate) const LEGEND_OPACITY: f64 = 0.9;
 
 /// Registers the bundled font once; no system font lookup happens anywhere.
 pub(crate) fn ensure_font() -> Result<(), ReportError> {
