@@ -7,8 +7,12 @@
 //!   "linear":    { "speed_min_kmh": 50, "speed_max_kmh": 1600, "speed_step_kmh": 10, "tolerance_kmh": 0.1 },
 //!   "nonlinear": { "step_kmh": 10, "resolution_kmh": 1, "min_speed_kmh": 50, "max_speed_kmh": 1500,
 //!                  "start_speed_kmh": null, "start_margin": 0.05, "disturbance_mm": 8,
-//!                  "integrator": { "rtol": 1e-6, "atol": 1e-8 }, "classify": { "settle_time": 3 } } }
+//!                  "integrator": { "rtol": 1e-6, "atol": 1e-8 }, "classify": { "settle_time": 3 },
+//!                  "refine": "by_trend", "shooting": { "integrator": { "rtol": 1e-8 } } } }
 //! ```
+//! `refine` says when the path-following fold is refined by shooting and continuation
+//! (`refine_by_shooting`): `by_trend` (default) when a run at the bracket needed the
+//! end-of-time trend rule, `always`, or `never`; `shooting` holds `ShootingSettings` (SI).
 //! Defaults are those of `LinearSettings::default()` / `NonlinearSettings::default()` in the
 //! dynamics crate, which document their reasons.
 
@@ -21,14 +25,14 @@ use hunting_dynamics::contact::ContactTable;
 use hunting_dynamics::linear::RootLocus;
 use hunting_dynamics::nonlinear::{
     ClassifySettings, IntegratorSettings, MotionState, NonlinearResult, NonlinearSettings, Outcome,
-    nonlinear_critical_speed,
+    ShootingResult, ShootingSettings, nonlinear_critical_speed, refine_by_shooting,
 };
 use hunting_dynamics::vehicle::WheelRailParams;
 use hunting_dynamics::{
     Aerodynamics, Car, LinearOutcome, LinearResult, LinearSettings, VehicleParams,
     linear_critical_speed,
 };
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
 /// km/h → m/s.
@@ -68,6 +72,25 @@ pub struct NonlinearSpec {
     pub disturbance_mm: Option<f64>,
     pub integrator: Option<IntegratorSettings>,
     pub classify: Option<ClassifySettings>,
+    pub refine: Option<Refine>,
+    pub shooting: Option<ShootingSettings>,
+}
+
+/// When the path-following fold is refined by shooting.
+///
+/// Default `by_trend`: where both ends of the bracket settled by the amplitude
+/// criterion, path following is converged to its resolution (situation A of the
+/// default car: 250.3 km/h against 251.0 by shooting, and the step, tolerance and
+/// disturbance tests move it by < 1 km/h); where the trend rule decided, transients
+/// outlast the time limit and path following is low by up to 6 km/h (situation C:
+/// 304.5 against 310.3 km/h), which shooting does not depend on.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Refine {
+    #[default]
+    ByTrend,
+    Always,
+    Never,
 }
 
 impl SolverSpec {
@@ -79,7 +102,8 @@ impl SolverSpec {
         serde_json::from_value(value.clone()).context(
             "field `solver`: expected { vehicle?, linear?: {speed_min_kmh, speed_max_kmh, \
              speed_step_kmh, tolerance_kmh}, nonlinear?: {step_kmh, resolution_kmh, min_speed_kmh, \
-             max_speed_kmh, start_speed_kmh, start_margin, disturbance_mm, integrator, classify} }",
+             max_speed_kmh, start_speed_kmh, start_margin, disturbance_mm, integrator, classify, \
+             refine: \"by_trend\" | \"always\" | \"never\", shooting} }",
         )
     }
 
@@ -111,6 +135,20 @@ impl SolverSpec {
         }
     }
 
+    /// Shooting settings: the design's, else the defaults, with the continuation
+    /// stopped at the path-following range's lowest speed.
+    pub fn shooting_settings(&self) -> ShootingSettings {
+        let mut s = self.nonlinear.shooting.clone().unwrap_or_default();
+        if s.min_parameter == f64::NEG_INFINITY {
+            s.min_parameter = self.nonlinear_settings().min_parameter;
+        }
+        s
+    }
+
+    pub fn refine(&self) -> Refine {
+        self.nonlinear.refine.unwrap_or_default()
+    }
+
     /// The base vehicle: the file named by `vehicle`, or the built-in CRH2-type car.
     pub fn base_vehicle(&self) -> anyhow::Result<VehicleParams> {
         match &self.vehicle {
@@ -127,6 +165,8 @@ pub struct DynamicsSolver {
     base: VehicleParams,
     linear: LinearSettings,
     nonlinear: NonlinearSettings,
+    refine: Refine,
+    shooting: ShootingSettings,
     /// Contact tables by wheel/rail pair: a table takes ~0.5 s to build and the design
     /// factors rarely change the wheel/rail pair, so each is built once per run.
     tables: Mutex<Vec<(WheelRailParams, Arc<ContactTable>)>>,
@@ -144,10 +184,16 @@ impl DynamicsSolver {
         nonlinear
             .validate()
             .context("field `solver.nonlinear`: invalid settings")?;
+        let shooting = spec.shooting_settings();
+        shooting
+            .validate()
+            .context("field `solver.nonlinear.shooting`: invalid settings")?;
         Ok(DynamicsSolver {
             base,
             linear,
             nonlinear,
+            refine: spec.refine(),
+            shooting,
             tables: Mutex::new(Vec::new()),
         })
     }
@@ -161,6 +207,8 @@ impl DynamicsSolver {
             "vehicle": self.base,
             "linear": self.linear,
             "nonlinear": self.nonlinear,
+            "refine": self.refine,
+            "shooting": self.shooting,
             "units": "SI: speeds in m/s, lengths in m, times in s",
         })
     }
@@ -222,10 +270,15 @@ impl JobSolver for DynamicsSolver {
                 let linear_kmh = linear
                     .and_then(|v| v.get("critical_speed_kmh"))
                     .and_then(Value::as_f64);
-                let result =
-                    nonlinear_critical_speed(&car, linear_kmh.map(|v| v * KMH), &self.nonlinear)
-                        .map_err(|e| e.to_string())?;
-                nonlinear_output(&result, linear_kmh, &self.nonlinear)
+                let analysis = nonlinear_analysis(
+                    &car,
+                    linear_kmh.map(|v| v * KMH),
+                    &self.nonlinear,
+                    self.refine,
+                    &self.shooting,
+                )
+                .map_err(|e| e.to_string())?;
+                nonlinear_output(&analysis, linear_kmh, &self.nonlinear)
             }
         }
     }
@@ -294,13 +347,56 @@ pub fn linear_detail(rl: &RootLocus, max_real_part: &[f64]) -> Value {
     })
 }
 
+/// Path following and, when `refine` asks for it, shooting from its cycles.
+#[derive(Debug, Clone)]
+pub struct NonlinearAnalysis {
+    pub path: NonlinearResult,
+    /// `None`: not asked for; `Some(Err)`: shooting failed (the message), and
+    /// path following's fold stands.
+    pub shooting: Option<Result<ShootingResult, String>>,
+}
+
+impl NonlinearAnalysis {
+    /// The adopted nonlinear critical speed, m/s, and the method that gave it.
+    pub fn critical(&self) -> Option<(f64, &'static str)> {
+        if let Some(Ok(r)) = &self.shooting
+            && let Some(fold) = r.fold
+        {
+            return Some((fold.parameter, "shooting"));
+        }
+        self.path.critical().map(|v| (v, "path_following"))
+    }
+}
+
+/// Path following (seed §5), then shooting when `refine` says so. A shooting failure
+/// does not fail the analysis: path following's fold is kept and the error recorded.
+pub fn nonlinear_analysis(
+    car: &Car,
+    linear_critical: Option<f64>,
+    settings: &NonlinearSettings,
+    refine: Refine,
+    shooting: &ShootingSettings,
+) -> Result<NonlinearAnalysis, hunting_dynamics::DynamicsError> {
+    let path = nonlinear_critical_speed(car, linear_critical, settings)?;
+    let wanted = match (&path.outcome, refine) {
+        (Outcome::Critical { by_trend, .. }, Refine::ByTrend) => *by_trend,
+        (Outcome::Critical { .. }, Refine::Always) => true,
+        _ => false,
+    };
+    let shooting = wanted.then(|| {
+        refine_by_shooting(car, &path, linear_critical, shooting).map_err(|e| e.to_string())
+    });
+    Ok(NonlinearAnalysis { path, shooting })
+}
+
 /// The job record of a nonlinear result, speeds in km/h, amplitudes in m.
 pub fn nonlinear_output(
-    r: &NonlinearResult,
+    analysis: &NonlinearAnalysis,
     linear_kmh: Option<f64>,
     s: &NonlinearSettings,
 ) -> Result<JobOutput, String> {
-    let result = match &r.outcome {
+    let r = &analysis.path;
+    let mut result = match &r.outcome {
         Outcome::Critical {
             parameter,
             bracket,
@@ -310,6 +406,8 @@ pub fn nonlinear_output(
         } => json!({
             "critical_speed_kmh": parameter / KMH,
             "outcome": "critical",
+            "method": "path_following",
+            "path_following_kmh": parameter / KMH,
             // True when a run at the bracket ended undecided at classify.max_time and the
             // amplitude trend decided it: the fold is then less certain than the bracket says.
             "decided_by_trend": by_trend,
@@ -343,28 +441,58 @@ pub fn nonlinear_output(
             ));
         }
     };
+    let mut stats = serde_json::to_value(r.stats).map_err(|e| e.to_string())?;
+    match &analysis.shooting {
+        None => {}
+        Some(Err(e)) => result["shooting_error"] = json!(e),
+        Some(Ok(sh)) => {
+            stats["shooting"] = serde_json::to_value(sh.stats).map_err(|e| e.to_string())?;
+            let summary = json!({
+                "fold_kmh": sh.fold.map(|f| f.parameter / KMH),
+                "amplitude_at_fold_mm": sh.fold.map(|f| f.amplitude * 1e3),
+                "points": sh.branch.len(),
+                "end": sh.end,
+            });
+            result["shooting"] = summary;
+            if let Some(fold) = sh.fold {
+                // The orbit nearest the fold gives the frequency there.
+                let nearest = sh.branch.iter().min_by(|a, b| {
+                    (a.parameter - fold.parameter)
+                        .abs()
+                        .total_cmp(&(b.parameter - fold.parameter).abs())
+                });
+                result["critical_speed_kmh"] = json!(fold.parameter / KMH);
+                result["method"] = json!("shooting");
+                result["amplitude_at_fold_mm"] = json!(fold.amplitude * 1e3);
+                result["frequency_hz"] = json!(nearest.map(|o| 1.0 / o.period));
+            }
+        }
+    }
     Ok(JobOutput {
         result,
-        detail: Some(nonlinear_detail(r, linear_kmh)),
-        stats: serde_json::to_value(r.stats).map_err(|e| e.to_string())?,
+        detail: Some(nonlinear_detail(analysis, linear_kmh)),
+        stats,
     })
 }
 
-/// The bifurcation diagram (seed Fig. 3) as the report reads it.
-pub fn nonlinear_detail(r: &NonlinearResult, linear_kmh: Option<f64>) -> Value {
+/// The bifurcation diagram (seed Fig. 3) as the report reads it: the path-following
+/// runs, and the shooting branch when there is one.
+pub fn nonlinear_detail(analysis: &NonlinearAnalysis, linear_kmh: Option<f64>) -> Value {
+    let r = &analysis.path;
+    let named = |amplitudes: &[f64]| -> serde_json::Map<String, Value> {
+        r.observables
+            .iter()
+            .zip(amplitudes)
+            .map(|(name, a)| (name.clone(), json!(a)))
+            .collect()
+    };
     let points: Vec<Value> = r
         .bifurcation
         .iter()
         .map(|p| {
-            let amplitudes: serde_json::Map<String, Value> = r
-                .observables
-                .iter()
-                .zip(&p.amplitudes)
-                .map(|(name, a)| (name.clone(), json!(a)))
-                .collect();
             json!({
                 "speed_kmh": p.parameter / KMH,
-                "amplitudes_m": amplitudes,
+                "amplitudes_m": named(&p.amplitudes),
                 "frequency_hz": p.frequency,
                 "flange_contact": p.flange_contact,
                 "state": match p.state { MotionState::LimitCycle => "limit_cycle", MotionState::Decayed => "decayed" },
@@ -373,7 +501,25 @@ pub fn nonlinear_detail(r: &NonlinearResult, linear_kmh: Option<f64>) -> Value {
             })
         })
         .collect();
-    json!({ "bifurcation": points, "linear_critical_speed_kmh": linear_kmh })
+    let mut detail = json!({ "bifurcation": points, "linear_critical_speed_kmh": linear_kmh });
+    if let Some(Ok(sh)) = &analysis.shooting {
+        let orbits: Vec<Value> = sh
+            .branch
+            .iter()
+            .map(|o| {
+                json!({
+                    "speed_kmh": o.parameter / KMH,
+                    "amplitudes_m": named(&o.amplitudes),
+                    "frequency_hz": 1.0 / o.period,
+                    "max_multiplier": o.max_multiplier,
+                    "stable": o.stable,
+                })
+            })
+            .collect();
+        detail["shooting_branch"] = json!(orbits);
+        detail["shooting_fold_kmh"] = json!(sh.fold.map(|f| f.parameter / KMH));
+    }
+    detail
 }
 
 /// `vehicle.json` for the results directory: every parameter with value, unit and source.
@@ -390,4 +536,120 @@ pub fn write_vehicle_json(params: &VehicleParams, dir: &Path) -> anyhow::Result<
     let path = dir.join("vehicle.json");
     let text = serde_json::to_string_pretty(&entries)?;
     std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use hunting_dynamics::nonlinear::{BranchEnd, Fold, Multiplier, Orbit, RunStats};
+
+    use super::*;
+
+    fn path(by_trend: bool) -> NonlinearResult {
+        NonlinearResult {
+            outcome: Outcome::Critical {
+                parameter: 300.0 * KMH,
+                bracket: [299.5 * KMH, 300.5 * KMH],
+                amplitude: 1e-3,
+                frequency: Some(1.4),
+                by_trend,
+            },
+            observables: vec!["wheelset1.y".into()],
+            bifurcation: Vec::new(),
+            stats: RunStats::default(),
+        }
+    }
+
+    fn orbit(speed_kmh: f64, stable: bool) -> Orbit {
+        Orbit {
+            parameter: speed_kmh * KMH,
+            period: 0.8,
+            state: Vec::new(),
+            amplitudes: vec![1.2e-3],
+            trivial_multiplier: Multiplier { re: 1.0, im: 0.0 },
+            max_multiplier: if stable { 0.9 } else { 1.1 },
+            stable,
+            newton_iterations: 2,
+            mesh_steps: 200,
+        }
+    }
+
+    fn shooting(fold_kmh: f64) -> ShootingResult {
+        ShootingResult {
+            fold: Some(Fold {
+                parameter: fold_kmh * KMH,
+                amplitude: 1.2e-3,
+                lowest_computed: (fold_kmh + 0.01) * KMH,
+            }),
+            end: BranchEnd::PastFold,
+            observables: vec!["wheelset1.y".into()],
+            branch: vec![
+                orbit(306.0, true),
+                orbit(fold_kmh + 0.01, true),
+                orbit(fold_kmh + 0.02, false),
+            ],
+            stats: RunStats::default(),
+        }
+    }
+
+    fn close(value: &Value, expected: f64) -> bool {
+        value.as_f64().is_some_and(|v| (v - expected).abs() < 1e-9)
+    }
+
+    #[test]
+    fn a_shooting_fold_is_the_reported_speed_and_path_following_is_kept_beside_it() {
+        let analysis = NonlinearAnalysis {
+            path: path(true),
+            shooting: Some(Ok(shooting(305.0))),
+        };
+        assert_eq!(analysis.critical().map(|c| c.1), Some("shooting"));
+        let out = nonlinear_output(&analysis, Some(310.0), &NonlinearSettings::default()).unwrap();
+        let r = &out.result;
+        assert_eq!(r["method"], "shooting");
+        assert!(close(&r["critical_speed_kmh"], 305.0), "{r}");
+        assert!(close(&r["path_following_kmh"], 300.0), "{r}");
+        assert_eq!(r["decided_by_trend"], true);
+        assert_eq!(r["shooting"]["points"], 3);
+        assert!(close(&r["frequency_hz"], 1.0 / 0.8), "{r}");
+        let detail = out.detail.unwrap();
+        let stable: Vec<bool> = detail["shooting_branch"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|o| o["stable"].as_bool().unwrap())
+            .collect();
+        assert_eq!(stable, [true, true, false]);
+        assert!(close(&detail["shooting_fold_kmh"], 305.0));
+    }
+
+    #[test]
+    fn a_failed_shooting_keeps_path_following_and_records_why() {
+        let analysis = NonlinearAnalysis {
+            path: path(true),
+            shooting: Some(Err("continuation stalled".into())),
+        };
+        let out = nonlinear_output(&analysis, Some(310.0), &NonlinearSettings::default()).unwrap();
+        let r = &out.result;
+        assert_eq!(r["method"], "path_following");
+        assert!(close(&r["critical_speed_kmh"], 300.0), "{r}");
+        assert_eq!(r["shooting_error"], "continuation stalled");
+        assert!(out.detail.unwrap().get("shooting_branch").is_none());
+    }
+
+    #[test]
+    fn refine_setting_reads_its_three_words_and_rejects_others() {
+        for (word, refine) in [
+            ("by_trend", Refine::ByTrend),
+            ("always", Refine::Always),
+            ("never", Refine::Never),
+        ] {
+            let spec = SolverSpec::from_value(&json!({ "nonlinear": { "refine": word } })).unwrap();
+            assert_eq!(spec.refine(), refine);
+        }
+        let err =
+            SolverSpec::from_value(&json!({ "nonlinear": { "refine": "sometimes" } })).unwrap_err();
+        assert!(format!("{err:#}").contains("sometimes"), "{err:#}");
+        let spec =
+            SolverSpec::from_value(&json!({ "nonlinear": { "min_speed_kmh": 72 } })).unwrap();
+        assert!((spec.shooting_settings().min_parameter - 20.0).abs() < 1e-12);
+    }
 }

@@ -268,6 +268,7 @@ pub fn results_table(
     let mut levels: Vec<Vec<u32>> = vec![Vec::new(); design.factors.len()];
     let mut speed: [Vec<Option<f64>>; 2] = [Vec::new(), Vec::new()];
     let mut outcome: [Vec<Option<String>>; 2] = [Vec::new(), Vec::new()];
+    let mut method: [Vec<Option<String>>; 2] = [Vec::new(), Vec::new()];
     let mut status: [Vec<&str>; 2] = [Vec::new(), Vec::new()];
     for c in &design.cases {
         for s in &design.situations {
@@ -295,6 +296,12 @@ pub fn results_table(
                         .and_then(Value::as_str)
                         .map(str::to_string),
                 );
+                // Which method gave the speed, when the solver says (optional field).
+                method[a].push(
+                    ok.and_then(|v| v.get("method"))
+                        .and_then(Value::as_str)
+                        .map(str::to_string),
+                );
                 status[a].push(match record.map(|r| r.status) {
                     Some(JobStatus::Ok) => "ok",
                     Some(JobStatus::Failed) => "failed",
@@ -319,6 +326,10 @@ pub fn results_table(
         columns.push(Column::new(
             format!("{prefix}_outcome").into(),
             std::mem::take(&mut outcome[a]),
+        ));
+        columns.push(Column::new(
+            format!("{prefix}_method").into(),
+            std::mem::take(&mut method[a]),
         ));
         columns.push(Column::new(
             format!("{prefix}_status").into(),

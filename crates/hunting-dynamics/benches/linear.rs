@@ -33,6 +33,12 @@ fn benches(c: &mut Criterion) {
         b.iter(|| linear_critical_speed(&windy, &settings).unwrap())
     });
     group.finish();
+    // The same right-hand side after faer's AVX eigenvalue kernels have run in this
+    // process: equal to `rhs` when built for the native CPU (.cargo/config.toml), 1.9×
+    // slower with the baseline x86-64 build (AVX–SSE transition penalty).
+    c.bench_function("rhs after a linear analysis", |b| {
+        b.iter(|| windy.rhs(black_box(v), black_box(&x), &mut dx).unwrap())
+    });
 }
 
 criterion_group!(linear, benches);

@@ -246,6 +246,44 @@ pub enum DynamicsError {
         settle_time: f64,
         end_time: f64,
     },
+    /// The orbit shooting started from is not stable, so it is not the
+    /// attractor that time integration found there.
+    #[error(
+        "shooting start at parameter {parameter} is not a stable periodic orbit (largest \
+         Floquet multiplier {multiplier:.4}): the motion there is not a stable periodic cycle"
+    )]
+    UnstableStart { parameter: f64, multiplier: f64 },
+    /// The continuation used up its budget of right-hand-side evaluations.
+    #[error(
+        "shooting continuation stopped at parameter {parameter} after {points} points: \
+         {evaluations} right-hand-side evaluations exceed the budget (shooting.max_rhs_evaluations)"
+    )]
+    ShootingBudget {
+        parameter: f64,
+        points: usize,
+        evaluations: u64,
+    },
+    /// No complex pair to start the Hopf branch from.
+    #[error(
+        "no complex eigenvalue pair of the Jacobian at parameter {parameter} to start a Hopf branch"
+    )]
+    NoHopfPair { parameter: f64 },
+    /// The fold shooting found is not the hunting fold below the linear critical speed.
+    #[error(
+        "shooting fold at parameter {fold} lies above the linear critical speed {linear} \
+         (margin {margin}): not the fold of the hunting cycle born at the Hopf point"
+    )]
+    FoldAboveHopf { fold: f64, linear: f64, margin: f64 },
+    /// Continuation ended without passing a fold of the branch.
+    #[error(
+        "no fold of limit cycles on the branch from parameter {start_parameter}: continuation \
+         ended ({end}) with the lowest parameter {lowest_parameter}"
+    )]
+    NoFold {
+        start_parameter: f64,
+        end: String,
+        lowest_parameter: f64,
+    },
     /// Continuation could not make a step of at least the minimum size.
     #[error(
         "continuation stalled at parameter {parameter} after {points} points \

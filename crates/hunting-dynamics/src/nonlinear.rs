@@ -19,10 +19,14 @@
 //! - [`simulate`]: a time history from a disturbance.
 //! - [`fold_by_shooting`]: the second method — periodic orbits by single
 //!   shooting (Newton on (x0, T) with a Poincaré-section phase condition and
-//!   a finite-difference monodromy matrix), pseudo-arclength continuation
-//!   through the fold, Floquet multipliers for stability; started from a
-//!   cycle found by time integration ([`ShootingStart::by_simulation`]). It
-//!   does not depend on slow transients near the fold, unlike path following.
+//!   the monodromy matrix by finite differences of a smooth fixed-mesh period
+//!   map), pseudo-arclength continuation through the fold, Floquet
+//!   multipliers for stability; started from a cycle found by time
+//!   integration ([`ShootingStart::by_simulation`]). It does not depend on
+//!   slow transients near the fold, unlike path following.
+//!   [`fold_from_hopf`] starts the same continuation at the Hopf point from
+//!   the critical eigenvector; [`refine_by_shooting`] tries that on the car,
+//!   then path following's cycles.
 //!
 //! Classification of one run (at one parameter value): after
 //! `settle_time`, windows of length `window` give the amplitude
@@ -63,9 +67,9 @@
 //!
 //! [`DynamicsError`]: crate::DynamicsError
 
-pub use car::{CarSystem, nonlinear_critical_speed};
+pub use car::{CarSystem, nonlinear_critical_speed, refine_by_shooting};
 pub use classify::MotionState;
-pub use continuation::{BranchEnd, Fold, ShootingResult, fold_by_shooting};
+pub use continuation::{BranchEnd, Fold, ShootingResult, fold_by_shooting, fold_from_hopf};
 pub use path_following::follow_branch;
 pub use ramp::{RampResult, RampSample, ramp};
 pub use result::{BranchPoint, NonlinearResult, Outcome, RunStats};
@@ -77,6 +81,7 @@ pub use system::{Observable, ParametrisedSystem};
 mod car;
 mod classify;
 mod continuation;
+mod flow_map;
 mod integrator;
 mod path_following;
 mod ramp;

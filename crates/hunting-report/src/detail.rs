@@ -59,12 +59,37 @@ pub struct BifurcationPoint {
     #[serde(default)]
     pub flange_contact: bool,
     pub state: BranchState,
+    /// The run ended undecided at the time limit and the amplitude trend decided it.
+    #[serde(default)]
+    pub decided_by_trend: bool,
+}
+
+/// One periodic orbit of the shooting continuation (in continuation order: the
+/// stable branch first, then past the fold the unstable one).
+#[derive(Debug, Clone, Deserialize)]
+pub struct ShootingOrbit {
+    /// Running speed in km/h.
+    pub speed_kmh: f64,
+    /// Lateral amplitude of each body in m.
+    pub amplitudes_m: BTreeMap<String, f64>,
+    #[serde(default)]
+    pub frequency_hz: Option<f64>,
+    /// Largest modulus of the nontrivial Floquet multipliers.
+    #[serde(default)]
+    pub max_multiplier: Option<f64>,
+    pub stable: bool,
 }
 
 /// Detail of a nonlinear job.
 #[derive(Debug, Clone, Deserialize)]
 pub struct NonlinearDetail {
     pub bifurcation: Vec<BifurcationPoint>,
+    /// The branch of periodic orbits by shooting, when the fold was refined by it.
+    #[serde(default)]
+    pub shooting_branch: Vec<ShootingOrbit>,
+    /// The fold by shooting in km/h.
+    #[serde(default)]
+    pub shooting_fold_kmh: Option<f64>,
     /// The linear critical speed in km/h, when the runner knows it.
     #[serde(default)]
     pub linear_critical_speed_kmh: Option<f64>,

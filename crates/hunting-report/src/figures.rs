@@ -363,10 +363,11 @@ fn linear_detail_figures(
     Ok(out)
 }
 
-/// Which body's amplitude the bifurcation diagram shows: the leading wheelset when recorded.
+/// Which body's amplitude the bifurcation diagram shows: the leading wheelset when recorded
+/// (`wheelset1.y` from the runner, `wheelset_1` in older files), as in the seed's Fig. 3.
 fn amplitude_body(keys: &[&String]) -> Option<String> {
     keys.iter()
-        .find(|k| k.as_str() == "wheelset_1")
+        .find(|k| matches!(k.as_str(), "wheelset1.y" | "wheelset_1"))
         .or_else(|| keys.first())
         .map(|k| k.to_string())
 }
@@ -398,16 +399,17 @@ fn bifurcation_figure(
             series.push(no_data(s));
             continue;
         };
+        // Runs the trend rule decided (undecided at the time limit: slow transients near the
+        // fold) are drawn as markers of their own, not joined into the branch.
+        let amplitude = |p: &crate::detail::BifurcationPoint| match p.state {
+            BranchState::LimitCycle => p.amplitudes_m.get(b).copied().unwrap_or(f64::NAN),
+            BranchState::Decayed => 0.0,
+        } * 1000.0;
         let mut branch: Vec<(f64, f64, BranchState)> = det
             .bifurcation
             .iter()
-            .map(|p| {
-                let amp = match p.state {
-                    BranchState::LimitCycle => p.amplitudes_m.get(b).copied().unwrap_or(f64::NAN),
-                    BranchState::Decayed => 0.0,
-                };
-                (p.speed_kmh, amp * 1000.0, p.state)
-            })
+            .filter(|p| !p.decided_by_trend)
+            .map(|p| (p.speed_kmh, amplitude(p), p.state))
             .collect();
         branch.sort_by(|a, b| a.0.total_cmp(&b.0));
         // The decayed (zero) solution and the limit-cycle branch are separate attractors: a
@@ -424,6 +426,56 @@ fn bifurcation_figure(
             points: pts,
             style: SeriesStyle::LineAndPoints,
         });
+        let by_trend: Vec<(f64, f64)> = det
+            .bifurcation
+            .iter()
+            .filter(|p| p.decided_by_trend)
+            .map(|p| (p.speed_kmh, amplitude(p)))
+            .collect();
+        if !by_trend.is_empty() {
+            series.push(Series {
+                label: format!("{} path following, decided by trend", s.name),
+                points: by_trend,
+                style: SeriesStyle::Points,
+            });
+        }
+        // The shooting branch in continuation order (from the Hopf point the unstable cycles
+        // come first, from a simulated cycle the stable ones): solid where stable, dashed where
+        // unstable; where stability changes the point is in both, so the two lines join, and a
+        // non-finite point separates runs of the same kind.
+        if !det.shooting_branch.is_empty() {
+            let point = |o: &crate::detail::ShootingOrbit| {
+                (
+                    o.speed_kmh,
+                    o.amplitudes_m.get(b).copied().unwrap_or(f64::NAN) * 1000.0,
+                )
+            };
+            let orbits = &det.shooting_branch;
+            let mut lines = [Vec::new(), Vec::new()]; // [stable, unstable]
+            for (i, o) in orbits.iter().enumerate() {
+                let kind = usize::from(!o.stable);
+                if i > 0 && orbits[i - 1].stable != o.stable {
+                    // Close the previous run at this point and open this run at the previous one.
+                    lines[1 - kind].push(point(o));
+                    lines[1 - kind].push((f64::NAN, f64::NAN));
+                    lines[kind].push(point(&orbits[i - 1]));
+                }
+                lines[kind].push(point(o));
+            }
+            let [stable, unstable] = lines;
+            for (points, word, style) in [
+                (stable, "stable", SeriesStyle::Line),
+                (unstable, "unstable", SeriesStyle::Dashed),
+            ] {
+                if points.iter().any(|p| p.0.is_finite()) {
+                    series.push(Series {
+                        label: format!("{} shooting, {word} cycle", s.name),
+                        points,
+                        style,
+                    });
+                }
+            }
+        }
         let vc = det
             .linear_critical_speed_kmh
             .or_else(|| results.response(case, &s.name, "linear").speed_kmh());

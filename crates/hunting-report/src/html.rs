@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use crate::analysis::anova::POOL_BELOW_PERCENT;
 use crate::analysis::{Analysis, ResponseAnalysis};
 use crate::figures::Figure;
-use crate::results::{Response, Results};
+use crate::results::{JobStatus, Response, Results};
 
 /// Escapes text for HTML element content and attribute values.
 pub fn escape(s: &str) -> String {
@@ -61,10 +61,11 @@ pub fn render(results: &Results, analysis: &Analysis, figures: &[Figure]) -> Str
     );
     let _ = writeln!(h, "<h1>Hunting stability report: {}</h1>", escape(&title));
     h.push_str("<div id=\"load-check\"></div>\n");
-    h.push_str("<nav><a href=\"#run\">What was run</a><a href=\"#results\">Results</a><a href=\"#range\">Range analysis</a><a href=\"#level-means\">Level means</a><a href=\"#anova\">ANOVA</a><a href=\"#signal-noise\">S/N</a><a href=\"#best\">Best levels</a><a href=\"#ranking\">Ranking across situations</a><a href=\"#charts\">Detail charts</a><a href=\"#data\">Data</a></nav>\n");
+    h.push_str("<nav><a href=\"#run\">What was run</a><a href=\"#results\">Results</a><a href=\"#methods\">Nonlinear methods</a><a href=\"#range\">Range analysis</a><a href=\"#level-means\">Level means</a><a href=\"#anova\">ANOVA</a><a href=\"#signal-noise\">S/N</a><a href=\"#best\">Best levels</a><a href=\"#ranking\">Ranking across situations</a><a href=\"#charts\">Detail charts</a><a href=\"#data\">Data</a></nav>\n");
 
     run_section(&mut h, results);
     results_section(&mut h, results);
+    methods_section(&mut h, results);
     range_section(&mut h, results, analysis, figures);
     level_means_section(&mut h, results, analysis, figures);
     anova_section(&mut h, results, analysis);
@@ -284,6 +285,77 @@ fn results_section(h: &mut String, results: &Results) {
         );
         for p in &problems {
             let _ = writeln!(h, "<li>{}</li>", escape(p));
+        }
+        h.push_str("</ul>\n");
+    }
+    h.push_str("</section>\n");
+}
+
+/// How each nonlinear critical speed was obtained: path following alone, or refined by
+/// shooting (and by how much), per situation; shooting failures listed.
+fn methods_section(h: &mut String, results: &Results) {
+    let d = &results.design;
+    if !d.analyses.iter().any(|a| a == "nonlinear") {
+        return;
+    }
+    h.push_str("<section id=\"methods\">\n<h2>Nonlinear methods</h2>\n<p>Each nonlinear critical speed comes from path following by time integration (the seed's §5). Where a run at the bracket ended undecided at the time limit and the amplitude trend decided it (“by trend”: the fold lies close to the Hopf point and transients outlast the simulation), the fold is refined by shooting and pseudo-arclength continuation of the periodic orbits, which does not depend on transients; the shooting fold is then the reported speed. Δ = shooting − path following.</p>\n<table><tr><th>Situation</th><th>Jobs with a speed</th><th>Path following</th><th>By trend</th><th>Refined by shooting</th><th>Shooting failed</th><th>Δ mean</th><th>Δ min</th><th>Δ max</th></tr>\n");
+    let mut failures = Vec::new();
+    for s in &d.situations {
+        let (mut with_speed, mut path, mut trend, mut shot, mut failed) = (0, 0, 0, 0, 0);
+        let mut deltas = Vec::new();
+        for c in &d.cases {
+            let Some(job) = results
+                .jobs
+                .get(&(c.case, s.name.clone(), "nonlinear".to_string()))
+            else {
+                continue;
+            };
+            let Some(r) = job.result.as_ref().filter(|_| job.status == JobStatus::Ok) else {
+                continue;
+            };
+            let Some(v) = r.critical_speed_kmh else {
+                continue;
+            };
+            with_speed += 1;
+            if r.decided_by_trend == Some(true) {
+                trend += 1;
+            }
+            match r.method.as_deref() {
+                Some("shooting") => {
+                    shot += 1;
+                    if let Some(p) = r.path_following_kmh {
+                        deltas.push(v - p);
+                    }
+                }
+                _ => path += 1,
+            }
+            if let Some(e) = &r.shooting_error {
+                failed += 1;
+                failures.push(format!("case {}, situation {}: {e}", c.case, s.name));
+            }
+        }
+        let stat = |f: fn(f64, f64) -> f64, init: f64| {
+            (!deltas.is_empty()).then(|| deltas.iter().copied().fold(init, f))
+        };
+        let mean = (!deltas.is_empty()).then(|| deltas.iter().sum::<f64>() / deltas.len() as f64);
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td>{with_speed}</td><td>{path}</td><td>{trend}</td><td>{shot}</td><td>{failed}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            escape(&s.name),
+            fmt_opt(mean, 2),
+            fmt_opt(stat(f64::min, f64::INFINITY), 2),
+            fmt_opt(stat(f64::max, f64::NEG_INFINITY), 2),
+        );
+    }
+    h.push_str("</table>\n");
+    if !failures.is_empty() {
+        let _ = writeln!(
+            h,
+            "<h3>Shooting failures ({}): path following stands</h3>\n<ul>",
+            failures.len()
+        );
+        for f in &failures {
+            let _ = writeln!(h, "<li>{}</li>", escape(f));
         }
         h.push_str("</ul>\n");
     }

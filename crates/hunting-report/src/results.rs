@@ -143,6 +143,18 @@ pub struct JobResult {
     /// Hunting frequency at the critical speed in Hz.
     #[serde(default)]
     pub frequency_hz: Option<f64>,
+    /// Nonlinear: `path_following` or `shooting`, the method that gave `critical_speed_kmh`.
+    #[serde(default)]
+    pub method: Option<String>,
+    /// Nonlinear: the fold by path following in km/h (also when shooting refined it).
+    #[serde(default)]
+    pub path_following_kmh: Option<f64>,
+    /// Nonlinear: whether path following needed its end-of-time trend rule.
+    #[serde(default)]
+    pub decided_by_trend: Option<bool>,
+    /// Nonlinear: why shooting failed, when it was tried and path following stands.
+    #[serde(default)]
+    pub shooting_error: Option<String>,
 }
 
 /// Job status as the runner records it.

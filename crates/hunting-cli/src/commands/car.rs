@@ -7,13 +7,12 @@ use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 use hunting_dynamics::nonlinear::{
-    CarSystem, InitialState, IntegratorSettings, MotionState, Outcome, nonlinear_critical_speed,
-    simulate,
+    CarSystem, InitialState, IntegratorSettings, MotionState, Outcome, simulate,
 };
 use hunting_dynamics::{Car, LinearOutcome, VehicleParams, linear_critical_speed};
 
 use crate::charts;
-use crate::solver::{SolverSpec, aerodynamics};
+use crate::solver::{SolverSpec, aerodynamics, nonlinear_analysis};
 
 /// km/h → m/s.
 const KMH: f64 = 1.0 / 3.6;
@@ -219,7 +218,8 @@ pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> 
     Ok(ExitCode::SUCCESS)
 }
 
-/// `hunting nonlinear`: nonlinear critical speed by path following and the bifurcation diagram.
+/// `hunting nonlinear`: nonlinear critical speed by path following (refined by shooting per
+/// the settings' `refine`) and the bifurcation diagram.
 pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> {
     let spec = args.spec()?;
     let params = args.params(&spec)?;
@@ -227,8 +227,15 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     let linear =
         linear_critical_speed(&car, &spec.linear_settings()).context("linear critical speed")?;
     let vc = linear.outcome.critical_speed();
-    let r = nonlinear_critical_speed(&car, vc, &spec.nonlinear_settings())
-        .context("nonlinear critical speed")?;
+    let analysis = nonlinear_analysis(
+        &car,
+        vc,
+        &spec.nonlinear_settings(),
+        spec.refine(),
+        &spec.shooting_settings(),
+    )
+    .context("nonlinear critical speed")?;
+    let r = &analysis.path;
     writeln!(out, "situation: {}", args.situation())?;
     match vc {
         Some(v) => writeln!(out, "linear critical speed: {:.1} km/h", v / KMH)?,
@@ -249,7 +256,7 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             };
             writeln!(
                 out,
-                "nonlinear critical speed: {:.1} km/h (bracket {:.1}–{:.1} km/h{caveat})",
+                "path following: {:.1} km/h (bracket {:.1}–{:.1} km/h{caveat})",
                 parameter / KMH,
                 bracket[0] / KMH,
                 bracket[1] / KMH
@@ -276,9 +283,39 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     }
     writeln!(
         out,
-        "work: {} rhs evaluations, {} steps, {:.0} s simulated, {:.1} s wall",
+        "path-following work: {} rhs evaluations, {} steps, {:.0} s simulated, {:.1} s wall",
         r.stats.rhs_evaluations, r.stats.steps_accepted, r.stats.simulated_time, r.stats.wall_time
     )?;
+    match &analysis.shooting {
+        None => writeln!(out, "shooting: not run (refine = {:?})", spec.refine())?,
+        Some(Err(e)) => writeln!(out, "shooting failed, path following stands: {e}")?,
+        Some(Ok(sh)) => {
+            match sh.fold {
+                Some(f) => writeln!(
+                    out,
+                    "shooting: fold at {:.2} km/h, amplitude {:.2} mm ({} orbits, continuation \
+                     ended {:?})",
+                    f.parameter / KMH,
+                    f.amplitude * 1e3,
+                    sh.branch.len(),
+                    sh.end
+                )?,
+                None => writeln!(out, "shooting: no fold (continuation ended {:?})", sh.end)?,
+            }
+            writeln!(
+                out,
+                "shooting work: {} rhs evaluations, {:.1} s wall",
+                sh.stats.rhs_evaluations, sh.stats.wall_time
+            )?;
+        }
+    }
+    if let Some((v, method)) = analysis.critical() {
+        writeln!(
+            out,
+            "nonlinear critical speed: {:.1} km/h ({method})",
+            v / KMH
+        )?;
+    }
     let dir = args.out_dir()?;
     let mut pts: Vec<_> = r.bifurcation.iter().collect();
     pts.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
@@ -313,7 +350,7 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     cols.extend(amps.iter().map(|a| a.as_slice()));
     let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
     charts::write_csv(&dir.join("bifurcation.csv"), &header_refs, &cols)?;
-    let series = r
+    let mut series: Vec<_> = r
         .observables
         .iter()
         .zip(&amps)
@@ -324,11 +361,45 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             s
         })
         .collect();
+    if let Some(Ok(sh)) = &analysis.shooting {
+        let mut orbits: Vec<_> = sh.branch.iter().collect();
+        orbits.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+        let sv: Vec<f64> = orbits.iter().map(|o| o.parameter / KMH).collect();
+        let stable: Vec<f64> = orbits
+            .iter()
+            .map(|o| f64::from(u8::from(o.stable)))
+            .collect();
+        let freq: Vec<f64> = orbits.iter().map(|o| 1.0 / o.period).collect();
+        let rho: Vec<f64> = orbits.iter().map(|o| o.max_multiplier).collect();
+        let amp: Vec<Vec<f64>> = (0..r.observables.len())
+            .map(|j| {
+                orbits
+                    .iter()
+                    .map(|o| o.amplitudes.get(j).copied().unwrap_or(f64::NAN) * 1e3)
+                    .collect()
+            })
+            .collect();
+        let mut header = vec![
+            "speed_kmh".to_string(),
+            "stable".to_string(),
+            "frequency_hz".to_string(),
+            "max_floquet_multiplier".to_string(),
+        ];
+        header.extend(r.observables.iter().map(|o| format!("{o}_amplitude_mm")));
+        let mut cols: Vec<&[f64]> = vec![&sv, &stable, &freq, &rho];
+        cols.extend(amp.iter().map(|a| a.as_slice()));
+        let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
+        charts::write_csv(&dir.join("shooting_branch.csv"), &header_refs, &cols)?;
+        if let Some(primary) = amp.first() {
+            let name = r.observables.first().map_or("primary", String::as_str);
+            series.push(charts::line(&format!("{name} (shooting)"), &sv, primary));
+        }
+    }
     let mut markers = Vec::new();
     if let Some(v) = vc {
         markers.push((v / KMH, "linear V_c".to_string()));
     }
-    if let Some(v) = r.critical() {
+    if let Some((v, _)) = analysis.critical() {
         markers.push((v / KMH, "nonlinear V_n".to_string()));
     }
     let c = charts::write(

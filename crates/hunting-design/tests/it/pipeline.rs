@@ -266,25 +266,28 @@ fn table_has_one_row_per_case_and_situation_with_the_documented_columns() {
     let mut rows = csv.lines();
     assert_eq!(
         rows.next().unwrap(),
-        "case,situation,k1,c4,c6,linear_critical_speed_kmh,linear_outcome,linear_status,\
-         nonlinear_critical_speed_kmh,nonlinear_outcome,nonlinear_status"
+        "case,situation,k1,c4,c6,linear_critical_speed_kmh,linear_outcome,linear_method,\
+         linear_status,nonlinear_critical_speed_kmh,nonlinear_outcome,nonlinear_method,\
+         nonlinear_status"
     );
     let rows: Vec<Vec<&str>> = rows.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 18);
     // Case 3 failed in every analysis; case 5's nonlinear panicked.
     assert_eq!(rows[4][..3], ["3", "A", "1"]);
     assert_eq!(
-        (rows[4][5], rows[4][7], rows[4][10]),
+        (rows[4][5], rows[4][8], rows[4][12]),
         ("", "failed", "failed")
     );
-    assert_eq!((rows[8][7], rows[8][10]), ("ok", "failed"));
+    assert_eq!((rows[8][8], rows[8][12]), ("ok", "failed"));
+    // The analytic solver gives no `method`: the column is there and empty.
+    assert_eq!((rows[0][7], rows[0][11]), ("", ""));
     assert_eq!(rows[0][6], "critical");
 
     let file = std::fs::File::open(tmp.path().join("table.parquet")).unwrap();
     use polars::prelude::SerReader;
     let df = polars::prelude::ParquetReader::new(file).finish().unwrap();
     assert_eq!(df.height(), 18);
-    assert_eq!(df.width(), 11);
+    assert_eq!(df.width(), 13);
     let speeds = df
         .column("linear_critical_speed_kmh")
         .unwrap()

@@ -55,7 +55,7 @@ impl KalkerShe {
     /// Hertz semi-axes for normal force `normal_force` (N > 0) at `contact`.
     #[inline]
     pub fn ellipse(&self, normal_force: f64, contact: &WheelContact) -> ContactEllipse {
-        let c = (self.hertz_factor * normal_force / contact.curvature_sum).cbrt();
+        let c = super::hertz::cube_root(self.hertz_factor * normal_force / contact.curvature_sum);
         ContactEllipse {
             a: contact.hertz_rolling * c,
             b: contact.hertz_lateral * c,

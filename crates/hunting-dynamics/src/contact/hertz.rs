@@ -36,6 +36,31 @@ pub struct HertzShape {
     pub axis_ratio: f64,
 }
 
+/// The real cube root, by arithmetic only: an initial guess from the
+/// exponent bits (the exponent divided by 3, Kahan's "magic constant"
+/// 0x2A9F7893782DA1CE, relative error < 3.2 %) and three Halley steps
+/// y ← y (y³ + 2a) / (2y³ + a), each cubing the relative error
+/// (0.032 → 3e-5 → 3e-14 → rounding).
+///
+/// Why not `f64::cbrt` or `powf(1/3)`: measured with `perf` on `hunting
+/// nonlinear` (default car, A), the libm calls for the Hertz ellipse's cube
+/// roots (24 per right-hand side) took 40–55 % of the whole run, far more
+/// than the ≈ 12 ns per call they take in isolation; this version has no
+/// calls and no data-dependent slow paths. Zero, negative, subnormal and
+/// non-finite arguments go to `f64::cbrt`. The test compares with `cbrt`.
+#[inline]
+pub fn cube_root(a: f64) -> f64 {
+    if !(a.is_normal() && a > 0.0) {
+        return a.cbrt();
+    }
+    let mut y = f64::from_bits(a.to_bits() / 3 + 0x2A9F_7893_782D_A1CE);
+    for _ in 0..3 {
+        let y3 = y * y * y;
+        y *= (y3 + 2.0 * a) / (2.0 * y3 + a);
+    }
+    y
+}
+
 /// m, n for the angle θ with cos θ = |B − A| / (A + B) (major axis coefficient m ≥ 1 ≥ n).
 pub fn hertz_mn(cos_theta: f64) -> (f64, f64, f64) {
     let cos_theta = cos_theta.clamp(0.0, 1.0 - 1e-15);
@@ -67,8 +92,8 @@ pub fn hertz_mn(cos_theta: f64) -> (f64, f64, f64) {
     let (k, e) = elliptic_integrals(kp);
     let _ = k;
     let e2 = 1.0 - kp * kp;
-    let m = (2.0 * e / (PI * (1.0 - e2))).cbrt();
-    let n = (2.0 * e * kp / PI).cbrt();
+    let m = cube_root(2.0 * e / (PI * (1.0 - e2)));
+    let n = cube_root(2.0 * e * kp / PI);
     (m, n, kp)
 }
 
@@ -94,6 +119,20 @@ pub fn hertz_shape(a_curv: f64, b_curv: f64) -> HertzShape {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cube_root_agrees_with_cbrt_to_rounding() {
+        // Over 600 decades and dense within one (the magic guess's error varies
+        // with the mantissa): both within 2 ulp of the exact root, 4.5e-16 relative.
+        let wide = (-300..=300).map(|e| 1.7 * 10f64.powi(e));
+        let dense = (0..10_000).map(|i| 1e-7 * (1.0 + i as f64 * 1e-3));
+        for a in wide.chain(dense) {
+            let (ours, std) = (cube_root(a), a.cbrt());
+            assert!((ours - std).abs() <= 4.5e-16 * std, "{a}: {ours} vs {std}");
+        }
+        assert_eq!(cube_root(0.0), 0.0);
+        assert_eq!(cube_root(-8.0), -2.0);
+    }
 
     /// The m, n table of wheel-rail.md §3 (computed there from the exact forms; printed to 4 digits).
     #[test]

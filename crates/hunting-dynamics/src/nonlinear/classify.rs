@@ -3,19 +3,35 @@
 //!
 //! Criteria (primary observable, amplitude = (max − min)/2 of its deviation
 //! from the equilibrium x0(μ) over one window; `A_ref` = amplitude of the
-//! cycle the run started from, or the initial disturbance for the first run):
+//! cycle the run started from, or for the first run the amplitude of its
+//! first window, which is then not itself tested for decay):
 //!
 //! 1. **Decayed** as soon as a window's amplitude is below
 //!    `decay_fraction · A_ref`.
 //! 2. **Limit cycle** as soon as the relative change of the amplitude between
 //!    successive windows is below `steady_tolerance` twice in a row.
 //! 3. Otherwise one more window is simulated, up to `max_time`. If still
-//!    undecided there, the trend of the last three windows decides: if the
+//!    undecided there and at least six windows were judged, the motion is a
+//!    (sustained, not necessarily periodic) **limit cycle** when no window of
+//!    the last third fell below half the mean amplitude of the middle third:
+//!    measured in the L49 study (cases 29 and 33, situation B, 5 % above the
+//!    linear critical speed) the hunting motion beats between 1.5 and 2.6 mm
+//!    and never settles by rule 2, and the three-window trend below, made for
+//!    monotone transients, then read the beating as a fall. Else the trend of
+//!    the last three windows decides: if the
 //!    changes are shrinking (|ΔA_k| < |ΔA_{k−1}|, a transient converging to
 //!    an attractor) and the Aitken extrapolation
 //!    `A_∞ = A_k − ΔA_k² / (ΔA_k − ΔA_{k−1})` stays above the decay
 //!    threshold, or if the amplitude is growing, it is a limit cycle;
 //!    otherwise (accelerating fall, the passage past a fold) it has decayed.
+//!
+//! Why not the initial disturbance as the first run's `A_ref`: with crosswind
+//! the cycle at the start (5 % above the linear critical speed) can be much
+//! smaller than the 8 mm disturbance. Measured in the L49 study, cases 29 and
+//! 33 in situation B: the motion settled on a small cycle that lay below 5 %
+//! of 8 mm, and the first run was declared decayed although the equilibrium
+//! is unstable there. A decaying start (below the linear critical speed)
+//! still decays relative to its own first window.
 //!
 //! Why this is robust near the fold: just below the fold of cycles at
 //! distance δμ, the amplitude lingers in a bottleneck for a time ∝ 1/sqrt(δμ)
@@ -137,24 +153,35 @@ impl Window {
 #[derive(Debug, Clone)]
 pub(crate) struct Classifier {
     steady_tolerance: f64,
-    decay_threshold: f64,
+    decay_fraction: f64,
+    /// `None` until the first window sets it (no reference given).
+    decay_threshold: Option<f64>,
     history: Vec<f64>,
 }
 
 impl Classifier {
-    /// `reference` is `A_ref` of the module docs.
-    pub(crate) fn new(settings: &ClassifySettings, reference: f64) -> Self {
+    /// `reference` is `A_ref` of the module docs; `None`: the first window's amplitude.
+    pub(crate) fn new(settings: &ClassifySettings, reference: Option<f64>) -> Self {
         Self {
             steady_tolerance: settings.steady_tolerance,
-            decay_threshold: settings.decay_fraction * reference.abs(),
+            decay_fraction: settings.decay_fraction,
+            decay_threshold: reference.map(|r| settings.decay_fraction * r.abs()),
             history: Vec::new(),
         }
+    }
+
+    fn threshold(&self) -> f64 {
+        self.decay_threshold.unwrap_or(0.0)
     }
 
     /// Rules 1 and 2 after one more window; `Continue` when undecided.
     pub(crate) fn judge(&mut self, amplitude: f64) -> ControlFlow<MotionState> {
         self.history.push(amplitude);
-        if amplitude < self.decay_threshold {
+        let Some(threshold) = self.decay_threshold else {
+            self.decay_threshold = Some(self.decay_fraction * amplitude);
+            return ControlFlow::Continue(());
+        };
+        if amplitude < threshold {
             return ControlFlow::Break(MotionState::Decayed);
         }
         let n = self.history.len();
@@ -172,9 +199,21 @@ impl Classifier {
     /// Rule 3, when the time is up.
     pub(crate) fn final_verdict(&self) -> MotionState {
         let n = self.history.len();
+        if n >= 6 {
+            let third = n / 3;
+            let middle = &self.history[third..2 * third];
+            let middle_mean = middle.iter().sum::<f64>() / middle.len() as f64;
+            let late_min = self.history[n - third..]
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+            if late_min >= 0.5 * middle_mean && late_min >= self.threshold() {
+                return MotionState::LimitCycle;
+            }
+        }
         if n < 3 {
             return match self.history.last() {
-                Some(&a) if a >= self.decay_threshold => MotionState::LimitCycle,
+                Some(&a) if a >= self.threshold() && a > 0.0 => MotionState::LimitCycle,
                 _ => MotionState::Decayed,
             };
         }
@@ -189,7 +228,7 @@ impl Classifier {
             } else {
                 a[2] - d1 * d1 / (d1 - d0)
             };
-            if limit >= self.decay_threshold {
+            if limit >= self.threshold() {
                 return MotionState::LimitCycle;
             }
         }
@@ -210,7 +249,7 @@ mod tests {
     }
 
     fn run(amplitudes: &[f64]) -> Option<MotionState> {
-        let mut c = Classifier::new(&settings(), 1.0);
+        let mut c = Classifier::new(&settings(), Some(1.0));
         for &a in amplitudes {
             if let ControlFlow::Break(s) = c.judge(a) {
                 return Some(s);
@@ -234,14 +273,14 @@ mod tests {
 
     #[test]
     fn final_verdict_separates_converging_from_accelerating() {
-        let mut converging = Classifier::new(&settings(), 1.0);
+        let mut converging = Classifier::new(&settings(), Some(1.0));
         // Changes -0.1, -0.05: decelerating, Aitken limit 0.4 - 0.05²/0.05 = 0.35.
         for a in [0.55, 0.45, 0.4] {
             let _ = converging.judge(a);
         }
         assert_eq!(converging.final_verdict(), MotionState::LimitCycle);
 
-        let mut escaping = Classifier::new(&settings(), 1.0);
+        let mut escaping = Classifier::new(&settings(), Some(1.0));
         // Changes -0.01, -0.05: accelerating, the escape past a fold.
         for a in [0.7, 0.69, 0.64] {
             let _ = escaping.judge(a);
@@ -267,5 +306,42 @@ mod tests {
         // Crossings from linear interpolation: error ≪ 1e-6 s on a 0.67 s period.
         let f = w.frequency().expect("six crossings");
         assert!((f - 1.5).abs() < 1e-5, "frequency {f}");
+    }
+
+    #[test]
+    fn without_a_reference_the_first_window_sets_it() {
+        // A small cycle (0.3) after a large disturbance (8): measured against 5 % of
+        // the disturbance it would be "decayed" at once; against its first window it is steady.
+        let mut small = Classifier::new(&settings(), Some(8.0));
+        assert_eq!(small.judge(0.3), ControlFlow::Break(MotionState::Decayed));
+        let mut own = Classifier::new(&settings(), None);
+        let verdicts: Vec<_> = [0.3, 0.3, 0.3].iter().map(|&a| own.judge(a)).collect();
+        assert_eq!(verdicts[2], ControlFlow::Break(MotionState::LimitCycle));
+        // A decaying start still decays, relative to its own first window.
+        let mut decaying = Classifier::new(&settings(), None);
+        assert_eq!(decaying.judge(1.0), ControlFlow::Continue(()));
+        assert_eq!(decaying.judge(0.3), ControlFlow::Continue(()));
+        assert_eq!(
+            decaying.judge(0.04),
+            ControlFlow::Break(MotionState::Decayed)
+        );
+    }
+
+    #[test]
+    fn a_beating_motion_that_never_settles_is_sustained_not_decayed() {
+        // Amplitudes beating between 1.5 and 2.6 (no two steady windows, the last three
+        // windows falling), as measured in L49 case 29 B: sustained hunting.
+        let beat = [2.6, 1.5, 2.4, 1.9, 2.6, 1.6, 2.5, 2.2, 1.8, 2.4, 2.0, 1.7];
+        let mut c = Classifier::new(&settings(), None);
+        for a in beat {
+            assert_eq!(c.judge(a), ControlFlow::Continue(()));
+        }
+        assert_eq!(c.final_verdict(), MotionState::LimitCycle);
+        // A slow fall that has reached a fifth of its middle level is left to the trend rule.
+        let mut falling = Classifier::new(&settings(), Some(3.0));
+        for a in [2.9, 2.7, 2.4, 2.0, 1.6, 1.2, 0.9, 0.6, 0.4] {
+            let _ = falling.judge(a);
+        }
+        assert_eq!(falling.final_verdict(), MotionState::Decayed);
     }
 }

@@ -25,28 +25,39 @@
 //! all nontrivial multipliers inside the unit circle, past it one leaves
 //! through +1 (Kuznetsov §1.5, §4.3).
 //!
-//! Measured on the default car (tests/it/nonlinear/shooting_car.rs, rtol
-//! 1e-8, fd_step 1e-5, 2-core machine with two such runs at once):
-//! situation A, fold 251.02 km/h at 3.22 mm (path following 250.27 km/h),
-//! 26 points, 4.9e7 rhs evaluations, 534 s; situation C, fold 310.29 km/h at
-//! 1.38 mm, 0.25 km/h below the linear 310.54 km/h (path following 304.50
-//! km/h, decided by trend), 15 points, 6.2e6 rhs evaluations, 69 s. In C the
-//! stable branch is nearly flat (1.39 mm from 320 to 310.3 km/h) and turns
-//! sharply; the unstable branch runs almost vertically at 310.3–310.5 km/h
-//! down to the Hopf point with multipliers ≈ 1, which is why transients near
-//! it are so slow. On the car the finite-difference M is noisy (the trivial
-//! multiplier comes out 0.92–1.18 instead of 1), so `stable` is unreliable
-//! where the largest multiplier is within ≈ 0.2 of 1; the fold itself comes
-//! from the turn in μ, not from the multipliers.
+//! Two starts: a cycle found by time integration ([`fold_by_shooting`]), or
+//! the Hopf point itself ([`fold_from_hopf`]), from which the branch of the
+//! cycles born there is followed down to the fold.
+//!
+//! Measured on the default car (default settings: the fixed-mesh period map
+//! at rtol 1e-8, fd_step 1e-7; `hunting nonlinear`, release build, idle
+//! 2-core machine): situation C, from the Hopf point at 310.54 km/h, fold
+//! 310.30 km/h at 1.36 mm (19 orbits, 1.6e6 rhs evaluations, 2.2 s); from
+//! path following's settled cycle at 316 km/h, fold 310.29 km/h (11 orbits,
+//! 2.6e6 rhs evaluations). Situation B: fold 316.28 km/h, 0.2 km/h below the
+//! linear 316.5 km/h (path following 308.2 km/h, by trend). Situation A,
+//! from path following's cycles (the start docs of `refine_by_shooting`):
+//! fold 251.02 km/h at 3.22 mm against 250.27 km/h by path following. In
+//! crosswind the stable branch is nearly flat (1.39 mm from 320 to 310.3 km/h
+//! in C) and turns sharply; the unstable branch runs almost vertically down
+//! to the Hopf point with multipliers ≈ 1, which is why transients near it
+//! are so slow. The trivial multiplier comes out within 3e-4 of 1 on cycles
+//! clear of the flange and within 0.04 on cycles that run over the contact
+//! table's kinks (situation A, 3.2 mm), where the period map is only
+//! piecewise smooth; the largest nontrivial multiplier crosses 1 exactly at
+//! the fold in both.
 
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
 use super::integrator::Work;
-use super::shooting::{Closure, Orbit, Scales, ShootingSettings, ShootingStart, correct};
+use super::shooting::{
+    Closure, Jacobian, Orbit, Scales, ShootingSettings, ShootingStart, correct, primary_index,
+};
 use super::{ParametrisedSystem, RunStats};
 use crate::DynamicsError;
+use crate::linear::{eigen, finite_difference_jacobian};
 
 /// Where the continuation stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -62,6 +73,10 @@ pub enum BranchEnd {
     MaxPoints,
     /// The step fell below `min_step` after the fold was found.
     Stalled,
+    /// From a Hopf start ([`fold_from_hopf`]) the parameter rose with the
+    /// amplitude: the Hopf bifurcation is supercritical, its cycles exist
+    /// only above the Hopf point and this branch has no fold below it.
+    Supercritical,
 }
 
 /// The fold of limit cycles.
@@ -133,17 +148,23 @@ pub fn fold_by_shooting<S: ParametrisedSystem + ?Sized>(
         period: start.period,
         parameter: settings.parameter_scale.unwrap_or(0.1 * mu0.abs().max(1.0)),
     };
-    let weights = scales.weights(n);
     let mut work = Work::default();
 
-    let first = correct(
+    let (first, mut jacobian) = correct(
         system,
         (&start.state, start.period, mu0),
         &Closure::FixedParameter,
         &scales,
         settings,
+        None,
         &mut work,
     )?;
+    if first.max_multiplier >= 1.0 + settings.stable_start_margin {
+        return Err(DynamicsError::UnstableStart {
+            parameter: first.parameter,
+            multiplier: first.max_multiplier,
+        });
+    }
     let amplitude0 = first.amplitudes.first().copied().unwrap_or(0.0);
     // Second point: a natural-parameter step down, halved until it converges.
     let mut ds = settings.initial_step;
@@ -155,9 +176,13 @@ pub fn fold_by_shooting<S: ParametrisedSystem + ?Sized>(
             &Closure::FixedParameter,
             &scales,
             settings,
+            Some(&jacobian),
             &mut work,
         ) {
-            Ok(orbit) => break orbit,
+            Ok((orbit, j)) => {
+                jacobian = j;
+                break orbit;
+            }
             Err(e) => {
                 ds /= 2.0;
                 if ds < settings.min_step {
@@ -166,7 +191,34 @@ pub fn fold_by_shooting<S: ParametrisedSystem + ?Sized>(
             }
         }
     };
-    let mut branch = vec![first, second];
+    run_branch(
+        system,
+        vec![first, second],
+        jacobian,
+        &scales,
+        amplitude0,
+        ds,
+        settings,
+        work,
+        clock,
+    )
+}
+
+/// The continuation loop from the first two points of a branch (module docs).
+#[allow(clippy::too_many_arguments)]
+fn run_branch<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    mut branch: Vec<Orbit>,
+    mut jacobian: Jacobian,
+    scales: &Scales,
+    amplitude0: f64,
+    mut ds: f64,
+    settings: &ShootingSettings,
+    mut work: Work,
+    clock: Instant,
+) -> Result<ShootingResult, DynamicsError> {
+    let n = system.dim();
+    let weights = scales.weights(n);
     let mut fold_index: Option<usize> = None;
     // Largest step now: `max_step`, cut by 4 each time a fold is passed with
     // a step above `fold_step` (the branch is then recomputed from the point
@@ -199,6 +251,13 @@ pub fn fold_by_shooting<S: ParametrisedSystem + ?Sized>(
         let mut accepted = None;
         let mut last_error = None;
         while ds >= settings.min_step {
+            if work.rhs_evaluations > settings.max_rhs_evaluations {
+                return Err(DynamicsError::ShootingBudget {
+                    parameter: b.parameter,
+                    points: k,
+                    evaluations: work.rhs_evaluations,
+                });
+            }
             let predicted: Vec<f64> = yb
                 .iter()
                 .zip(&tangent)
@@ -210,17 +269,28 @@ pub fn fold_by_shooting<S: ParametrisedSystem + ?Sized>(
                 tangent: &tangent,
                 predicted: &predicted,
             };
-            match correct(system, guess, &closure, &scales, settings, &mut work) {
+            match correct(
+                system,
+                guess,
+                &closure,
+                scales,
+                settings,
+                Some(&jacobian),
+                &mut work,
+            ) {
                 // Accepted only near the prediction: a corrector that moved
                 // farther than the step itself has jumped to another branch
                 // (measured on the car in crosswind: past the sharp fold a
                 // long step converged onto the equilibrium, which satisfies
                 // the shooting equations with any period). Seydel §4.6.
-                Ok(orbit) if distance(&scaled(&orbit, &weights), &predicted, &weights) <= ds => {
+                Ok((orbit, j))
+                    if distance(&scaled(&orbit, &weights), &predicted, &weights) <= ds =>
+                {
                     accepted = Some(orbit);
+                    jacobian = j;
                     break;
                 }
-                Ok(orbit) => {
+                Ok((orbit, _)) => {
                     last_error = Some(DynamicsError::ShootingDiverged {
                         parameter: orbit.parameter,
                         iterations: orbit.newton_iterations,
@@ -270,6 +340,145 @@ pub fn fold_by_shooting<S: ParametrisedSystem + ?Sized>(
         branch,
         stats: RunStats::from_work(&work, clock.elapsed().as_secs_f64()),
     })
+}
+
+/// The branch of periodic orbits born at the Hopf point `hopf` (for the car:
+/// the linear critical speed, m/s) and its fold, by shooting and continuation.
+///
+/// Method (Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed.,
+/// §7.6.3; Kuznetsov §3.4 and §10.2): at the Hopf point the Jacobian has the
+/// pair λ = ±iω with eigenvector v, and the small cycles are
+/// x ≈ x_e + ε Re(v e^{iωt}), period 2π/ω. The first two orbits are the ones
+/// whose deviation from x_e, projected on u = Re(v e^{iθ}) (the phase θ puts
+/// the primary observable on its upward crossing), equals ε = `amplitude` and
+/// 2 `amplitude` — a pseudo-arclength closure along u with the parameter free,
+/// so the corrector finds where on the branch that amplitude is, below the
+/// Hopf point (subcritical) or above it (supercritical). If the parameter
+/// rises from the first orbit to the second, the branch is supercritical
+/// (`BranchEnd::Supercritical`, no fold); else the continuation goes on as in
+/// [`fold_by_shooting`] to the fold, where the unstable cycles born at the
+/// Hopf point meet the stable hunting cycles.
+///
+/// Why this start: it does not need a stable cycle from time integration, the
+/// small cycles near the Hopf point stay clear of the flange and the contact
+/// table's kinks (short meshes, accurate multipliers), and it follows exactly
+/// the branch that the linear instability belongs to. `amplitude` is the
+/// primary amplitude of the first orbit; the state scale of the continuation
+/// is 10 × that (the fold's amplitude is expected a few times larger).
+pub fn fold_from_hopf<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    hopf: f64,
+    amplitude: f64,
+    settings: &ShootingSettings,
+) -> Result<ShootingResult, DynamicsError> {
+    settings.validate()?;
+    if !(amplitude.is_finite() && amplitude > 0.0) {
+        return Err(DynamicsError::InvalidSetting {
+            field: "hopf amplitude",
+            value: amplitude,
+            expected: "a positive amplitude",
+        });
+    }
+    let clock = Instant::now();
+    let n = system.dim();
+    let p = primary_index(system)?;
+    let xe = system.equilibrium(hopf)?;
+    let jac = finite_difference_jacobian(n, &xe, |x, dx| system.rhs(hopf, x, dx))?;
+    let (values, vectors) = eigen(&jac, hopf)?;
+    let Some(k) = (0..values.len())
+        .filter(|&k| values[k].im > 0.0)
+        .max_by(|&a, &b| values[a].re.total_cmp(&values[b].re))
+    else {
+        return Err(DynamicsError::NoHopfPair { parameter: hopf });
+    };
+    let omega = values[k].im;
+    let v = &vectors[k];
+    // x_p − x_e,p = |v_p| cos(ωt + θ + arg v_p): zero and rising at t = 0 for
+    // θ + arg v_p = −π/2.
+    let (vp_re, vp_im) = v[p];
+    let vp = vp_re.hypot(vp_im);
+    if vp == 0.0 {
+        return Err(DynamicsError::NoHopfPair { parameter: hopf });
+    }
+    let theta = -std::f64::consts::FRAC_PI_2 - vp_im.atan2(vp_re);
+    let (sin, cos) = theta.sin_cos();
+    // u = Re(v e^{iθ}), scaled to unit primary amplitude.
+    let u: Vec<f64> = v
+        .iter()
+        .map(|(re, im)| (re * cos - im * sin) / vp)
+        .collect();
+    let u_norm = u.iter().map(|c| c * c).sum::<f64>().sqrt();
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let scales = Scales {
+        state: 10.0 * amplitude * u_norm,
+        period,
+        parameter: settings
+            .parameter_scale
+            .unwrap_or(0.1 * hopf.abs().max(1.0)),
+    };
+    let weights = scales.weights(n);
+    let mut tangent: Vec<f64> = u.iter().zip(&weights).map(|(c, w)| c * w).collect();
+    tangent.extend([0.0, 0.0]);
+    let t_norm = tangent.iter().map(|c| c * c).sum::<f64>().sqrt();
+    tangent.iter_mut().for_each(|c| *c /= t_norm);
+    let mut work = Work::default();
+    let mut jacobian: Option<Jacobian> = None;
+    let mut orbits = Vec::new();
+    for eps in [amplitude, 2.0 * amplitude] {
+        let mut predicted: Vec<f64> = xe.iter().zip(&u).map(|(e, c)| e + eps * c).collect();
+        predicted.extend([period, hopf]);
+        let closure = Closure::Arclength {
+            tangent: &tangent,
+            predicted: &predicted,
+        };
+        let (orbit, j) = correct(
+            system,
+            (&predicted[..n], period, hopf),
+            &closure,
+            &scales,
+            settings,
+            jacobian.as_ref(),
+            &mut work,
+        )?;
+        // A corrector that fell onto the equilibrium (amplitude ≈ 0) has not
+        // found the branch.
+        let a = orbit.amplitudes.first().copied().unwrap_or(0.0);
+        if a.is_nan() || a <= 0.5 * eps {
+            return Err(DynamicsError::ShootingDiverged {
+                parameter: orbit.parameter,
+                iterations: orbit.newton_iterations,
+                residual: a / eps,
+            });
+        }
+        jacobian = Some(j);
+        orbits.push(orbit);
+    }
+    let jacobian = jacobian.expect("two orbits");
+    let observables = system
+        .observables()
+        .iter()
+        .map(|o| o.name.clone())
+        .collect();
+    if orbits[1].parameter > orbits[0].parameter {
+        return Ok(ShootingResult {
+            fold: None,
+            end: BranchEnd::Supercritical,
+            observables,
+            branch: orbits,
+            stats: RunStats::from_work(&work, clock.elapsed().as_secs_f64()),
+        });
+    }
+    run_branch(
+        system,
+        orbits,
+        jacobian,
+        &scales,
+        0.0,
+        settings.initial_step,
+        settings,
+        work,
+        clock,
+    )
 }
 
 fn stalled(parameter: f64, points: usize, step: f64, source: DynamicsError) -> DynamicsError {
@@ -357,6 +566,7 @@ mod tests {
             max_multiplier: 0.5,
             stable: true,
             newton_iterations: 1,
+            mesh_steps: 1,
         }
     }
 

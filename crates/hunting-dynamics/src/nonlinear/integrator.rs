@@ -118,6 +118,29 @@ where
     P: Fn(f64) -> f64,
     O: FnMut(f64, &[f64]) -> ControlFlow<()>,
 {
+    integrate_recording_steps(system, mu, t0, x0, t_end, settings, observe, |_| {})
+}
+
+/// As [`integrate`], and `on_step` receives the time at the end of every
+/// accepted step (the step sequence of the adaptive method, which the
+/// fixed-mesh flow map of `flow_map` replays).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn integrate_recording_steps<S, P, O, R>(
+    system: &S,
+    mu: &P,
+    t0: f64,
+    x0: &[f64],
+    t_end: f64,
+    settings: &IntegratorSettings,
+    observe: O,
+    on_step: R,
+) -> Result<RunEnd, DynamicsError>
+where
+    S: ParametrisedSystem + ?Sized,
+    P: Fn(f64) -> f64,
+    O: FnMut(f64, &[f64]) -> ControlFlow<()>,
+    R: FnMut(f64),
+{
     settings.validate()?;
     if x0.len() != system.dim() {
         return Err(DynamicsError::StateLength {
@@ -142,14 +165,14 @@ where
             if settings.max_step.is_finite() {
                 m = m.h_max(settings.max_step);
             }
-            drive(m, system, mu, t0, x0, t_end, settings, observe)
+            drive(m, system, mu, t0, x0, t_end, settings, observe, on_step)
         }
         Method::Dopri5 => {
             let mut m = Dopri5::dopri5().rtol(rtol).atol(atol).max_steps(max_steps);
             if settings.max_step.is_finite() {
                 m = m.h_max(settings.max_step);
             }
-            drive(m, system, mu, t0, x0, t_end, settings, observe)
+            drive(m, system, mu, t0, x0, t_end, settings, observe, on_step)
         }
     }
 }
@@ -158,7 +181,8 @@ where
 /// `t_end` (an implicit method keeps factors for its current step size, so
 /// changing it from outside would be wrong); the dense output gives the
 /// samples, including the last one.
-fn drive<M, S, P, O>(
+#[allow(clippy::too_many_arguments)]
+fn drive<M, S, P, O, R>(
     mut method: M,
     system: &S,
     mu: &P,
@@ -167,12 +191,14 @@ fn drive<M, S, P, O>(
     t_end: f64,
     settings: &IntegratorSettings,
     mut observe: O,
+    mut on_step: R,
 ) -> Result<RunEnd, DynamicsError>
 where
     M: OrdinaryNumericalMethod<f64, Vec<f64>> + Interpolation<f64, Vec<f64>>,
     S: ParametrisedSystem + ?Sized,
     P: Fn(f64) -> f64,
     O: FnMut(f64, &[f64]) -> ControlFlow<()>,
+    R: FnMut(f64),
 {
     let ode = Adapter {
         system,
@@ -226,6 +252,7 @@ where
             continue;
         }
         work.steps_accepted += 1;
+        on_step(method.t());
         if work.steps_accepted > settings.max_steps as u64 {
             let (largest_index, largest_value) = largest_component(method.y());
             return Err(DynamicsError::TooManySteps {

@@ -26,12 +26,13 @@ impl Classified {
 }
 
 /// Simulates at fixed parameter `mu` from `start` and classifies the motion
-/// (criteria in `classify`); `reference` is the amplitude `A_ref` there.
+/// (criteria in `classify`); `reference` is the amplitude `A_ref` there
+/// (`None`: the run's first window).
 pub(crate) fn classify_run<S: ParametrisedSystem + ?Sized>(
     system: &S,
     mu: f64,
     start: &[f64],
-    reference: f64,
+    reference: Option<f64>,
     settings: &NonlinearSettings,
 ) -> Result<Classified, DynamicsError> {
     let wall = Instant::now();
@@ -89,6 +90,10 @@ pub(crate) fn classify_run<S: ParametrisedSystem + ?Sized>(
         flange_contact: judged.flange_contact,
         decided_by_trend,
         stats: RunStats::from_work(&end.work, wall.elapsed().as_secs_f64()),
+        final_state: match state {
+            MotionState::LimitCycle => end.state.clone(),
+            MotionState::Decayed => Vec::new(),
+        },
     };
     Ok(Classified {
         point,
@@ -140,7 +145,8 @@ pub fn follow_branch<S: ParametrisedSystem + ?Sized>(
     }
 
     let mut points = Vec::new();
-    let first = classify_run(system, start, &x, initial_deviation, settings)?;
+    // The first run's reference is its own first window (`classify` docs).
+    let first = classify_run(system, start, &x, None, settings)?;
     points.push(first.point.clone());
     if first.point.state == MotionState::Decayed {
         return Ok(finish(
@@ -170,7 +176,7 @@ pub fn follow_branch<S: ParametrisedSystem + ?Sized>(
             system,
             mu,
             &on_cycle.final_state,
-            on_cycle.primary_amplitude(),
+            Some(on_cycle.primary_amplitude()),
             settings,
         )?;
         points.push(run.point.clone());
@@ -189,7 +195,7 @@ pub fn follow_branch<S: ParametrisedSystem + ?Sized>(
             system,
             mid,
             &on_cycle.final_state,
-            on_cycle.primary_amplitude(),
+            Some(on_cycle.primary_amplitude()),
             settings,
         )?;
         points.push(run.point.clone());

@@ -25,6 +25,10 @@ pub struct BranchPoint {
     pub decided_by_trend: bool,
     /// Work of this run.
     pub stats: RunStats,
+    /// The state at the end of the run, kept for runs that ended on the
+    /// limit cycle (a start for shooting, `refine_by_shooting`); empty otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub final_state: Vec<f64>,
 }
 
 /// Work done by the integrator.

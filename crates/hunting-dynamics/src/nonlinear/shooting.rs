@@ -1,6 +1,6 @@
 //! Periodic orbits by single shooting: Newton's method on (x0, T, μ) with a
 //! Poincaré-section phase condition, the monodromy matrix by finite
-//! differences of the flow, and Floquet multipliers.
+//! differences of the fixed-mesh period map (`flow_map`), and Floquet multipliers.
 //!
 //! Method (Seydel, *Practical Bifurcation and Stability Analysis*, 3rd ed.,
 //! §7.3 and §7.5; Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd
@@ -17,8 +17,11 @@
 //! [ last row: e_μᵀ (fixed μ) or the arclength tangent (continuation) ]
 //! ```
 //!
-//! with M = ∂φ/∂x0 the monodromy matrix, here by forward differences of the
-//! flow (one integration per state component, Seydel §7.5.1). The
+//! with M = ∂φ/∂x0 the monodromy matrix, here by forward differences (one
+//! integration per state component, Seydel §7.5.1) of the period map Φ on a
+//! mesh adapted once per point (`flow_map`: internal numerical
+//! differentiation), so that the differences carry no error-control noise;
+//! the columns are integrated in parallel on the current rayon pool. The
 //! eigenvalues of M are the Floquet multipliers: one is 1 (the direction
 //! along the orbit), and the orbit is stable when all others lie inside the
 //! unit circle (Seydel §7.4; Kuznetsov §1.5).
@@ -32,6 +35,9 @@ use std::ops::ControlFlow;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
+use rayon::prelude::*;
+
+use super::flow_map::{self, Mesh};
 use super::integrator::{Work, integrate};
 use super::{IntegratorSettings, ParametrisedSystem};
 use crate::DynamicsError;
@@ -40,16 +46,20 @@ use crate::DynamicsError;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct ShootingSettings {
-    /// Integrator for the flow. Default DOPRI5 at rtol 1e-10, atol 1e-12:
-    /// finite differences of the flow with step `fd_step` lose
-    /// rtol / fd_step ≈ 1e-4 of relative accuracy in M, which Newton tolerates.
-    /// The sample interval only sets the resolution of the amplitudes.
+    /// Integrator that adapts the mesh of the period map (`flow_map`) and
+    /// samples the amplitudes. Default DOPRI5 at rtol 1e-8, atol 1e-11 (the
+    /// car's displacements are ~1e-3 m, so atol is ~1e-8 of them): the map's
+    /// global error, hence the error of the fold, is of the order of rtol;
+    /// on the car the step is set by stability (≈ 3 ms), so tightening
+    /// costs little. The sample interval sets the resolution of the amplitudes.
     pub integrator: IntegratorSettings,
     /// Relative finite-difference step for the monodromy matrix: component j
     /// is perturbed by `fd_step` × (s_x + |x_j|), s_x the size of the start
-    /// orbit (`ShootingSettings` docs of `scaled`). Default 1e-6 ≈ sqrt of the
-    /// flow's error 1e-10 × a safety factor 100 (Seydel §7.5.1: truncation
-    /// O(h) against rounding O(ε/h)).
+    /// orbit. Default 1e-7: the period map is smooth, so the forward
+    /// difference balances truncation O(h) against rounding O(ε/h) near
+    /// h ≈ sqrt(ε) ≈ 1.5e-8 (Seydel §7.5.1); ×7 for the rounding of the
+    /// right-hand side, which sums many terms. Measured: the trivial
+    /// multiplier of the normal form within 2e-8 of 1.
     pub fd_step: f64,
     /// Newton converges when the scaled max-norm residual is below this.
     /// Scaled: the state by s_x, the period by the start period. Default 1e-8:
@@ -88,6 +98,18 @@ pub struct ShootingSettings {
     pub points_after_fold: usize,
     /// Continuation stops below this parameter (m/s for the car). Default −∞.
     pub min_parameter: f64,
+    /// The first orbit must be stable: its largest nontrivial multiplier below
+    /// 1 + this margin, else the start is refused (`UnstableStart`). The
+    /// branch followed is then the attractor the start came from. Default
+    /// 0.05: above the multiplier error measured on the car (the trivial
+    /// multiplier within 0.04 of 1 when the cycle runs over the contact
+    /// table's kinks, within 3e-4 otherwise).
+    pub stable_start_margin: f64,
+    /// Right-hand-side evaluations allowed for one continuation (Jacobians
+    /// included); beyond, it stops with `ShootingBudget`. Default 1e7 (≈ 25 s
+    /// on one core for the car at 2.4 µs per evaluation; measured: the
+    /// default car's crosswind fold takes 2.6e6).
+    pub max_rhs_evaluations: u64,
     /// Continuation stops when the primary amplitude falls below this
     /// fraction of the start's (the unstable branch shrinking to the Hopf
     /// point, where the orbit degenerates). Default 0.05.
@@ -98,11 +120,11 @@ impl Default for ShootingSettings {
     fn default() -> Self {
         Self {
             integrator: IntegratorSettings {
-                rtol: 1e-10,
-                atol: 1e-12,
+                rtol: 1e-8,
+                atol: 1e-11,
                 ..IntegratorSettings::default()
             },
-            fd_step: 1e-6,
+            fd_step: 1e-7,
             newton_tolerance: 1e-8,
             max_newton_iterations: 12,
             chord_contraction: 0.3,
@@ -114,9 +136,11 @@ impl Default for ShootingSettings {
             step_growth: 1.4,
             fold_step: 0.01,
             max_points: 200,
-            points_after_fold: 10,
+            points_after_fold: 3,
             min_parameter: f64::NEG_INFINITY,
             min_amplitude_fraction: 0.05,
+            stable_start_margin: 0.05,
+            max_rhs_evaluations: 10_000_000,
         }
     }
 }
@@ -187,6 +211,20 @@ impl ShootingSettings {
                 field: "shooting.min_parameter",
                 value: self.min_parameter,
                 expected: "a number (or -infinity)",
+            });
+        }
+        if !(self.stable_start_margin.is_finite() && self.stable_start_margin >= 0.0) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.stable_start_margin",
+                value: self.stable_start_margin,
+                expected: "a non-negative margin",
+            });
+        }
+        if self.max_rhs_evaluations == 0 {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.max_rhs_evaluations",
+                value: 0.0,
+                expected: "a positive budget",
             });
         }
         if !(0.0..1.0).contains(&self.min_amplitude_fraction) {
@@ -332,6 +370,8 @@ pub struct Orbit {
     pub stable: bool,
     /// Newton iterations used.
     pub newton_iterations: usize,
+    /// Steps of the fixed mesh the orbit was solved on (`flow_map`).
+    pub mesh_steps: usize,
 }
 
 /// The extra equation closing Newton's system.
@@ -365,96 +405,74 @@ impl Scales {
     }
 }
 
-/// One integration over a period: the end state and, if asked, the amplitudes.
-struct Flow {
-    end: Vec<f64>,
-    amplitudes: Vec<f64>,
-}
-
-fn flow<S: ParametrisedSystem + ?Sized>(
+/// Amplitudes (max − min)/2 of the observables over one period, from an
+/// adaptive run sampled at the integrator's `sample_interval`.
+fn amplitudes<S: ParametrisedSystem + ?Sized>(
     system: &S,
     mu: f64,
     x: &[f64],
     period: f64,
     settings: &IntegratorSettings,
-    centre: Option<&[f64]>,
     work: &mut Work,
-) -> Result<Flow, DynamicsError> {
-    if !(period.is_finite() && period > 0.0) {
-        return Err(DynamicsError::InvalidSetting {
-            field: "shooting period",
-            value: period,
-            expected: "a positive period (Newton drove it out of range)",
-        });
-    }
+) -> Result<Vec<f64>, DynamicsError> {
+    check_period(period)?;
     let observables = system.observables();
     let mut lo = vec![f64::INFINITY; observables.len()];
     let mut hi = vec![f64::NEG_INFINITY; observables.len()];
-    let local;
-    let integrator = if centre.is_some() {
-        settings
-    } else {
-        // Only the end state is needed: one sample, at the end.
-        local = IntegratorSettings {
-            sample_interval: period,
-            ..settings.clone()
-        };
-        &local
-    };
-    let end = integrate(system, &|_| mu, 0.0, x, period, integrator, |_, xs| {
-        if centre.is_some() {
-            for (k, o) in observables.iter().enumerate() {
-                lo[k] = lo[k].min(xs[o.index]);
-                hi[k] = hi[k].max(xs[o.index]);
-            }
+    let end = integrate(system, &|_| mu, 0.0, x, period, settings, |_, xs| {
+        for (k, o) in observables.iter().enumerate() {
+            lo[k] = lo[k].min(xs[o.index]);
+            hi[k] = hi[k].max(xs[o.index]);
         }
         ControlFlow::Continue(())
     })?;
     work.add(&end.work);
-    let amplitudes = match centre {
-        Some(_) => lo.iter().zip(&hi).map(|(l, h)| (h - l) / 2.0).collect(),
-        None => Vec::new(),
-    };
-    Ok(Flow {
-        end: end.state,
-        amplitudes,
-    })
+    Ok(lo.iter().zip(&hi).map(|(l, h)| (h - l) / 2.0).collect())
 }
 
 /// Newton's method for a periodic orbit from the guess y = (x, T, μ).
 /// Returns the orbit and the monodromy matrix's multipliers.
+///
+/// The flow is the fixed-mesh map of `flow_map`, its mesh adapted once at
+/// the guess, so that the residual and every finite difference of Newton's
+/// matrix come from the same smooth map.
 pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
     system: &S,
     guess: (&[f64], f64, f64),
     closure: &Closure<'_>,
     scales: &Scales,
     settings: &ShootingSettings,
+    reuse: Option<&Jacobian>,
     work: &mut Work,
-) -> Result<Orbit, DynamicsError> {
+) -> Result<(Orbit, Jacobian), DynamicsError> {
     let n = system.dim();
     let p = primary_index(system)?;
     let weights = scales.weights(n);
     let mut x = guess.0.to_vec();
     let (mut period, mut mu) = (guess.1, guess.2);
-    // (Newton matrix, M, scaled residual where they were built)
-    let mut jacobian: Option<(DMatrix<f64>, DMatrix<f64>, f64)> = None;
+    check_period(period)?;
+    let mesh = Mesh::adapt(system, mu, &x, period, &settings.integrator, work)?;
+    // A Jacobian from the previous point starts the chord iteration (it was
+    // built at a converged orbit a step away); its closure row is this one's.
+    // It never serves for the multipliers (built elsewhere: residual ∞).
+    let mut jacobian: Option<Jacobian> = reuse
+        .filter(|j| j.with_parameter || matches!(closure, Closure::FixedParameter))
+        .map(|j| {
+            let mut j = j.clone();
+            set_closure_row(&mut j.newton, closure, scales, n);
+            j.built_at = f64::INFINITY;
+            j
+        });
     let mut previous_residual = f64::INFINITY;
     let mut residual = f64::INFINITY;
     for iteration in 0..=settings.max_newton_iterations {
+        check_period(period)?;
         let eq = system.equilibrium(mu)?;
-        let base = flow(
-            system,
-            mu,
-            &x,
-            period,
-            &settings.integrator,
-            Some(&eq),
-            work,
-        )?;
-        // Residual F = (φ − x, x_p − x_e,p(μ), closure).
+        let end = run_map(system, mu, &x, period, &mesh, work)?;
+        // Residual F = (Φ − x, x_p − x_e,p(μ), closure).
         let mut f = DVector::zeros(n + 2);
         for i in 0..n {
-            f[i] = base.end[i] - x[i];
+            f[i] = end[i] - x[i];
         }
         f[n] = x[p] - eq[p];
         f[n + 1] = match closure {
@@ -471,40 +489,43 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             .map(|i| (f[i] * weights[i.min(n - 1)]).abs())
             .fold(f[n + 1].abs(), f64::max);
         if residual < settings.newton_tolerance {
-            let monodromy = match jacobian {
-                Some((_, m, built_at)) if built_at < settings.floquet_residual => m,
-                _ => {
-                    newton_matrix(
-                        system, &x, period, mu, &base.end, closure, scales, settings, work,
-                    )?
-                    .1
-                }
+            let final_jacobian = match jacobian {
+                Some(j) if j.built_at < settings.floquet_residual => j,
+                _ => newton_matrix(
+                    system, &x, period, mu, &end, &mesh, closure, scales, settings, work,
+                )?,
             };
-            let (multipliers, vectors) = crate::linear::eigen(&monodromy, mu)?;
+            let (multipliers, vectors) = crate::linear::eigen(&final_jacobian.monodromy, mu)?;
             let mut velocity = vec![0.0; n];
             system.rhs(mu, &x, &mut velocity)?;
             let trivial = trivial_index(&multipliers, &vectors, &velocity);
-            return Ok(orbit(
+            // Amplitudes from the adaptive run with dense output (the mesh
+            // points alone are too sparse for the extremes).
+            let amplitudes = amplitudes(system, mu, &x, period, &settings.integrator, work)?;
+            let orbit = orbit(
                 mu,
                 period,
                 x,
-                base.amplitudes,
+                amplitudes,
                 &multipliers,
                 trivial,
                 iteration,
-            ));
+                mesh.steps(),
+            );
+            return Ok((orbit, final_jacobian));
         }
         if iteration == settings.max_newton_iterations {
             break;
         }
         if jacobian.is_none() || residual > settings.chord_contraction * previous_residual {
-            let (a, m) = newton_matrix(
-                system, &x, period, mu, &base.end, closure, scales, settings, work,
+            let mut j = newton_matrix(
+                system, &x, period, mu, &end, &mesh, closure, scales, settings, work,
             )?;
-            jacobian = Some((a, m, residual));
+            j.built_at = residual;
+            jacobian = Some(j);
         }
         previous_residual = residual;
-        let a = &jacobian.as_ref().expect("built above").0;
+        let a = &jacobian.as_ref().expect("built above").newton;
         let delta = a
             .clone()
             .lu()
@@ -529,7 +550,37 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
     })
 }
 
-/// Newton's matrix (module docs) and the monodromy matrix M, by forward differences.
+fn check_period(period: f64) -> Result<(), DynamicsError> {
+    if period.is_finite() && period > 0.0 {
+        Ok(())
+    } else {
+        Err(DynamicsError::InvalidSetting {
+            field: "shooting period",
+            value: period,
+            expected: "a positive period (Newton drove it out of range)",
+        })
+    }
+}
+
+/// Φ on `mesh`, counting the work.
+fn run_map<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    mu: f64,
+    x: &[f64],
+    period: f64,
+    mesh: &Mesh,
+    work: &mut Work,
+) -> Result<Vec<f64>, DynamicsError> {
+    let (end, evaluations) = flow_map::map(system, mu, x, period, mesh, |_| {})?;
+    work.rhs_evaluations += evaluations;
+    work.steps_accepted += mesh.steps() as u64;
+    work.simulated_time += period;
+    Ok(end)
+}
+
+/// Newton's matrix (module docs) and the monodromy matrix M, by forward
+/// differences of the fixed-mesh map Φ in x0, T and μ, the columns in
+/// parallel on the current rayon pool.
 #[allow(clippy::too_many_arguments)]
 fn newton_matrix<S: ParametrisedSystem + ?Sized>(
     system: &S,
@@ -537,59 +588,99 @@ fn newton_matrix<S: ParametrisedSystem + ?Sized>(
     period: f64,
     mu: f64,
     end: &[f64],
+    mesh: &Mesh,
     closure: &Closure<'_>,
     scales: &Scales,
     settings: &ShootingSettings,
     work: &mut Work,
-) -> Result<(DMatrix<f64>, DMatrix<f64>), DynamicsError> {
+) -> Result<Jacobian, DynamicsError> {
     let n = system.dim();
     let p = primary_index(system)?;
+    let arclength = matches!(closure, Closure::Arclength { .. });
+    let h_mu = settings.fd_step * (scales.parameter + mu.abs());
+    let h_period = settings.fd_step * period;
+    // Column j < n: x_j perturbed; n: the period; n + 1: the parameter.
+    let columns = if arclength { n + 2 } else { n + 1 };
+    // Each column: the difference quotient and the rhs evaluations it took.
+    let results: Vec<Result<(Vec<f64>, u64), DynamicsError>> = (0..columns)
+        .into_par_iter()
+        .map(|j| {
+            let mut xp = x.to_vec();
+            let (mut t, mut m) = (period, mu);
+            let h = if j < n {
+                let h = settings.fd_step * (scales.state + x[j].abs());
+                xp[j] += h;
+                h
+            } else if j == n {
+                t += h_period;
+                h_period
+            } else {
+                m += h_mu;
+                h_mu
+            };
+            let (e, evaluations) = flow_map::map(system, m, &xp, t, mesh, |_| {})?;
+            let column = e.iter().zip(end).map(|(a, b)| (a - b) / h).collect();
+            Ok((column, evaluations))
+        })
+        .collect();
     let mut a = DMatrix::zeros(n + 2, n + 2);
     let mut m = DMatrix::zeros(n, n);
-    let mut xp = x.to_vec();
-    for j in 0..n {
-        let h = settings.fd_step * (scales.state + x[j].abs());
-        xp[j] = x[j] + h;
-        let perturbed = flow(system, mu, &xp, period, &settings.integrator, None, work)?;
-        xp[j] = x[j];
+    for (j, r) in results.into_iter().enumerate() {
+        let (column, evaluations) = r?;
+        work.rhs_evaluations += evaluations;
+        work.steps_accepted += mesh.steps() as u64;
+        work.simulated_time += period;
         for i in 0..n {
-            m[(i, j)] = (perturbed.end[i] - end[i]) / h;
-            a[(i, j)] = m[(i, j)] - if i == j { 1.0 } else { 0.0 };
+            if j < n {
+                m[(i, j)] = column[i];
+                a[(i, j)] = column[i] - if i == j { 1.0 } else { 0.0 };
+            } else {
+                a[(i, j)] = column[i];
+            }
         }
     }
-    // ∂φ/∂T = f(φ).
-    let mut fe = vec![0.0; n];
-    system.rhs(mu, end, &mut fe)?;
-    for i in 0..n {
-        a[(i, n)] = fe[i];
-    }
     a[(n, p)] = 1.0;
+    if arclength {
+        let e0 = system.equilibrium(mu)?[p];
+        let e1 = system.equilibrium(mu + h_mu)?[p];
+        a[(n, n + 1)] = -(e1 - e0) / h_mu;
+    }
+    set_closure_row(&mut a, closure, scales, n);
+    Ok(Jacobian {
+        newton: a,
+        monodromy: m,
+        built_at: 0.0,
+        with_parameter: arclength,
+    })
+}
+
+/// The last row of Newton's matrix: e_μ (fixed parameter) or the weighted tangent.
+fn set_closure_row(a: &mut DMatrix<f64>, closure: &Closure<'_>, scales: &Scales, n: usize) {
     match closure {
-        Closure::FixedParameter => a[(n + 1, n + 1)] = 1.0,
-        Closure::Arclength { tangent, .. } => {
-            let hmu = settings.fd_step * (scales.parameter + mu.abs());
-            let shifted = flow(
-                system,
-                mu + hmu,
-                x,
-                period,
-                &settings.integrator,
-                None,
-                work,
-            )?;
-            let e0 = system.equilibrium(mu)?[p];
-            let e1 = system.equilibrium(mu + hmu)?[p];
-            for i in 0..n {
-                a[(i, n + 1)] = (shifted.end[i] - end[i]) / hmu;
+        Closure::FixedParameter => {
+            for j in 0..n + 2 {
+                a[(n + 1, j)] = 0.0;
             }
-            a[(n, n + 1)] = -(e1 - e0) / hmu;
+            a[(n + 1, n + 1)] = 1.0;
+        }
+        Closure::Arclength { tangent, .. } => {
             let weights = scales.weights(n);
             for j in 0..n + 2 {
                 a[(n + 1, j)] = tangent[j] * weights[j];
             }
         }
     }
-    Ok((a, m))
+}
+
+/// Newton's matrix and the monodromy matrix, as built at one orbit.
+#[derive(Debug, Clone)]
+pub(crate) struct Jacobian {
+    newton: DMatrix<f64>,
+    monodromy: DMatrix<f64>,
+    /// Scaled residual where it was built (∞: taken over from another point).
+    built_at: f64,
+    /// Whether the ∂Φ/∂μ column is there (built for an arclength closure).
+    with_parameter: bool,
 }
 
 /// Multipliers farther than this from 1 are never taken as the trivial one.
@@ -636,6 +727,7 @@ fn orbit(
     multipliers: &[crate::linear::Eigenvalue],
     trivial: usize,
     newton_iterations: usize,
+    mesh_steps: usize,
 ) -> Orbit {
     let max_multiplier = multipliers
         .iter()
@@ -656,5 +748,6 @@ fn orbit(
         max_multiplier,
         stable: max_multiplier < 1.0,
         newton_iterations,
+        mesh_steps,
     }
 }

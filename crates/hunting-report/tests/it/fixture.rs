@@ -18,6 +18,10 @@ pub const LIMIT_NONLINEAR_C_CASE: usize = 30;
 /// This job first fails, then a later record for the same job id succeeds (supersedes it).
 pub const SUPERSEDED_LINEAR_A_CASE: usize = 3;
 pub const SEARCH_LIMIT_KMH: f64 = 1500.0;
+/// Situation C's nonlinear speeds are "refined by shooting", `SHOOTING_DELTA_KMH` above
+/// path following's, except this case, where shooting "failed" (with failures injected).
+pub const SHOOTING_FAILED_C_CASE: usize = 12;
+pub const SHOOTING_DELTA_KMH: f64 = 2.0;
 
 /// The L49(7^8) array from GF(7): run (i, j) has levels i, j, i + k·j (k = 1..6), mod 7,
 /// 1-based. Every pair of columns shows each of the 49 level pairs exactly once.
@@ -169,7 +173,23 @@ impl Fixture {
                             lines.push(job(&job_id, case, s, a, r, None, Some("interrupted")));
                         }
                     }
-                    lines.push(job(&job_id, case, s, a, r, Some(Some(y)), None));
+                    let mut line = job(&job_id, case, s, a, r, Some(Some(y)), None);
+                    if (ai, si) == (1, 2) {
+                        let mut v: Value = serde_json::from_str(&line).unwrap();
+                        let result = &mut v["result"];
+                        result["decided_by_trend"] = json!(true);
+                        if self.failures && case == SHOOTING_FAILED_C_CASE {
+                            result["method"] = json!("path_following");
+                            result["path_following_kmh"] = json!(y);
+                            result["shooting_error"] =
+                                json!("shooting start is not a stable periodic orbit");
+                        } else {
+                            result["method"] = json!("shooting");
+                            result["path_following_kmh"] = json!(y - SHOOTING_DELTA_KMH);
+                        }
+                        line = v.to_string();
+                    }
+                    lines.push(line);
                     if ai == 0 && case == 1 {
                         write_json(
                             &dir.join("detail").join(format!("{job_id}.json")),
@@ -178,10 +198,12 @@ impl Fixture {
                     }
                     if ai == 1 {
                         let vc = model(0, si, r);
-                        write_json(
-                            &dir.join("detail").join(format!("{job_id}.json")),
-                            &nonlinear_detail(y, vc),
-                        );
+                        let mut detail = nonlinear_detail(y, vc);
+                        if si == 2 {
+                            detail["shooting_branch"] = shooting_branch(y);
+                            detail["shooting_fold_kmh"] = json!(y);
+                        }
+                        write_json(&dir.join("detail").join(format!("{job_id}.json")), &detail);
                     }
                 }
             }
@@ -281,6 +303,22 @@ fn nonlinear_detail(vn: f64, vc: f64) -> Value {
         })
         .collect();
     json!({ "bifurcation": points, "linear_critical_speed_kmh": vc })
+}
+
+/// A shooting branch folding at `vn`: stable cycles above, then past the fold unstable ones
+/// shrinking back up in speed (continuation order).
+fn shooting_branch(vn: f64) -> Value {
+    let orbit = |v: f64, amp: f64, stable: bool| {
+        json!({ "speed_kmh": v, "amplitudes_m": { "wheelset_1": amp }, "frequency_hz": 6.0,
+                "max_multiplier": if stable { 0.9 } else { 1.1 }, "stable": stable })
+    };
+    json!([
+        orbit(vn + 30.0, 0.0046, true),
+        orbit(vn + 5.0, 0.0041, true),
+        orbit(vn, 0.0035, true),
+        orbit(vn + 4.0, 0.0028, false),
+        orbit(vn + 12.0, 0.0020, false),
+    ])
 }
 
 fn write_json(path: &Path, v: &Value) {

@@ -89,6 +89,32 @@ fn report_shows_failed_missing_and_limit_runs_as_such() {
     );
 }
 
+#[test]
+fn methods_section_counts_refined_jobs_and_the_shooting_shift() {
+    let (_tmp, dir) = generate(Fixture::with_failures());
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let start = html
+        .find("<section id=\"methods\">")
+        .expect("methods section");
+    let section = &html[start..start + html[start..].find("</section>").unwrap()];
+    // C: 49 cases less the stable-to-limit one = 48 with a speed, all by trend; the one
+    // whose shooting failed stays path following; 47 shifted by exactly the fixture's Δ.
+    let d = format!("{:.2}", fixture::SHOOTING_DELTA_KMH);
+    let row = format!(
+        "<tr><td>C</td><td>48</td><td>1</td><td>48</td><td>47</td><td>1</td><td>{d}</td><td>{d}</td><td>{d}</td></tr>"
+    );
+    assert!(section.contains(&row), "{section}");
+    // A: nothing refined (the fixture gives no method there).
+    assert!(
+        section.contains("<tr><td>A</td><td>49</td><td>49</td><td>0</td><td>0</td><td>0</td><td>—</td><td>—</td><td>—</td></tr>"),
+        "{section}"
+    );
+    assert!(section.contains(&format!(
+        "case {}, situation C: shooting start is not a stable periodic orbit",
+        fixture::SHOOTING_FAILED_C_CASE
+    )));
+}
+
 fn read_csv_rows(path: &Path) -> Vec<Vec<String>> {
     std::fs::read_to_string(path)
         .unwrap()

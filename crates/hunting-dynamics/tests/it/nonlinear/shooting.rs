@@ -5,6 +5,7 @@
 use hunting_dynamics::DynamicsError;
 use hunting_dynamics::nonlinear::{
     BranchEnd, IntegratorSettings, ShootingSettings, ShootingStart, fold_by_shooting,
+    fold_from_hopf,
 };
 
 use super::normal_form::{Kind, NormalForm};
@@ -100,12 +101,14 @@ fn shooting_finds_the_fold_and_both_branches_of_the_subcritical_normal_form() {
             };
             assert!((r - analytic).abs() < 1e-4, "μ {mu}: r {r} vs {analytic}");
         }
-        // Floquet multipliers: the trivial one is 1 (to the finite-difference
-        // error, rtol/fd_step ≈ 1e-4); the radial one is exp(λ T) with
-        // λ = μ + 3r² − 5r⁴, T = 1, the transverse ones e^−2 and e^−5.
+        // Floquet multipliers: the trivial one is 1 to the error of M, which
+        // is the fixed-mesh map's global error (rtol 1e-10 → ≈ 1e-9) plus
+        // the forward difference's truncation, ≈ fd_step × (s_x + |x|) / s_x
+        // ≈ 1e-7 × 3 (flow_map docs): 1e-5 leaves a factor 30. The radial
+        // one is exp(λ T) with λ = μ + 3r² − 5r⁴, T = 1, the transverse ones e^−2 and e^−5.
         let t = orbit.trivial_multiplier;
         assert!(
-            (t.re - 1.0).abs() < 1e-3 && t.im.abs() < 1e-3,
+            (t.re - 1.0).abs() < 1e-5 && t.im.abs() < 1e-5,
             "μ {mu}, r {r}, it {}: {t:?}, max {}",
             orbit.newton_iterations,
             orbit.max_multiplier
@@ -113,7 +116,7 @@ fn shooting_finds_the_fold_and_both_branches_of_the_subcritical_normal_form() {
         let lambda = mu + 3.0 * r * r - 5.0 * r.powi(4);
         let expected = lambda.exp().max((-2.0f64).exp());
         assert!(
-            (orbit.max_multiplier - expected).abs() < 1e-3,
+            (orbit.max_multiplier - expected).abs() < 1e-5,
             "μ {mu}, r {r}: multiplier {} vs {expected}",
             orbit.max_multiplier
         );
@@ -125,6 +128,57 @@ fn shooting_finds_the_fold_and_both_branches_of_the_subcritical_normal_form() {
         }
     }
     assert!(unstable >= 10, "{unstable} unstable points");
+}
+
+#[test]
+fn from_the_hopf_point_the_subcritical_branch_runs_down_to_the_fold() {
+    // Started at the Hopf point μ = 0 with r = 0.05: the unstable cycles r² = (1 − sqrt(1 + 4μ))/2
+    // lie below it and fold at μ = −1/4 (Kuznetsov §8.3), then the stable branch rises.
+    let system = NormalForm::shifted(Kind::Subcritical);
+    let gain = system.observable_gain(0);
+    let result = fold_from_hopf(&system, 0.0, 0.05 * gain, &settings()).expect("shooting");
+    let fold = result.fold.expect("a fold");
+    assert!(
+        (fold.parameter + 0.25).abs() < 1e-3,
+        "fold at {}",
+        fold.parameter
+    );
+    assert!((fold.amplitude / gain - 0.5f64.sqrt()).abs() < 1e-2);
+    let first = &result.branch[0];
+    let r = first.amplitudes[0] / gain;
+    // On the branch μ = r⁴ − r², within the amplitude sampling error (as above).
+    assert!(
+        (first.parameter - (r.powi(4) - r * r)).abs() < 2e-5,
+        "{first:?}"
+    );
+    assert!(
+        !first.stable,
+        "cycles born at a subcritical Hopf point are unstable"
+    );
+    assert!((first.period - 1.0).abs() < 1e-7);
+}
+
+#[test]
+fn from_a_supercritical_hopf_point_the_branch_rises_and_has_no_fold() {
+    // r' = μ r − r³: cycles r = sqrt(μ) above μ = 0 only.
+    let system = NormalForm::shifted(Kind::Supercritical);
+    let gain = system.observable_gain(0);
+    let result = fold_from_hopf(&system, 0.0, 0.05 * gain, &settings()).expect("shooting");
+    assert_eq!(result.end, BranchEnd::Supercritical);
+    assert!(result.fold.is_none());
+    for o in &result.branch {
+        let r = o.amplitudes[0] / gain;
+        assert!(
+            (o.parameter - r * r).abs() < 2e-5,
+            "μ {} r {r}",
+            o.parameter
+        );
+        assert!(
+            o.stable,
+            "supercritical cycles are stable: {}",
+            o.max_multiplier
+        );
+    }
 }
 
 #[test]

@@ -8,37 +8,15 @@
 use std::time::Instant;
 
 use hunting_dynamics::nonlinear::{
-    CarSystem, IntegratorSettings, NonlinearSettings, ParametrisedSystem, ShootingSettings,
-    ShootingStart, fold_by_shooting, nonlinear_critical_speed,
+    NonlinearSettings, ShootingSettings, nonlinear_critical_speed, refine_by_shooting,
 };
 use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
 
 const KMH: f64 = 1.0 / 3.6;
 
-/// Shooting settings for the car. rtol 1e-8 (not the default 1e-10): a
-/// Jacobian takes 54 period-long integrations, and at 1e-10 a branch point
-/// costs several times more; fd_step 1e-5 keeps rtol / fd_step = 1e-3, and
-/// the Newton tolerance 1e-6 of the orbit size (≈ nm) stays 100× above the
-/// flow's error. Steps up to 0.2 scaled (≈ 6 km/h where the amplitude
-/// hardly changes): measured, ~1 Newton iteration per point far from the fold.
-fn car_settings(min_parameter: f64) -> ShootingSettings {
-    let base = ShootingSettings::default();
-    ShootingSettings {
-        integrator: IntegratorSettings {
-            rtol: 1e-8,
-            atol: 1e-10,
-            ..base.integrator.clone()
-        },
-        fd_step: 1e-5,
-        newton_tolerance: 1e-6,
-        max_step: 0.2,
-        min_parameter,
-        points_after_fold: 3,
-        ..base
-    }
-}
-
-/// Shooting fold and time-integration fold of the default car in `aero`, m/s.
+/// Shooting fold and time-integration fold of the default car in `aero`, m/s,
+/// with the default settings of both methods, shooting started from path
+/// following's cycles (`refine_by_shooting`).
 fn both_folds(aero: Aerodynamics, label: &str) -> (f64, f64, f64) {
     let car = Car::new(&VehicleParams::crh2_default(), aero).expect("default car");
     let vc = linear_critical_speed(&car, &LinearSettings::default())
@@ -46,44 +24,31 @@ fn both_folds(aero: Aerodynamics, label: &str) -> (f64, f64, f64) {
         .outcome
         .critical_speed()
         .expect("a linear critical speed");
-    let system = CarSystem::new(&car);
 
     let clock = Instant::now();
-    let settings = NonlinearSettings::default();
-    let path = nonlinear_critical_speed(&car, Some(vc), &settings).expect("path following");
+    let path = nonlinear_critical_speed(&car, Some(vc), &NonlinearSettings::default())
+        .expect("path following");
     let path_time = clock.elapsed().as_secs_f64();
     let vn_path = path.critical().expect("a fold by path following");
 
-    // The start: the same as path following's (5 % above Vc, every wheelset
-    // displaced 8 mm), settled for 30 s on the cycle by time integration.
     let clock = Instant::now();
-    let v0 = vc * (1.0 + settings.start_margin);
-    let mut x = system.equilibrium(v0).expect("equilibrium");
-    system.disturb(&mut x, settings.disturbance);
-    let start =
-        ShootingStart::by_simulation(&system, v0, &x, 30.0, 5.0, &IntegratorSettings::default())
-            .expect("start");
-    let shooting = car_settings(0.5 * vc);
-    let result = fold_by_shooting(&system, &start, &shooting).expect("shooting");
+    let result =
+        refine_by_shooting(&car, &path, Some(vc), &ShootingSettings::default()).expect("shooting");
     let shoot_time = clock.elapsed().as_secs_f64();
     for o in &result.branch {
         eprintln!(
-            "  {:.3} km/h  A {:.3} mm  f {:.3} Hz  max|ρ| {:.4}  trivial {:.4}  stable {}  it {}",
+            "  {:.3} km/h  A {:.3} mm  f {:.3} Hz  max|ρ| {:.6}  trivial {:.2e}  stable {}  it {}  mesh {}",
             o.parameter / KMH,
             o.amplitudes[0] * 1e3,
             1.0 / o.period,
             o.max_multiplier,
-            o.trivial_multiplier.re,
+            (o.trivial_multiplier.re - 1.0).hypot(o.trivial_multiplier.im),
             o.stable,
-            o.newton_iterations
+            o.newton_iterations,
+            o.mesh_steps
         );
     }
-    let Some(fold) = result.fold else {
-        panic!(
-            "{label}: no fold by shooting, continuation ended {:?}",
-            result.end
-        );
-    };
+    let fold = result.fold.expect("a fold");
     eprintln!(
         "{label}: Vc {:.2} km/h; shooting fold {:.2} km/h (amplitude {:.2} mm, {} points, \
          {} rhs evaluations, {:.1} s); path following {:.2} km/h (by trend: {}, {:.1} s)",
@@ -134,4 +99,60 @@ fn situation_c_shooting_fold_is_below_the_linear_critical_speed() {
         path / KMH,
         shoot / KMH
     );
+}
+
+/// The fold of situation C by shooting from path following's cycles with `settings`, m/s.
+fn fold_c(settings: &ShootingSettings) -> f64 {
+    let car = Car::new(
+        &VehicleParams::crh2_default(),
+        Aerodynamics::crosswind(10.7),
+    )
+    .expect("default car");
+    let vc = linear_critical_speed(&car, &LinearSettings::default())
+        .expect("linear")
+        .outcome
+        .critical_speed()
+        .expect("a linear critical speed");
+    let path = nonlinear_critical_speed(&car, Some(vc), &NonlinearSettings::default())
+        .expect("path following");
+    let r = refine_by_shooting(&car, &path, Some(vc), settings).expect("shooting");
+    let fold = r.fold.expect("a fold").parameter;
+    eprintln!(
+        "rtol {:e}, fd_step {:e}: fold {:.3} km/h, {} points, {} rhs evaluations",
+        settings.integrator.rtol,
+        settings.fd_step,
+        fold / KMH,
+        r.branch.len(),
+        r.stats.rhs_evaluations
+    );
+    fold
+}
+
+#[test]
+#[ignore = "≈ a minute: three shooting continuations of the car"]
+fn the_shooting_fold_is_converged_in_the_tolerance_and_the_difference_step() {
+    let base = ShootingSettings::default();
+    let reference = fold_c(&base);
+    let tight = fold_c(&ShootingSettings {
+        integrator: hunting_dynamics::nonlinear::IntegratorSettings {
+            rtol: base.integrator.rtol / 10.0,
+            atol: base.integrator.atol / 10.0,
+            ..base.integrator.clone()
+        },
+        ..base.clone()
+    });
+    let coarse_difference = fold_c(&ShootingSettings {
+        fd_step: base.fd_step * 10.0,
+        ..base.clone()
+    });
+    // The resolution the runner reports is 0.1 km/h for shooting folds (a tenth
+    // of path following's 1 km/h): both changes must stay below it.
+    for (what, fold) in [("rtol / 10", tight), ("fd_step × 10", coarse_difference)] {
+        assert!(
+            (fold - reference).abs() < 0.1 * KMH,
+            "{what}: {} vs {} km/h",
+            fold / KMH,
+            reference / KMH
+        );
+    }
 }
