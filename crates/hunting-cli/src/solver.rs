@@ -24,8 +24,8 @@ use hunting_design::{Analysis, JobInput, JobOutput, JobSolver};
 use hunting_dynamics::contact::ContactTable;
 use hunting_dynamics::linear::RootLocus;
 use hunting_dynamics::nonlinear::{
-    ClassifySettings, IntegratorSettings, MotionState, NonlinearResult, NonlinearSettings, Outcome,
-    ShootingResult, ShootingSettings, nonlinear_critical_speed, refine_by_shooting,
+    CarShooting, ClassifySettings, IntegratorSettings, MotionState, NonlinearResult,
+    NonlinearSettings, Outcome, ShootingSettings, nonlinear_critical_speed, refine_by_shooting,
 };
 use hunting_dynamics::vehicle::WheelRailParams;
 use hunting_dynamics::{
@@ -353,14 +353,14 @@ pub struct NonlinearAnalysis {
     pub path: NonlinearResult,
     /// `None`: not asked for; `Some(Err)`: shooting failed (the message), and
     /// path following's fold stands.
-    pub shooting: Option<Result<ShootingResult, String>>,
+    pub shooting: Option<Result<CarShooting, String>>,
 }
 
 impl NonlinearAnalysis {
     /// The adopted nonlinear critical speed, m/s, and the method that gave it.
     pub fn critical(&self) -> Option<(f64, &'static str)> {
         if let Some(Ok(r)) = &self.shooting
-            && let Some(fold) = r.fold
+            && let Some(fold) = r.result.fold
         {
             return Some((fold.parameter, "shooting"));
         }
@@ -445,13 +445,28 @@ pub fn nonlinear_output(
     match &analysis.shooting {
         None => {}
         Some(Err(e)) => result["shooting_error"] = json!(e),
-        Some(Ok(sh)) => {
+        Some(Ok(refined)) => {
+            let sh = &refined.result;
             stats["shooting"] = serde_json::to_value(sh.stats).map_err(|e| e.to_string())?;
+            let candidates: Vec<Value> = refined
+                .candidates
+                .iter()
+                .map(|c| {
+                    json!({
+                        "start": c.start,
+                        "start_kmh": c.start_parameter / KMH,
+                        "fold_kmh": c.fold.map(|f| f / KMH),
+                        "end": c.end,
+                        "error": c.error,
+                    })
+                })
+                .collect();
             let summary = json!({
                 "fold_kmh": sh.fold.map(|f| f.parameter / KMH),
                 "amplitude_at_fold_mm": sh.fold.map(|f| f.amplitude * 1e3),
                 "points": sh.branch.len(),
                 "end": sh.end,
+                "candidates": candidates,
             });
             result["shooting"] = summary;
             if let Some(fold) = sh.fold {
@@ -502,7 +517,8 @@ pub fn nonlinear_detail(analysis: &NonlinearAnalysis, linear_kmh: Option<f64>) -
         })
         .collect();
     let mut detail = json!({ "bifurcation": points, "linear_critical_speed_kmh": linear_kmh });
-    if let Some(Ok(sh)) = &analysis.shooting {
+    if let Some(Ok(refined)) = &analysis.shooting {
+        let sh = &refined.result;
         let orbits: Vec<Value> = sh
             .branch
             .iter()
@@ -540,7 +556,9 @@ pub fn write_vehicle_json(params: &VehicleParams, dir: &Path) -> anyhow::Result<
 
 #[cfg(test)]
 mod tests {
-    use hunting_dynamics::nonlinear::{BranchEnd, Fold, Multiplier, Orbit, RunStats};
+    use hunting_dynamics::nonlinear::{
+        BranchEnd, Fold, Multiplier, Orbit, RunStats, ShootingCandidate, ShootingResult,
+    };
 
     use super::*;
 
@@ -599,7 +617,16 @@ mod tests {
     fn a_shooting_fold_is_the_reported_speed_and_path_following_is_kept_beside_it() {
         let analysis = NonlinearAnalysis {
             path: path(true),
-            shooting: Some(Ok(shooting(305.0))),
+            shooting: Some(Ok(CarShooting {
+                result: shooting(305.0),
+                candidates: vec![ShootingCandidate {
+                    start: "hopf".into(),
+                    start_parameter: 310.0 * KMH,
+                    fold: Some(305.0 * KMH),
+                    end: Some(BranchEnd::PastFold),
+                    error: None,
+                }],
+            })),
         };
         assert_eq!(analysis.critical().map(|c| c.1), Some("shooting"));
         let out = nonlinear_output(&analysis, Some(310.0), &NonlinearSettings::default()).unwrap();
@@ -609,6 +636,7 @@ mod tests {
         assert!(close(&r["path_following_kmh"], 300.0), "{r}");
         assert_eq!(r["decided_by_trend"], true);
         assert_eq!(r["shooting"]["points"], 3);
+        assert_eq!(r["shooting"]["candidates"][0]["start"], "hopf");
         assert!(close(&r["frequency_hz"], 1.0 / 0.8), "{r}");
         let detail = out.detail.unwrap();
         let stable: Vec<bool> = detail["shooting_branch"]

@@ -263,6 +263,16 @@ pub enum DynamicsError {
         points: usize,
         evaluations: u64,
     },
+    /// Path following settled a cycle below the lowest fold shooting found.
+    #[error(
+        "shooting found no fold at or below the cycle path following settled at parameter \
+         {settled} (lowest fold {fold}); starts: {candidates}"
+    )]
+    ShootingMissedBranch {
+        fold: f64,
+        settled: f64,
+        candidates: String,
+    },
     /// No complex pair to start the Hopf branch from.
     #[error(
         "no complex eigenvalue pair of the Jacobian at parameter {parameter} to start a Hopf branch"

@@ -67,7 +67,9 @@
 //!
 //! [`DynamicsError`]: crate::DynamicsError
 
-pub use car::{CarSystem, nonlinear_critical_speed, refine_by_shooting};
+pub use car::{
+    CarShooting, CarSystem, ShootingCandidate, nonlinear_critical_speed, refine_by_shooting,
+};
 pub use classify::MotionState;
 pub use continuation::{BranchEnd, Fold, ShootingResult, fold_by_shooting, fold_from_hopf};
 pub use path_following::follow_branch;

@@ -289,7 +289,21 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     match &analysis.shooting {
         None => writeln!(out, "shooting: not run (refine = {:?})", spec.refine())?,
         Some(Err(e)) => writeln!(out, "shooting failed, path following stands: {e}")?,
-        Some(Ok(sh)) => {
+        Some(Ok(refined)) => {
+            let sh = &refined.result;
+            for c in &refined.candidates {
+                writeln!(
+                    out,
+                    "shooting start {} at {:.1} km/h: {}",
+                    c.start,
+                    c.start_parameter / KMH,
+                    match (c.fold, &c.error) {
+                        (Some(f), None) => format!("fold at {:.2} km/h", f / KMH),
+                        (_, Some(e)) => e.clone(),
+                        (None, None) => format!("no fold ({:?})", c.end),
+                    }
+                )?;
+            }
             match sh.fold {
                 Some(f) => writeln!(
                     out,
@@ -361,7 +375,8 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             s
         })
         .collect();
-    if let Some(Ok(sh)) = &analysis.shooting {
+    if let Some(Ok(refined)) = &analysis.shooting {
+        let sh = &refined.result;
         let mut orbits: Vec<_> = sh.branch.iter().collect();
         orbits.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
         let sv: Vec<f64> = orbits.iter().map(|o| o.parameter / KMH).collect();

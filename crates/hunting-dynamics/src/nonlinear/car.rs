@@ -1,10 +1,12 @@
 //! The car as a `ParametrisedSystem` (the parameter is the running speed, m/s)
 //! and its nonlinear critical speed.
 
+use serde::{Deserialize, Serialize};
+
 use super::{
-    BranchEnd, MotionState, NonlinearResult, NonlinearSettings, Observable, ParametrisedSystem,
-    ShootingResult, ShootingSettings, ShootingStart, fold_by_shooting, fold_from_hopf,
-    follow_branch,
+    BranchEnd, BranchPoint, MotionState, NonlinearResult, NonlinearSettings, Observable,
+    ParametrisedSystem, ShootingResult, ShootingSettings, ShootingStart, fold_by_shooting,
+    fold_from_hopf, follow_branch,
 };
 use crate::DynamicsError;
 use crate::car::{Car, state};
@@ -96,8 +98,18 @@ const SHOOTING_SETTLE_TIME: f64 = 3.0;
 /// Margin above the linear critical speed within which a shooting fold is
 /// still taken as the hunting fold, m/s (0.5 km/h: 5× the linear search's
 /// default tolerance of 0.1 km/h, covering the fold's own discretisation
-/// error, measured < 0.1 km/h between rtol 1e-8 and 1e-9).
+/// error: the default car's C fold is 310.298 km/h at rtol 1e-8 and 1e-9 and
+/// at fd_step 1e-7 and 1e-6, test `the_shooting_fold_is_converged_…`).
 const FOLD_ABOVE_HOPF_MARGIN: f64 = 0.5 / 3.6;
+/// How far below a shooting fold path following may have settled a cycle
+/// before the fold is taken to belong to the wrong branch, m/s: path
+/// following's default resolution, 1 km/h (its settled verdict near the fold
+/// is only that good).
+const CONSISTENCY_MARGIN: f64 = 1.0 / 3.6;
+/// Settled cycles tried as starts, from the lowest up. Estimate: each failed
+/// start costs up to `max_newton_iterations` Jacobians.
+const CYCLE_STARTS: usize = 3;
+
 /// Time allowed to see two crossings after the settling time, s (> 2 periods).
 const SHOOTING_SEARCH_TIME: f64 = 5.0;
 
@@ -108,76 +120,140 @@ const SHOOTING_SEARCH_TIME: f64 = 5.0;
 /// conditioned. Estimate.
 const HOPF_AMPLITUDE: f64 = 1e-4;
 
-/// The fold of the car's hunting cycles by shooting and continuation.
+/// One start tried by [`refine_by_shooting`] and what it gave.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShootingCandidate {
+    /// `hopf`, `lowest_settled_cycle` or `highest_cycle`.
+    pub start: String,
+    /// Parameter of the start (speed, m/s).
+    pub start_parameter: f64,
+    /// The fold found from it, m/s; `None` when none (see `error` or `end`).
+    pub fold: Option<f64>,
+    /// Where its continuation ended.
+    pub end: Option<BranchEnd>,
+    /// Why it failed or was refused.
+    pub error: Option<String>,
+}
+
+/// The refinement: the branch with the lowest valid fold, and every start tried.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CarShooting {
+    pub result: ShootingResult,
+    pub candidates: Vec<ShootingCandidate>,
+}
+
+/// The fold of the car's hunting cycles by shooting and continuation: the
+/// lowest speed at which a cycle survives, over the branches reached from
+/// these starts (every one is tried):
+/// 1. the Hopf point at `linear_critical` ([`fold_from_hopf`]): the branch
+///    the linear instability belongs to;
+/// 2. the states path following kept on cycles settled by the amplitude
+///    criterion (not by the trend rule), from the lowest speed up, at most
+///    `CYCLE_STARTS`, until one gives a fold, and only below the Hopf
+///    branch's fold: the branch of the cycle path following followed;
+/// 3. only if neither gives a fold: the highest speed on the cycle (the start
+///    of path following, above the linear critical speed).
 ///
-/// Starts, in order, until one gives a fold: (1) the Hopf point at
-/// `linear_critical` ([`fold_from_hopf`]): the branch of cycles the linear
-/// instability belongs to; (2) the state path following kept at the lowest
-/// speed whose cycle was settled by the amplitude criterion (not by the
-/// trend rule), so that the continuation to the fold is short; (3) the
-/// highest speed on the cycle (the start of path following, above the linear
-/// critical speed, where the cycle is the only attractor). When the Hopf
-/// branch is supercritical and no other start gives a fold, that result is
+/// If path following settled a cycle more than `CONSISTENCY_MARGIN` below
+/// the lowest fold found, a branch was missed: `ShootingMissedBranch`.
+///
+/// Why more than one: the branches need not be one. Measured on the default
+/// car in situation A, the branch from the Hopf point at 320.8 km/h folds at
+/// once, at 320.66 km/h and 2.15 mm, while the large cycle path following
+/// follows folds at 251.0 km/h; and in 8 of the 94 crosswind L49 jobs refined
+/// from the Hopf point alone, path following had settled a cycle below that
+/// fold (by up to 8 km/h). Folds above `linear_critical` +
+/// `FOLD_ABOVE_HOPF_MARGIN` are refused (`FoldAboveHopf`: the fold of the
+/// hunting cycle lies at or below the Hopf point, seed §5). When no start
+/// gives a fold and the Hopf branch is supercritical, that result is
 /// returned (`BranchEnd::Supercritical`, no fold). Errors: the last failure
-/// when every start fails, or `NoCycleCrossing` when path following kept no
-/// cycle state and there was no Hopf start.
-///
-/// A fold above `linear_critical` (+ `FOLD_ABOVE_HOPF_MARGIN`) is refused
-/// (`FoldAboveHopf`): the hunting cycle is born at the Hopf point, so its fold
-/// lies at or below it (seed §5); a fold above is another branch's.
+/// when every start fails, or `NoCycleCrossing` when there was nothing to
+/// start from.
 pub fn refine_by_shooting(
     car: &Car,
     path: &NonlinearResult,
     linear_critical: Option<f64>,
     settings: &ShootingSettings,
-) -> Result<ShootingResult, DynamicsError> {
+) -> Result<CarShooting, DynamicsError> {
     let system = CarSystem::new(car);
     let cycles: Vec<_> = path
         .bifurcation
         .iter()
         .filter(|p| p.state == MotionState::LimitCycle && p.final_state.len() == Car::STATES)
         .collect();
-    let lowest_settled = cycles
-        .iter()
-        .filter(|p| !p.decided_by_trend)
-        .min_by(|a, b| a.parameter.total_cmp(&b.parameter));
+    let mut settled: Vec<_> = cycles.iter().filter(|p| !p.decided_by_trend).collect();
+    settled.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+    let lowest_settled = settled.first().copied();
     let highest = cycles
         .iter()
         .max_by(|a, b| a.parameter.total_cmp(&b.parameter));
-    let mut starts: Vec<_> = lowest_settled.into_iter().chain(highest).collect();
-    starts.dedup_by(|a, b| a.parameter == b.parameter);
-    let mut last_error = None;
+    let mut candidates = Vec::new();
+    let mut best: Option<ShootingResult> = None;
     let mut supercritical = None;
-    if let Some(vc) = linear_critical {
-        match fold_from_hopf(&system, vc, HOPF_AMPLITUDE, settings) {
-            Ok(result)
-                if let Some(fold) = result.fold
-                    && fold.parameter > vc + FOLD_ABOVE_HOPF_MARGIN =>
-            {
-                last_error = Some(DynamicsError::FoldAboveHopf {
-                    fold: fold.parameter,
-                    linear: vc,
-                    margin: FOLD_ABOVE_HOPF_MARGIN,
-                });
-            }
-            Ok(result) if result.fold.is_some() => return Ok(result),
-            Ok(result) if result.end == BranchEnd::Supercritical => supercritical = Some(result),
+    let mut last_error = None;
+    // Keeps a result with a valid fold if it is the lowest so far; records the candidate.
+    let mut consider = |start: &str,
+                        start_parameter: f64,
+                        attempt: Result<ShootingResult, DynamicsError>,
+                        best: &mut Option<ShootingResult>,
+                        supercritical: &mut Option<ShootingResult>| {
+        let mut candidate = ShootingCandidate {
+            start: start.to_owned(),
+            start_parameter,
+            fold: None,
+            end: None,
+            error: None,
+        };
+        match attempt {
             Ok(result) => {
-                last_error = Some(DynamicsError::NoFold {
-                    start_parameter: vc,
-                    end: format!("{:?}", result.end),
-                    lowest_parameter: result
-                        .branch
-                        .iter()
-                        .map(|o| o.parameter)
-                        .fold(f64::INFINITY, f64::min),
-                })
+                candidate.end = Some(result.end);
+                candidate.fold = result.fold.map(|f| f.parameter);
+                let refused = match (result.fold, linear_critical) {
+                    (Some(fold), Some(vc)) if fold.parameter > vc + FOLD_ABOVE_HOPF_MARGIN => {
+                        Some(DynamicsError::FoldAboveHopf {
+                            fold: fold.parameter,
+                            linear: vc,
+                            margin: FOLD_ABOVE_HOPF_MARGIN,
+                        })
+                    }
+                    _ => None,
+                };
+                if let Some(e) = refused {
+                    candidate.error = Some(e.to_string());
+                    last_error = Some(e);
+                } else if let Some(fold) = result.fold {
+                    let lower = best
+                        .as_ref()
+                        .and_then(|b| b.fold)
+                        .is_none_or(|b| fold.parameter < b.parameter);
+                    if lower {
+                        *best = Some(result);
+                    }
+                } else if result.end == BranchEnd::Supercritical {
+                    *supercritical = Some(result);
+                } else {
+                    let e = DynamicsError::NoFold {
+                        start_parameter,
+                        end: format!("{:?}", result.end),
+                        lowest_parameter: result
+                            .branch
+                            .iter()
+                            .map(|o| o.parameter)
+                            .fold(f64::INFINITY, f64::min),
+                    };
+                    candidate.error = Some(e.to_string());
+                    last_error = Some(e);
+                }
             }
-            Err(e) => last_error = Some(e),
+            Err(e) => {
+                candidate.error = Some(e.to_string());
+                last_error = Some(e);
+            }
         }
-    }
-    for point in starts {
-        let attempt = ShootingStart::by_simulation(
+        candidates.push(candidate);
+    };
+    let from_cycle = |point: &BranchPoint| {
+        ShootingStart::by_simulation(
             &system,
             point.parameter,
             &point.final_state,
@@ -185,40 +261,88 @@ pub fn refine_by_shooting(
             SHOOTING_SEARCH_TIME,
             &settings.integrator,
         )
-        .and_then(|start| fold_by_shooting(&system, &start, settings));
-        match attempt {
-            Ok(result)
-                if let (Some(fold), Some(vc)) = (result.fold, linear_critical)
-                    && fold.parameter > vc + FOLD_ABOVE_HOPF_MARGIN =>
-            {
-                last_error = Some(DynamicsError::FoldAboveHopf {
-                    fold: fold.parameter,
-                    linear: vc,
-                    margin: FOLD_ABOVE_HOPF_MARGIN,
-                });
-            }
-            Ok(result) if result.fold.is_some() => return Ok(result),
-            Ok(result) => {
-                last_error = Some(DynamicsError::NoFold {
-                    start_parameter: point.parameter,
-                    end: format!("{:?}", result.end),
-                    lowest_parameter: result
-                        .branch
-                        .iter()
-                        .map(|o| o.parameter)
-                        .fold(f64::INFINITY, f64::min),
-                })
-            }
-            Err(e) => last_error = Some(e),
+        .and_then(|start| fold_by_shooting(&system, &start, settings))
+    };
+    if let Some(vc) = linear_critical {
+        let attempt = fold_from_hopf(&system, vc, HOPF_AMPLITUDE, settings);
+        consider("hopf", vc, attempt, &mut best, &mut supercritical);
+    }
+    // The settled cycles from the lowest up, until one gives a fold: the lowest may
+    // lie just below the fold (a slow transient that looked steady), where Newton
+    // finds no cycle. At most `CYCLE_STARTS` of them.
+    let hopf_fold = best.as_ref().and_then(|b| b.fold).map(|f| f.parameter);
+    for point in settled.iter().take(CYCLE_STARTS) {
+        // Above the Hopf branch's fold the cycle branch cannot give a lower one.
+        if hopf_fold.is_some_and(|f| point.parameter >= f + CONSISTENCY_MARGIN) {
+            break;
+        }
+        let before = candidates_with_fold(&best);
+        let attempt = from_cycle(point);
+        consider(
+            "settled_cycle",
+            point.parameter,
+            attempt,
+            &mut best,
+            &mut supercritical,
+        );
+        if candidates_with_fold(&best) != before
+            || best.as_ref().is_some_and(|b| {
+                b.fold
+                    .is_some_and(|f| f.parameter <= point.parameter + CONSISTENCY_MARGIN)
+            })
+        {
+            break;
         }
     }
-    if let Some(result) = supercritical {
-        return Ok(result);
+    if best.is_none()
+        && let Some(point) = highest
+        && lowest_settled.is_none_or(|l| l.parameter != point.parameter)
+    {
+        let attempt = from_cycle(point);
+        consider(
+            "highest_cycle",
+            point.parameter,
+            attempt,
+            &mut best,
+            &mut supercritical,
+        );
     }
-    Err(last_error.unwrap_or(DynamicsError::NoCycleCrossing {
-        parameter: path.bifurcation.first().map_or(f64::NAN, |p| p.parameter),
-        crossings: 0,
-        settle_time: 0.0,
-        end_time: 0.0,
-    }))
+    // A cycle path following settled below the adopted fold means a branch was missed.
+    if let (Some(result), Some(low)) = (&best, lowest_settled)
+        && let Some(fold) = result.fold
+        && low.parameter < fold.parameter - CONSISTENCY_MARGIN
+    {
+        return Err(DynamicsError::ShootingMissedBranch {
+            fold: fold.parameter,
+            settled: low.parameter,
+            candidates: candidates
+                .iter()
+                .map(|c| {
+                    format!(
+                        "{} at {:.2}: {}",
+                        c.start,
+                        c.start_parameter,
+                        c.error
+                            .clone()
+                            .unwrap_or_else(|| format!("fold {:?}", c.fold))
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; "),
+        });
+    }
+    match best.or(supercritical) {
+        Some(result) => Ok(CarShooting { result, candidates }),
+        None => Err(last_error.unwrap_or(DynamicsError::NoCycleCrossing {
+            parameter: path.bifurcation.first().map_or(f64::NAN, |p| p.parameter),
+            crossings: 0,
+            settle_time: 0.0,
+            end_time: 0.0,
+        })),
+    }
+}
+
+/// The fold of the best result so far, for change detection.
+fn candidates_with_fold(best: &Option<ShootingResult>) -> Option<f64> {
+    best.as_ref().and_then(|b| b.fold).map(|f| f.parameter)
 }

@@ -32,8 +32,19 @@ fn both_folds(aero: Aerodynamics, label: &str) -> (f64, f64, f64) {
     let vn_path = path.critical().expect("a fold by path following");
 
     let clock = Instant::now();
-    let result =
+    let refined =
         refine_by_shooting(&car, &path, Some(vc), &ShootingSettings::default()).expect("shooting");
+    for c in &refined.candidates {
+        eprintln!(
+            "  start {} at {:.2} km/h: fold {:?} km/h, end {:?}, error {:?}",
+            c.start,
+            c.start_parameter / KMH,
+            c.fold.map(|f| f / KMH),
+            c.end,
+            c.error
+        );
+    }
+    let result = refined.result;
     let shoot_time = clock.elapsed().as_secs_f64();
     for o in &result.branch {
         eprintln!(
@@ -115,7 +126,9 @@ fn fold_c(settings: &ShootingSettings) -> f64 {
         .expect("a linear critical speed");
     let path = nonlinear_critical_speed(&car, Some(vc), &NonlinearSettings::default())
         .expect("path following");
-    let r = refine_by_shooting(&car, &path, Some(vc), settings).expect("shooting");
+    let r = refine_by_shooting(&car, &path, Some(vc), settings)
+        .expect("shooting")
+        .result;
     let fold = r.fold.expect("a fold").parameter;
     eprintln!(
         "rtol {:e}, fd_step {:e}: fold {:.3} km/h, {} points, {} rhs evaluations",
