@@ -32,8 +32,13 @@ fn both_folds(aero: Aerodynamics, label: &str) -> (f64, f64, f64) {
     let vn_path = path.critical().expect("a fold by path following");
 
     let clock = Instant::now();
-    let refined =
-        refine_by_shooting(&car, &path, Some(vc), &ShootingSettings::default()).expect("shooting");
+    // A budget 10× the default: in situation A the cycle branch runs over the flange
+    // (meshes of ≈ 1000 steps) and its continuation to the fold takes ≈ 3e7 evaluations.
+    let settings = ShootingSettings {
+        max_rhs_evaluations: 100_000_000,
+        ..ShootingSettings::default()
+    };
+    let refined = refine_by_shooting(&car, &path, Some(vc), &settings).expect("shooting");
     for c in &refined.candidates {
         eprintln!(
             "  start {} at {:.2} km/h: fold {:?} km/h, end {:?}, error {:?}",
