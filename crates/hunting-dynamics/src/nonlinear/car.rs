@@ -191,12 +191,14 @@ pub fn refine_by_shooting(
     let mut best: Option<ShootingResult> = None;
     let mut supercritical = None;
     let mut last_error = None;
-    // Keeps a result with a valid fold if it is the lowest so far; records the candidate.
+    // Keeps a result with a valid fold if it is the lowest so far; records the
+    // candidate; true when this start gave a valid fold.
     let mut consider = |start: &str,
                         start_parameter: f64,
                         attempt: Result<ShootingResult, DynamicsError>,
                         best: &mut Option<ShootingResult>,
-                        supercritical: &mut Option<ShootingResult>| {
+                        supercritical: &mut Option<ShootingResult>|
+     -> bool {
         let mut candidate = ShootingCandidate {
             start: start.to_owned(),
             start_parameter,
@@ -250,7 +252,9 @@ pub fn refine_by_shooting(
                 last_error = Some(e);
             }
         }
+        let valid = candidate.fold.is_some() && candidate.error.is_none();
         candidates.push(candidate);
+        valid
     };
     let from_cycle = |point: &BranchPoint| {
         ShootingStart::by_simulation(
@@ -272,25 +276,19 @@ pub fn refine_by_shooting(
     // finds no cycle. At most `CYCLE_STARTS` of them.
     let hopf_fold = best.as_ref().and_then(|b| b.fold).map(|f| f.parameter);
     for point in settled.iter().take(CYCLE_STARTS) {
-        // Above the Hopf branch's fold the cycle branch cannot give a lower one.
+        // Settled cycles at or above the Hopf branch's fold (+ margin) agree with it:
+        // path following saw nothing lower to look for (they are in ascending order).
         if hopf_fold.is_some_and(|f| point.parameter >= f + CONSISTENCY_MARGIN) {
             break;
         }
-        let before = candidates_with_fold(&best);
         let attempt = from_cycle(point);
-        consider(
+        if consider(
             "settled_cycle",
             point.parameter,
             attempt,
             &mut best,
             &mut supercritical,
-        );
-        if candidates_with_fold(&best) != before
-            || best.as_ref().is_some_and(|b| {
-                b.fold
-                    .is_some_and(|f| f.parameter <= point.parameter + CONSISTENCY_MARGIN)
-            })
-        {
+        ) {
             break;
         }
     }
@@ -340,9 +338,4 @@ pub fn refine_by_shooting(
             end_time: 0.0,
         })),
     }
-}
-
-/// The fold of the best result so far, for change detection.
-fn candidates_with_fold(best: &Option<ShootingResult>) -> Option<f64> {
-    best.as_ref().and_then(|b| b.fold).map(|f| f.parameter)
 }

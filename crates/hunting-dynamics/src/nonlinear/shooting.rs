@@ -684,8 +684,11 @@ pub(crate) struct Jacobian {
 }
 
 /// Multipliers farther than this from 1 are never taken as the trivial one.
-/// Measured on the default car with rtol 1e-8 and fd_step 1e-5: the trivial
-/// multiplier from the finite-difference M lies within 0.92–1.14.
+/// Measured on the default car with the fixed-mesh map (`flow_map`): the
+/// trivial multiplier lies within 3e-4 of 1 on cycles clear of the flange and
+/// within 0.04 on cycles over the contact table's kinks; 0.25 keeps the
+/// factor of 6 above the worst that the window had with the earlier adaptive
+/// differences (0.92–1.18), where it was set.
 const TRIVIAL_WINDOW: f64 = 0.25;
 
 /// The trivial multiplier's index: among the multipliers within
