@@ -25,8 +25,14 @@ pub enum Command {
         /// The design file (JSON, see docs/design-format.md).
         file: PathBuf,
     },
-    /// Run every job of a design and write results/<design>/.
+    /// Run every job of a design and write results/<design>/ (here, or on Slurm with --slurm).
     Run(RunArgs),
+    /// Solve one task of a job array submitted with `hunting run --slurm` (the batch script
+    /// runs it on a node), appending to results/<design>/shards/task-<id>.jsonl.
+    RunTask(RunTaskArgs),
+    /// Merge a job array's shards into results/<design>/ as a local run writes it; list the
+    /// missing and failed jobs and the `sbatch` line that resubmits only their tasks.
+    Collect(CollectArgs),
     /// Write the HTML report of a results directory (never runs the solver).
     Report(ReportArgs),
     /// Contact geometry of a wheel/rail pair: Δr(y), contact angles, equivalent conicity.
@@ -96,4 +102,67 @@ pub struct RunArgs {
     /// After the run, write the report to DIR/<design>/ (`reports/` when given without DIR).
     #[arg(long, value_name = "DIR", num_args = 0..=1, default_missing_value = "reports")]
     pub report: Option<PathBuf>,
+    #[command(flatten)]
+    pub slurm: SlurmArgs,
+}
+
+/// `hunting run --slurm`: submit the design as a Slurm job array instead of running it here.
+#[derive(Debug, Clone, Default, clap::Args)]
+#[command(next_help_heading = "Slurm")]
+pub struct SlurmArgs {
+    /// Submit the jobs as a Slurm job array, one task per chunk, instead of running them here;
+    /// writes DIR/<design>/slurm/submit.sbatch and prints the array job id.
+    #[arg(long)]
+    pub slurm: bool,
+    /// Jobs per array task (a case's linear and nonlinear jobs stay in one task) [default: 100].
+    #[arg(long, value_name = "N", requires = "slurm", value_parser = clap::value_parser!(u32).range(1..))]
+    pub chunk: Option<u32>,
+    /// Only write the batch script and the plan, print the script, and submit nothing.
+    #[arg(long, requires = "slurm")]
+    pub dry_run: bool,
+    /// The Slurm partition (`sbatch --partition`); the cluster's default when not given.
+    #[arg(long, value_name = "P", requires = "slurm")]
+    pub partition: Option<String>,
+    /// Time limit per task (`sbatch --time`, e.g. 30:00 or 1-00:00:00).
+    #[arg(long, value_name = "T", requires = "slurm")]
+    pub time: Option<String>,
+    /// CPUs per task, the worker threads of each task (default: the design's `threads`).
+    #[arg(long, value_name = "C", requires = "slurm", value_parser = clap::value_parser!(u16).range(1..))]
+    pub cpus_per_task: Option<u16>,
+    /// At most K tasks at once (`--array=0-(M-1)%K`); no limit when not given.
+    #[arg(long, value_name = "K", requires = "slurm", value_parser = clap::value_parser!(u32).range(1..))]
+    pub max_parallel: Option<u32>,
+    /// A further `#SBATCH` option for the site, e.g. --sbatch-arg=--account=rail (repeatable).
+    #[arg(
+        long,
+        value_name = "ARG",
+        requires = "slurm",
+        allow_hyphen_values = true
+    )]
+    pub sbatch_arg: Vec<String>,
+    /// After submitting, wait for the array's tasks to leave the queue (polling `squeue`) with a
+    /// bar of finished jobs, then collect.
+    #[arg(long, requires = "slurm", conflicts_with = "dry_run")]
+    pub wait: bool,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct RunTaskArgs {
+    /// The results directory of the submitted design, e.g. results/l49.
+    pub results: PathBuf,
+    /// The array task id ($SLURM_ARRAY_TASK_ID).
+    #[arg(long, value_name = "ID")]
+    pub task: usize,
+    /// Worker threads (default: $SLURM_CPUS_PER_TASK, else the plan's threads per task).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct CollectArgs {
+    /// The results directory of the submitted design, e.g. results/l49.
+    pub results: PathBuf,
+    /// First wait until none of the array's tasks is queued or running (polling `squeue`).
+    #[arg(long)]
+    pub wait: bool,
 }

@@ -6,10 +6,14 @@ use crate::cli::{ArraysCommand, Cli, Command, VehicleCommand};
 
 mod arrays;
 pub mod car;
+mod collect;
 pub mod contact;
 mod report;
 mod run;
+mod run_task;
 mod validate;
+
+pub use collect::collect_into;
 
 /// Runs the parsed command; the exit code is non-zero when a run had failed jobs.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -23,6 +27,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         } => arrays::show(&mut out, &name, design.as_deref()),
         Command::Validate { file } => validate::validate(&mut out, &file),
         Command::Run(args) => run::run(&mut out, &args),
+        Command::RunTask(args) => run_task::run_task(&mut out, &args),
+        Command::Collect(args) => collect::collect(&mut out, &args),
         Command::Contact(args) => contact::contact(&mut out, &args),
         Command::Vehicle {
             command: VehicleCommand::Show { vehicle, json },

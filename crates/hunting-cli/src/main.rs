@@ -9,6 +9,7 @@ mod charts;
 mod cli;
 mod commands;
 mod progress;
+mod slurm;
 mod solver;
 
 fn main() -> ExitCode {

@@ -161,6 +161,41 @@ pub enum DesignError {
         #[source]
         source: serde_json::Error,
     },
+    /// A results directory with no array plan: it was not submitted as a job array.
+    #[error(
+        "{} not found: this results directory was not submitted as a job array (`hunting run DESIGN --slurm`)",
+        path.display()
+    )]
+    NotAnArray { path: PathBuf },
+    /// The design or the build now is not the one the array was submitted with.
+    #[error(
+        "{} was submitted with another {what}: hash {planned} there, {found} now; submit the design again (`hunting run DESIGN --slurm`) to solve it with this one",
+        path.display()
+    )]
+    PlanMismatch {
+        path: PathBuf,
+        what: &'static str,
+        planned: String,
+        found: String,
+    },
+    /// A task id the plan does not have.
+    #[error("{}: there is no task {task}; the array has tasks 0 to {}", path.display(), tasks.saturating_sub(1))]
+    TaskOutOfRange {
+        path: PathBuf,
+        task: usize,
+        tasks: usize,
+    },
+    /// A job of the plan whose input hash differs now (the design's inputs changed).
+    #[error(
+        "{}: job {job_id} was planned with input hash {planned}, and has {found} now; submit the design again",
+        path.display()
+    )]
+    InputChanged {
+        path: PathBuf,
+        job_id: String,
+        planned: String,
+        found: String,
+    },
     /// Building or writing the results table failed.
     #[error("cannot write the results table {}", path.display())]
     Table {

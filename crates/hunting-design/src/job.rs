@@ -138,8 +138,15 @@ pub fn input_hash(job: &JobInput) -> String {
         "analysis": job.analysis,
         "solver": job.solver,
     });
+    canonical_hash(&value)
+}
+
+/// blake3 hex of `value`'s canonical JSON (object keys sorted at every level): equal for equal
+/// values whatever their key order. The input hash and the design hash of a job array
+/// ([`crate::ArrayPlan`]) are made with it.
+pub fn canonical_hash(value: &Value) -> String {
     let mut text = String::new();
-    canonical(&value, &mut text);
+    canonical(value, &mut text);
     blake3::hash(text.as_bytes()).to_hex().to_string()
 }
 

@@ -15,28 +15,49 @@
 //! assert_eq!(l49.rows()[1], vec![0, 1, 2, 3, 4, 5, 6, 1]);
 //! ```
 //!
-//! This crate never touches the terminal and does not depend on the dynamics crate.
+//! The same jobs can instead run as the tasks of a job array: [`ArrayPlan`] splits them into
+//! chunks, each task solves its chunk with [`run_task`] into its own shard
+//! (`shards/task-<id>.jsonl`), and [`collect`] merges the shards into what a local run writes.
+//! [`Scheduler`] is the seam: [`LocalPool`] here, the Slurm array in the CLI.
+//!
+//! This crate never touches the terminal, does not depend on the dynamics crate and knows no
+//! batch system.
 
+pub use array::{
+    ARRAY_DIR, ArrayOptions, ArrayPlan, DEFAULT_CHUNK, DEFAULT_MAX_ARRAY_SIZE, PlannedRef,
+    TaskJobs, array_ranges, chunk_chains, design_hash,
+};
 pub use catalog::{ParameterCatalog, ParameterMeta, nearest_names};
+pub use collect::{Collected, Refusal, ShardReport, Unfinished, collect, finished_jobs};
 pub use design::{Case, DEFAULT_THREADS, Design, Factor};
 pub use error::DesignError;
 pub use galois::GaloisField;
 pub use job::{
-    Analysis, Chain, JobInput, JobOutput, JobSolver, PlannedJob, Situation, input_hash, plan,
+    Analysis, Chain, JobInput, JobOutput, JobSolver, PlannedJob, Situation, canonical_hash,
+    input_hash, plan,
 };
 pub use orthogonal_array::{OrthogonalArray, STANDARD_ARRAYS};
-pub use scheduler::{NoProgress, Progress, RunOptions, RunSummary, WORKER_THREAD_PREFIX, run};
+pub use scheduler::{
+    LocalPool, NoProgress, Progress, RunOptions, RunSummary, Scheduler, TaskOptions, TaskSummary,
+    WORKER_THREAD_PREFIX, Work, run, run_task,
+};
+pub use shard::{
+    SHARDS_DIR, ShardContents, ShardHeader, ShardRecord, read_shard, shard_path, shard_tasks,
+};
 pub use spec::{DesignSpec, FactorSpec, SituationSpec};
 pub use store::{
     ExistingRecords, JobCounts, JobRecord, JobStatus, Manifest, ResultsStore, results_table,
 };
 
+mod array;
 mod catalog;
+mod collect;
 mod design;
 mod error;
 pub mod galois;
 mod job;
 pub mod orthogonal_array;
 mod scheduler;
+mod shard;
 mod spec;
 mod store;

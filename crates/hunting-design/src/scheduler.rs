@@ -1,6 +1,8 @@
-//! Runs a design's jobs on a rayon pool: one task per (case, situation) running its analyses in
-//! order (linear, then nonlinear with the linear result), panics caught and recorded as failed
-//! jobs, every finished job stored at once, progress reported through [`Progress`].
+//! Where a design's jobs run: the [`Scheduler`] trait, [`LocalPool`] (this machine's rayon
+//! pool, into `jobs.jsonl`) and [`run_task`] (one task of a job array, into its shard). Both
+//! solve on a rayon pool: one pool task per (case, situation) running its analyses in order
+//! (linear, then nonlinear with the linear result), panics caught and recorded as failed jobs,
+//! every finished job stored at once, progress reported through [`Progress`].
 
 use std::collections::BTreeMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -11,10 +13,12 @@ use std::time::Instant;
 use rayon::prelude::*;
 use serde_json::Value;
 
+use crate::array::ArrayPlan;
 use crate::design::Design;
 use crate::error::DesignError;
-use crate::job::{Analysis, JobOutput, JobSolver, PlannedJob, plan};
-use crate::store::{JobCounts, JobRecord, JobStatus, Manifest, ResultsStore};
+use crate::job::{Analysis, Chain, JobOutput, JobSolver, PlannedJob, plan};
+use crate::shard::{ShardHeader, read_shard, shard_path};
+use crate::store::{JobCounts, JobRecord, JobStatus, Manifest, ResultsStore, now};
 
 /// Worker threads are named with this prefix, so that a caller's panic hook can stay quiet for
 /// solver panics (they are caught and recorded as failed jobs) and loud for anything else.
@@ -64,7 +68,124 @@ pub struct RunSummary {
     pub unreadable_lines: Vec<usize>,
 }
 
-/// Runs every job of `design`, storing results in `results_dir`.
+/// A design's planned jobs and the results directory they belong to: what every
+/// [`Scheduler`] is given.
+#[derive(Debug, Clone)]
+pub struct Work<'a> {
+    /// The validated design (solver settings resolved).
+    pub design: &'a Design,
+    /// The results directory, `results/<design>/`.
+    pub dir: &'a Path,
+    /// Every job, in chains ([`plan`]).
+    pub chains: Vec<Chain>,
+}
+
+impl<'a> Work<'a> {
+    /// Plans every job of `design` for `dir`.
+    pub fn new(design: &'a Design, dir: &'a Path) -> Self {
+        Self {
+            design,
+            dir,
+            chains: plan(design),
+        }
+    }
+
+    /// Jobs in the design.
+    pub fn total_jobs(&self) -> usize {
+        self.chains.iter().map(|c| c.jobs.len()).sum()
+    }
+}
+
+/// Where a design's jobs are executed. [`LocalPool`] solves them now on this machine's rayon
+/// pool; the CLI's Slurm array writes a batch script and submits one array task per chunk
+/// ([`crate::ArrayPlan`]), each task then runs [`run_task`] on a node, and [`crate::collect`]
+/// gathers their shards into what a local run writes. Both get the same [`Work`], so both
+/// plan the same jobs with the same input hashes.
+pub trait Scheduler {
+    /// What scheduling gives back: a [`RunSummary`] for a local run, the submitted array for a
+    /// batch system.
+    type Outcome;
+    /// Its error.
+    type Error: From<DesignError>;
+    /// Executes (or submits) the work.
+    fn schedule(&self, work: &Work<'_>) -> Result<Self::Outcome, Self::Error>;
+}
+
+/// Runs the jobs now, on a rayon pool of `options.threads` threads, into `jobs.jsonl`.
+#[derive(Clone, Copy)]
+pub struct LocalPool<'a> {
+    /// The solver.
+    pub solver: &'a dyn JobSolver,
+    /// Threads, resume, program.
+    pub options: &'a RunOptions,
+    /// Progress display.
+    pub progress: &'a dyn Progress,
+}
+
+impl std::fmt::Debug for LocalPool<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("LocalPool")
+            .field("options", self.options)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Scheduler for LocalPool<'_> {
+    type Outcome = RunSummary;
+    type Error = DesignError;
+
+    fn schedule(&self, work: &Work<'_>) -> Result<RunSummary, DesignError> {
+        let (design, results_dir, options) = (work.design, work.dir, self.options);
+        let started_at = now();
+        let threads = options.threads.max(1);
+        let existing = ResultsStore::read_records(results_dir)?;
+        let store = ResultsStore::open(results_dir, design)?;
+        let total = work.total_jobs();
+        let kept = |job: &PlannedJob| {
+            existing
+                .latest
+                .get(&job.input.job_id)
+                .filter(|r| {
+                    options.resume && r.status == JobStatus::Ok && r.input_hash == job.input_hash
+                })
+                .cloned()
+        };
+        let chains: Vec<&Chain> = work.chains.iter().collect();
+        let skipped = count_kept(&chains, &kept);
+        self.progress.start(total, skipped);
+        let (records, store) = execute(&chains, self.solver, store, threads, self.progress, &kept)?;
+        let failed = records
+            .values()
+            .filter(|r| r.status == JobStatus::Failed)
+            .count();
+        let counts = JobCounts {
+            total,
+            ok: total - failed,
+            failed,
+            skipped,
+            missing: 0,
+        };
+        store.write_table(design, &records)?;
+        store.write_manifest(&Manifest {
+            program: options.program.clone(),
+            version: options.version.clone(),
+            design: design.name.clone(),
+            started_at,
+            finished_at: now(),
+            threads,
+            jobs: counts,
+        })?;
+        self.progress.finish(&counts);
+        Ok(RunSummary {
+            counts,
+            records,
+            unreadable_lines: existing.unreadable_lines,
+        })
+    }
+}
+
+/// Runs every job of `design`, storing results in `results_dir`: [`LocalPool`] on
+/// [`Work::new`].
 pub fn run(
     design: &Design,
     solver: &dyn JobSolver,
@@ -72,29 +193,197 @@ pub fn run(
     options: &RunOptions,
     progress: &dyn Progress,
 ) -> Result<RunSummary, DesignError> {
-    let started_at = now();
-    let threads = options.threads.max(1);
-    let existing = ResultsStore::read_records(results_dir)?;
-    let store = Mutex::new(ResultsStore::open(results_dir, design)?);
-    let chains = plan(design);
-    let total: usize = chains.iter().map(|c| c.jobs.len()).sum();
+    LocalPool {
+        solver,
+        options,
+        progress,
+    }
+    .schedule(&Work::new(design, results_dir))
+}
 
-    let kept = |job: &PlannedJob| {
-        existing
-            .latest
-            .get(&job.input.job_id)
-            .filter(|r| {
-                options.resume && r.status == JobStatus::Ok && r.input_hash == job.input_hash
+/// How one array task runs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TaskOptions {
+    /// The array task id (`$SLURM_ARRAY_TASK_ID`).
+    pub task: usize,
+    /// Worker threads (≥ 1).
+    pub threads: usize,
+    /// The running build; must be the plan's ([`crate::ArrayPlan::code`]).
+    pub code: String,
+}
+
+/// The outcome of one array task.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TaskSummary {
+    /// Jobs of the task: total, ok (run now or kept), failed now, skipped (already in the
+    /// shard with the same input hash, design and build).
+    pub counts: JobCounts,
+    /// The latest record of every job of the task, by job id.
+    pub records: BTreeMap<String, JobRecord>,
+    /// The shard's torn last line found at the start, 1-based (a task killed mid-write).
+    pub torn_last_line: Option<usize>,
+    /// Other unreadable lines of the shard, 1-based (left in place, ignored).
+    pub unreadable_lines: Vec<usize>,
+}
+
+/// Solves the jobs of array task `options.task` of `plan` into its shard,
+/// `dir/shards/task-<id>.jsonl`, flushed per job. The design (validated again on the node,
+/// solver settings resolved) and the build must be those the array was submitted with, and
+/// every job's input hash the planned one; otherwise nothing is solved. Jobs already ok in the
+/// shard, written for the same design by the same build with the same input hash, are skipped:
+/// a requeued or re-run task goes on where it stopped.
+pub fn run_task(
+    design: &Design,
+    solver: &dyn JobSolver,
+    dir: &Path,
+    array: &ArrayPlan,
+    options: &TaskOptions,
+    progress: &dyn Progress,
+) -> Result<TaskSummary, DesignError> {
+    let plan_path = ArrayPlan::path(dir);
+    array.check(dir, design, &options.code)?;
+    let task = array
+        .tasks
+        .get(options.task)
+        .ok_or(DesignError::TaskOutOfRange {
+            path: plan_path.clone(),
+            task: options.task,
+            tasks: array.tasks.len(),
+        })?;
+    let planned: BTreeMap<&str, &str> = task
+        .jobs
+        .iter()
+        .map(|j| (j.job_id.as_str(), j.input_hash.as_str()))
+        .collect();
+    let all = plan(design);
+    let chains: Vec<&Chain> = all
+        .iter()
+        .filter(|c| {
+            c.jobs
+                .iter()
+                .any(|j| planned.contains_key(j.input.job_id.as_str()))
+        })
+        .collect();
+    let mut found = 0;
+    for job in chains.iter().flat_map(|c| &c.jobs) {
+        match planned.get(job.input.job_id.as_str()) {
+            Some(&hash) if hash == job.input_hash => found += 1,
+            Some(&hash) => {
+                return Err(DesignError::InputChanged {
+                    path: plan_path,
+                    job_id: job.input.job_id.clone(),
+                    planned: hash.to_string(),
+                    found: job.input_hash.clone(),
+                });
+            }
+            // A chain split across tasks: plans made by `ArrayPlan::new` never do this.
+            None => {
+                return Err(DesignError::InputChanged {
+                    path: plan_path,
+                    job_id: job.input.job_id.clone(),
+                    planned: "(not in this task)".into(),
+                    found: job.input_hash.clone(),
+                });
+            }
+        }
+    }
+    if found != planned.len() {
+        let missing = planned
+            .keys()
+            .find(|id| {
+                !chains
+                    .iter()
+                    .flat_map(|c| &c.jobs)
+                    .any(|j| j.input.job_id == **id)
             })
+            .map(|id| id.to_string())
+            .unwrap_or_default();
+        return Err(DesignError::InputChanged {
+            path: plan_path,
+            job_id: missing,
+            planned: "a planned job".into(),
+            found: "no such job in the design now".into(),
+        });
+    }
+
+    let shard = read_shard(&shard_path(dir, options.task))?;
+    let mut done: BTreeMap<String, JobRecord> = BTreeMap::new();
+    for r in &shard.records {
+        let ours = r.header.as_ref().is_some_and(|h| {
+            h.design_hash == array.design_hash && h.code == array.code && h.task == options.task
+        });
+        if ours && planned.get(r.record.job_id.as_str()) == Some(&r.record.input_hash.as_str()) {
+            done.insert(r.record.job_id.clone(), r.record.clone());
+        }
+    }
+    let kept = |job: &PlannedJob| {
+        done.get(&job.input.job_id)
+            .filter(|r| r.status == JobStatus::Ok)
             .cloned()
     };
-    let skipped = chains
+    let header = ShardHeader {
+        design: design.name.clone(),
+        design_hash: array.design_hash.clone(),
+        code: array.code.clone(),
+        task: options.task,
+        started_at: now(),
+    };
+    let total = planned.len();
+    let skipped = count_kept(&chains, &kept);
+    progress.start(total, skipped);
+    let store = ResultsStore::open_shard(dir, &header)?;
+    let (records, _store) = execute(
+        &chains,
+        solver,
+        store,
+        options.threads.max(1),
+        progress,
+        &kept,
+    )?;
+    let failed = records
+        .values()
+        .filter(|r| r.status == JobStatus::Failed)
+        .count();
+    let counts = JobCounts {
+        total,
+        ok: total - failed,
+        failed,
+        skipped,
+        missing: 0,
+    };
+    progress.finish(&counts);
+    Ok(TaskSummary {
+        counts,
+        records,
+        torn_last_line: shard.torn_last_line,
+        unreadable_lines: shard.unreadable_lines,
+    })
+}
+
+/// Jobs of `chains` that `kept` keeps.
+fn count_kept(
+    chains: &[&Chain],
+    kept: &(dyn Fn(&PlannedJob) -> Option<JobRecord> + Sync),
+) -> usize {
+    chains
         .iter()
         .flat_map(|c| &c.jobs)
         .filter(|j| kept(j).is_some())
-        .count();
-    progress.start(total, skipped);
+        .count()
+}
 
+/// Solves `chains` on a pool of `threads` threads, one chain per task in analysis order (the
+/// nonlinear job gets the linear result), except the jobs `kept` returns a record for; every
+/// finished job goes to `store` at once. Returns the latest record of every job.
+fn execute(
+    chains: &[&Chain],
+    solver: &dyn JobSolver,
+    store: ResultsStore,
+    threads: usize,
+    progress: &dyn Progress,
+    kept: &(dyn Fn(&PlannedJob) -> Option<JobRecord> + Sync),
+) -> Result<(BTreeMap<String, JobRecord>, ResultsStore), DesignError> {
+    let store = Mutex::new(store);
     let records = Mutex::new(BTreeMap::new());
     let store_error = Mutex::new(None::<DesignError>);
     let pool = rayon::ThreadPoolBuilder::new()
@@ -128,32 +417,7 @@ pub fn run(
     }
     let records = records.into_inner().unwrap_or_else(|p| p.into_inner());
     let store = store.into_inner().unwrap_or_else(|p| p.into_inner());
-    let failed = records
-        .values()
-        .filter(|r| r.status == JobStatus::Failed)
-        .count();
-    let counts = JobCounts {
-        total,
-        ok: total - failed,
-        failed,
-        skipped,
-    };
-    store.write_table(design, &records)?;
-    store.write_manifest(&Manifest {
-        program: options.program.clone(),
-        version: options.version.clone(),
-        design: design.name.clone(),
-        started_at,
-        finished_at: now(),
-        threads,
-        jobs: counts,
-    })?;
-    progress.finish(&counts);
-    Ok(RunSummary {
-        counts,
-        records,
-        unreadable_lines: existing.unreadable_lines,
-    })
+    Ok((records, store))
 }
 
 /// Solves one job, catching a panic, and stores its record.
@@ -239,8 +503,4 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
     // A panic while holding the lock cannot leave these maps half-updated (single inserts).
     m.lock().unwrap_or_else(|p| p.into_inner())
-}
-
-fn now() -> String {
-    chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Millis, true)
 }

@@ -15,6 +15,7 @@ use serde_json::Value;
 use crate::design::Design;
 use crate::error::DesignError;
 use crate::job::Analysis;
+use crate::shard::{SHARDS_DIR, ShardHeader, shard_path};
 
 /// Whether a job succeeded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -87,6 +88,14 @@ pub struct JobCounts {
     pub failed: usize,
     /// Jobs skipped because an ok record with the same input hash existed (`--resume`).
     pub skipped: usize,
+    /// Jobs with no record yet: a collected job array whose tasks have not all finished
+    /// (`hunting collect`). Left out of the manifest when zero, as in every local run.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub missing: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// What was found in an existing `jobs.jsonl`.
@@ -98,10 +107,12 @@ pub struct ExistingRecords {
     pub unreadable_lines: Vec<usize>,
 }
 
-/// An open results directory.
+/// An open results directory, appending job records to `jobs.jsonl` (a local run) or to one
+/// array task's shard `shards/task-<id>.jsonl` ([`ResultsStore::open_shard`]).
 #[derive(Debug)]
 pub struct ResultsStore {
     dir: PathBuf,
+    jobs_path: PathBuf,
     jobs: File,
 }
 
@@ -116,25 +127,36 @@ impl ResultsStore {
         };
         std::fs::create_dir_all(dir.join("detail")).map_err(write_err(dir))?;
         write_json_atomic(&dir.join("design.resolved.json"), &design.resolved_json())?;
-        let path = dir.join("jobs.jsonl");
-        let mut jobs = OpenOptions::new()
-            .create(true)
-            .read(true)
-            .append(true)
-            .open(&path)
-            .map_err(write_err(&path))?;
-        let len = jobs.metadata().map_err(write_err(&path))?.len();
-        if len > 0 {
-            let mut last = [0u8; 1];
-            jobs.seek(SeekFrom::Start(len - 1))
-                .map_err(write_err(&path))?;
-            jobs.read_exact(&mut last).map_err(write_err(&path))?;
-            if last[0] != b'\n' {
-                jobs.write_all(b"\n").map_err(write_err(&path))?;
-            }
-        }
+        let jobs_path = dir.join("jobs.jsonl");
+        let jobs = open_jsonl_for_append(&jobs_path)?;
         Ok(Self {
             dir: dir.to_path_buf(),
+            jobs_path,
+            jobs,
+        })
+    }
+
+    /// Opens array task `header.task`'s shard `dir/shards/task-<id>.jsonl` for appending (a
+    /// partial last line is ended first, as in [`ResultsStore::open`]) and appends `header`,
+    /// which the records that follow it belong to (docs/results-format.md, "Shards"). Detail
+    /// files go to `dir/detail/` as in a local run: each job belongs to one task, so no file
+    /// is written by two tasks.
+    pub fn open_shard(dir: &Path, header: &ShardHeader) -> Result<Self, DesignError> {
+        let shards = dir.join(SHARDS_DIR);
+        for d in [dir.join("detail"), shards.clone()] {
+            std::fs::create_dir_all(&d).map_err(|source| DesignError::Write { path: d, source })?;
+        }
+        let jobs_path = shard_path(dir, header.task);
+        let mut jobs = open_jsonl_for_append(&jobs_path)?;
+        let line = header.to_line().map_err(|source| DesignError::Serialise {
+            path: jobs_path.clone(),
+            what: "the shard header".into(),
+            source,
+        })?;
+        append_line(&mut jobs, &jobs_path, line)?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            jobs_path,
             jobs,
         })
     }
@@ -183,23 +205,12 @@ impl ResultsStore {
                 .join(format!("{}.json", record.job_id));
             write_json_atomic(&path, detail)?;
         }
-        let path = self.dir.join("jobs.jsonl");
-        let mut line = serde_json::to_string(record).map_err(|source| DesignError::Serialise {
-            path: path.clone(),
+        let line = serde_json::to_string(record).map_err(|source| DesignError::Serialise {
+            path: self.jobs_path.clone(),
             what: format!("job {}", record.job_id),
             source,
         })?;
-        line.push('\n');
-        // One write of the whole line to a file opened for appending.
-        self.jobs
-            .write_all(line.as_bytes())
-            .map_err(|source| DesignError::Write {
-                path: path.clone(),
-                source,
-            })?;
-        self.jobs
-            .flush()
-            .map_err(|source| DesignError::Write { path, source })
+        append_line(&mut self.jobs, &self.jobs_path, line)
     }
 
     /// Writes `table.csv` and `table.parquet`: one row per case × situation, in design order,
@@ -209,49 +220,107 @@ impl ResultsStore {
         design: &Design,
         records: &BTreeMap<String, JobRecord>,
     ) -> Result<(), DesignError> {
-        let mut df = results_table(design, records).map_err(|source| DesignError::Table {
-            path: self.dir.join("table.csv"),
-            source,
-        })?;
-        for (file, parquet) in [("table.csv", false), ("table.parquet", true)] {
-            let path = self.dir.join(file);
-            let tmp = self.dir.join(format!(".{file}.tmp"));
-            let table_err = |source| DesignError::Table {
-                path: path.clone(),
-                source,
-            };
-            let mut out = File::create(&tmp).map_err(|source| DesignError::Write {
-                path: tmp.clone(),
-                source,
-            })?;
-            if parquet {
-                ParquetWriter::new(&mut out)
-                    .finish(&mut df)
-                    .map_err(table_err)?;
-            } else {
-                CsvWriter::new(&mut out)
-                    .finish(&mut df)
-                    .map_err(table_err)?;
-            }
-            out.sync_all().map_err(|source| DesignError::Write {
-                path: tmp.clone(),
-                source,
-            })?;
-            std::fs::rename(&tmp, &path).map_err(|source| DesignError::Write { path, source })?;
-        }
-        Ok(())
+        write_table(&self.dir, design, records)
     }
 
     /// Writes `manifest.json`.
     pub fn write_manifest(&self, manifest: &Manifest) -> Result<(), DesignError> {
-        let path = self.dir.join("manifest.json");
-        let value = serde_json::to_value(manifest).map_err(|source| DesignError::Serialise {
+        write_manifest(&self.dir, manifest)
+    }
+}
+
+/// Opens a JSON-lines file for appending, creating it if needed. If its last line is partial
+/// (a crash mid-write), a newline is appended first so the next record starts on its own line;
+/// the partial line itself is left as it is.
+fn open_jsonl_for_append(path: &Path) -> Result<File, DesignError> {
+    let write_err = |source| DesignError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut file = OpenOptions::new()
+        .create(true)
+        .read(true)
+        .append(true)
+        .open(path)
+        .map_err(write_err)?;
+    let len = file.metadata().map_err(write_err)?.len();
+    if len > 0 {
+        let mut last = [0u8; 1];
+        file.seek(SeekFrom::Start(len - 1)).map_err(write_err)?;
+        file.read_exact(&mut last).map_err(write_err)?;
+        if last[0] != b'\n' {
+            file.write_all(b"\n").map_err(write_err)?;
+        }
+    }
+    Ok(file)
+}
+
+/// Appends one line in one write to a file opened for appending, and flushes it.
+fn append_line(file: &mut File, path: &Path, mut line: String) -> Result<(), DesignError> {
+    line.push('\n');
+    let write_err = |source| DesignError::Write {
+        path: path.to_path_buf(),
+        source,
+    };
+    file.write_all(line.as_bytes()).map_err(write_err)?;
+    file.flush().map_err(write_err)
+}
+
+/// Writes `dir/table.csv` and `dir/table.parquet` (see [`ResultsStore::write_table`]).
+pub(crate) fn write_table(
+    dir: &Path,
+    design: &Design,
+    records: &BTreeMap<String, JobRecord>,
+) -> Result<(), DesignError> {
+    let mut df = results_table(design, records).map_err(|source| DesignError::Table {
+        path: dir.join("table.csv"),
+        source,
+    })?;
+    for (file, parquet) in [("table.csv", false), ("table.parquet", true)] {
+        let path = dir.join(file);
+        let tmp = dir.join(tmp_name(file));
+        let table_err = |source| DesignError::Table {
             path: path.clone(),
-            what: "the manifest".into(),
+            source,
+        };
+        let mut out = File::create(&tmp).map_err(|source| DesignError::Write {
+            path: tmp.clone(),
             source,
         })?;
-        write_json_atomic(&path, &value)
+        if parquet {
+            ParquetWriter::new(&mut out)
+                .finish(&mut df)
+                .map_err(table_err)?;
+        } else {
+            CsvWriter::new(&mut out)
+                .finish(&mut df)
+                .map_err(table_err)?;
+        }
+        out.sync_all().map_err(|source| DesignError::Write {
+            path: tmp.clone(),
+            source,
+        })?;
+        std::fs::rename(&tmp, &path).map_err(|source| DesignError::Write { path, source })?;
     }
+    Ok(())
+}
+
+/// Writes `dir/manifest.json`.
+pub(crate) fn write_manifest(dir: &Path, manifest: &Manifest) -> Result<(), DesignError> {
+    let path = dir.join("manifest.json");
+    let value = serde_json::to_value(manifest).map_err(|source| DesignError::Serialise {
+        path: path.clone(),
+        what: "the manifest".into(),
+        source,
+    })?;
+    write_json_atomic(&path, &value)
+}
+
+/// A temporary name beside `file` for a write-and-rename: hidden, and with the process id in
+/// it, so that two processes writing the same file (a task and its re-run on another node of
+/// a shared file system) never write into each other's temporary file.
+fn tmp_name(file: &str) -> String {
+    format!(".{file}.{}.tmp", std::process::id())
 }
 
 /// The results table as a polars frame (docs/results-format.md, "table.csv").
@@ -340,7 +409,7 @@ pub fn results_table(
 }
 
 /// Writes pretty JSON to a temporary file beside `path` and renames it into place.
-fn write_json_atomic(path: &Path, value: &Value) -> Result<(), DesignError> {
+pub(crate) fn write_json_atomic(path: &Path, value: &Value) -> Result<(), DesignError> {
     let text = serde_json::to_string_pretty(value).map_err(|source| DesignError::Serialise {
         path: path.to_path_buf(),
         what: "JSON".into(),
@@ -350,7 +419,7 @@ fn write_json_atomic(path: &Path, value: &Value) -> Result<(), DesignError> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.tmp"));
+    let tmp = path.with_file_name(tmp_name(&name));
     std::fs::write(&tmp, text + "\n").map_err(|source| DesignError::Write {
         path: tmp.clone(),
         source,
@@ -359,4 +428,9 @@ fn write_json_atomic(path: &Path, value: &Value) -> Result<(), DesignError> {
         path: path.to_path_buf(),
         source,
     })
+}
+
+/// The time now, RFC 3339 with milliseconds, UTC.
+pub(crate) fn now() -> String {
+    chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Millis, true)
 }

@@ -1,35 +1,49 @@
-//! `hunting run FILE|NAME [--threads N] [--resume] [--results DIR]`.
+//! `hunting run FILE|NAME [--threads N] [--resume] [--results DIR] [--slurm …]`: the design's
+//! jobs go to a [`Scheduler`], this machine's pool or a Slurm job array.
 
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
-use hunting_design::{Design, RunOptions, WORKER_THREAD_PREFIX};
+use hunting_design::{Design, LocalPool, RunOptions, Scheduler, WORKER_THREAD_PREFIX, Work};
 
 use crate::catalog::Registry;
 use crate::cli::RunArgs;
 use crate::progress::Reporter;
+use crate::slurm::SlurmArray;
 use crate::solver::DynamicsSolver;
 
-/// Runs a design; exit code 1 when any job failed.
+/// Runs a design here, or submits it to Slurm with `--slurm`; exit code 1 when any job failed.
 pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
     let file = design_path(&args.design);
-    let mut design = Design::from_file(&file, &Registry).context("invalid design")?;
+    let (design, solver) = load_design(&file)?;
     let threads = args.threads.map_or(design.threads, usize::from);
     let dir = args.results.join(&design.output);
+    let work = Work::new(&design, &dir);
+    if args.slurm.slurm {
+        // The same work, planned the same way, handed to the other scheduler.
+        let array = SlurmArray::new(&args.slurm, &file, threads)?;
+        crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
+        let submission = array.schedule(&work)?;
+        return crate::slurm::report_submission(out, &args.slurm, &dir, &design, &submission);
+    }
     let options = RunOptions {
         threads,
         resume: args.resume,
         program: env!("CARGO_BIN_NAME").to_string(),
         version: env!("CARGO_PKG_VERSION").to_string(),
     };
-    let solver = DynamicsSolver::new(&design.solver)
-        .with_context(|| format!("{}: invalid solver settings", file.display()))?;
-    design.solver = solver.resolved_settings();
     crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
     quiet_worker_panics();
-    let summary = hunting_design::run(&design, &solver, &dir, &options, &Reporter::new())
+    let reporter = Reporter::new();
+    let local = LocalPool {
+        solver: &solver,
+        options: &options,
+        progress: &reporter,
+    };
+    let summary = local
+        .schedule(&work)
         .with_context(|| format!("running design {} into {}", file.display(), dir.display()))?;
     if !summary.unreadable_lines.is_empty() {
         eprintln!(
@@ -50,9 +64,20 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
     })
 }
 
+/// Reads and validates a design file and its solver settings; the design's `solver` object is
+/// replaced by the resolved settings, so that input hashes change when a default or the base
+/// vehicle does. `hunting run`, `run-task` and `collect` all load a design this way.
+pub(crate) fn load_design(file: &Path) -> anyhow::Result<(Design, DynamicsSolver)> {
+    let mut design = Design::from_file(file, &Registry).context("invalid design")?;
+    let solver = DynamicsSolver::new(&design.solver)
+        .with_context(|| format!("{}: invalid solver settings", file.display()))?;
+    design.solver = solver.resolved_settings();
+    Ok((design, solver))
+}
+
 /// Solver panics on worker threads are caught and recorded in `jobs.jsonl` with their message;
 /// printing them as well would break the progress bar. Panics elsewhere still print.
-fn quiet_worker_panics() {
+pub(crate) fn quiet_worker_panics() {
     let default = std::panic::take_hook();
     std::panic::set_hook(Box::new(move |info| {
         let worker = std::thread::current()

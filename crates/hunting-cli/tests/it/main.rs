@@ -1,9 +1,10 @@
 //! Integration tests of the `hunting` binary: snapshots of its output, the shipped designs,
-//! and an end-to-end run.
+//! an end-to-end run, and a job array's tasks and collection without a cluster.
 
 mod arrays;
 mod car;
 mod designs;
 mod run;
+mod slurm;
 mod support;
 mod validate;

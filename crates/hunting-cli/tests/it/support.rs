@@ -15,8 +15,14 @@ pub fn root() -> PathBuf {
 }
 
 pub fn hunting(dir: &Path, args: &[&str]) -> Output {
+    hunting_with_env(dir, args, &[])
+}
+
+/// As [`hunting`], with environment variables set (e.g. an empty `PATH`).
+pub fn hunting_with_env(dir: &Path, args: &[&str], env: &[(&str, &str)]) -> Output {
     let out = Command::new(env!("CARGO_BIN_EXE_hunting"))
         .args(args)
+        .envs(env.iter().copied())
         .current_dir(dir)
         .output()
         .unwrap();
