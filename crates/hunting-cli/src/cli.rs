@@ -93,8 +93,9 @@ pub struct RunArgs {
     /// Worker threads (default: the design's `threads`, else 2).
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
-    /// Skip jobs already done with identical inputs.
-    #[arg(long)]
+    /// Skip jobs already done with identical inputs (array tasks always skip what their shard
+    /// holds, so not with --slurm).
+    #[arg(long, conflicts_with = "slurm")]
     pub resume: bool,
     /// Results root; the run writes DIR/<design>/.
     #[arg(long, value_name = "DIR", default_value = "results")]

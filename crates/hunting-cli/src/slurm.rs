@@ -5,6 +5,11 @@
 //! [`code_id`] names the build that tasks and shards must share. Each task runs
 //! `hunting run-task`, and `hunting collect` merges the shards (the design crate's `run_task` and
 //! `collect`, which know no batch system).
+//!
+//! Only `squeue` is polled, not `sacct`: `sacct` needs Slurm's accounting database, which many
+//! small clusters (and the CI's) do not run, and nothing here needs Slurm's verdict on a task.
+//! A task that has left the queue is over, and whether its jobs are done is read from its
+//! shard, which is the truth a task's exit code only summarises.
 
 use std::collections::BTreeSet;
 use std::fs::File;

@@ -22,11 +22,20 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
     let dir = args.results.join(&design.output);
     let work = Work::new(&design, &dir);
     if args.slurm.slurm {
+        if args.report.is_some() && !args.slurm.wait {
+            anyhow::bail!(
+                "--report with --slurm needs --wait (or run `hunting report` after `hunting collect`)"
+            );
+        }
         // The same work, planned the same way, handed to the other scheduler.
         let array = SlurmArray::new(&args.slurm, &file, threads)?;
         crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
         let submission = array.schedule(&work)?;
-        return crate::slurm::report_submission(out, &args.slurm, &dir, &design, &submission);
+        let code = crate::slurm::report_submission(out, &args.slurm, &dir, &design, &submission)?;
+        if let Some(reports) = &args.report {
+            super::report::report(out, &dir, reports)?;
+        }
+        return Ok(code);
     }
     let options = RunOptions {
         threads,

@@ -64,8 +64,8 @@ fn cpus_per_task() -> Option<usize> {
 pub fn report_shard_lines(shard: &Path, torn: Option<usize>, unreadable: &[usize]) {
     if let Some(line) = torn {
         eprintln!(
-            "warning: {} line {line} is a torn last line (a task killed while writing it): \
-             ignored, left in place, and its job counts as not done",
+            "warning: {} line {line} is a torn last line (a task killed while writing it, or \
+             still writing it): ignored, left in place, and its job counts as not done",
             shard.display()
         );
     }

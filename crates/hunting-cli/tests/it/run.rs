@@ -108,6 +108,8 @@ fn help_for_each_subcommand() {
         &["validate", "--help"],
         &["arrays", "show", "--help"],
         &["report", "--help"],
+        &["run-task", "--help"],
+        &["collect", "--help"],
         &["contact", "--help"],
         &["linear", "--help"],
         &["nonlinear", "--help"],
