@@ -264,45 +264,29 @@ pub fn run_task(
                 .any(|j| planned.contains_key(j.input.job_id.as_str()))
         })
         .collect();
-    let mut found = 0;
-    for job in chains.iter().flat_map(|c| &c.jobs) {
-        match planned.get(job.input.job_id.as_str()) {
-            Some(&hash) if hash == job.input_hash => found += 1,
-            Some(&hash) => {
-                return Err(DesignError::InputChanged {
-                    path: plan_path,
-                    job_id: job.input.job_id.clone(),
-                    planned: hash.to_string(),
-                    found: job.input_hash.clone(),
-                });
-            }
-            // A chain split across tasks: plans made by `ArrayPlan::new` never do this.
-            None => {
-                return Err(DesignError::InputChanged {
-                    path: plan_path,
-                    job_id: job.input.job_id.clone(),
-                    planned: "(not in this task)".into(),
-                    found: job.input_hash.clone(),
-                });
-            }
-        }
-    }
-    if found != planned.len() {
-        let missing = planned
-            .keys()
-            .find(|id| {
-                !chains
-                    .iter()
-                    .flat_map(|c| &c.jobs)
-                    .any(|j| j.input.job_id == **id)
-            })
-            .map(|id| id.to_string())
-            .unwrap_or_default();
+    // Every job of the task's chains must be planned in it with the same input hash, and every
+    // planned job must still exist: otherwise the design's inputs changed since submission.
+    let jobs: BTreeMap<&str, &str> = chains
+        .iter()
+        .flat_map(|c| &c.jobs)
+        .map(|j| (j.input.job_id.as_str(), j.input_hash.as_str()))
+        .collect();
+    let changed = jobs
+        .iter()
+        .map(|(&id, &now)| (id, planned.get(id).copied().unwrap_or("(none)"), now))
+        .chain(
+            planned
+                .iter()
+                .filter(|(id, _)| !jobs.contains_key(*id))
+                .map(|(&id, &then)| (id, then, "(none: no such job in the design now)")),
+        )
+        .find(|(_, then, now)| then != now);
+    if let Some((id, then, now)) = changed {
         return Err(DesignError::InputChanged {
             path: plan_path,
-            job_id: missing,
-            planned: "a planned job".into(),
-            found: "no such job in the design now".into(),
+            job_id: id.to_string(),
+            planned: then.to_string(),
+            found: now.to_string(),
         });
     }
 

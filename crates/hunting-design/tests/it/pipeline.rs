@@ -16,19 +16,19 @@ use crate::common::{parse, small_design};
 /// Linear "critical speed" v = 100 + k1/1e5 + c4/1e4 km/h (+ crosswind·2 km/h per m/s, just to
 /// make situations differ); nonlinear = 0.8 × the linear result it is given. Case 3 fails with
 /// an error in every analysis; case 5 panics in the nonlinear analysis.
-struct Analytic {
-    calls: AtomicUsize,
+pub(crate) struct Analytic {
+    pub(crate) calls: AtomicUsize,
 }
 
 impl Analytic {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         Self {
             calls: AtomicUsize::new(0),
         }
     }
 }
 
-fn expected_linear(p: &BTreeMap<String, f64>, wind: Option<f64>) -> f64 {
+pub(crate) fn expected_linear(p: &BTreeMap<String, f64>, wind: Option<f64>) -> f64 {
     100.0
         + p["primary.longitudinal_stiffness"] / 1e5
         + p["yaw_damper.damping"] / 1e4
