@@ -354,7 +354,8 @@ pub fn sbatch(extra: &[String], script: &Path) -> anyhow::Result<String> {
 pub fn queued_tasks(dir: &Path) -> anyhow::Result<Option<BTreeSet<usize>>> {
     let want = comment(&absolute(dir)?);
     let output = match Command::new("squeue")
-        .args(["--noheader", "--array", "--format=%K|%k"])
+        // Only this user's jobs (`--me`, Slurm ≥ 20.11): a large cluster's queue is long.
+        .args(["--me", "--noheader", "--array", "--format=%K|%k"])
         .output()
     {
         Ok(output) => output,
@@ -368,8 +369,16 @@ pub fn queued_tasks(dir: &Path) -> anyhow::Result<Option<BTreeSet<usize>>> {
             String::from_utf8_lossy(&output.stderr).trim()
         );
     }
+    Ok(Some(parse_queued(
+        &String::from_utf8_lossy(&output.stdout),
+        &want,
+    )))
+}
+
+/// The task ids in `squeue --array --format=%K|%k` output whose comment is `want`.
+fn parse_queued(stdout: &str, want: &str) -> BTreeSet<usize> {
     let mut tasks = BTreeSet::new();
-    for line in String::from_utf8_lossy(&output.stdout).lines() {
+    for line in stdout.lines() {
         let Some((task, comment)) = line.split_once('|') else {
             continue;
         };
@@ -377,7 +386,12 @@ pub fn queued_tasks(dir: &Path) -> anyhow::Result<Option<BTreeSet<usize>>> {
             continue;
         }
         // A pending array not yet split shows its ranges, e.g. `3-5%2`; expand them.
-        let task = task.trim().split('%').next().unwrap_or_default();
+        let task = task
+            .trim()
+            .trim_matches(|c| c == '[' || c == ']')
+            .split('%')
+            .next()
+            .unwrap_or_default();
         for part in task.split(',') {
             match part.split_once('-') {
                 Some((a, b)) => {
@@ -393,7 +407,7 @@ pub fn queued_tasks(dir: &Path) -> anyhow::Result<Option<BTreeSet<usize>>> {
             }
         }
     }
-    Ok(Some(tasks))
+    tasks
 }
 
 /// Waits until none of `dir`'s array tasks is queued or running, polling `squeue` every 2 s at
@@ -488,6 +502,15 @@ mod tests {
             args: &args,
         });
         insta::assert_snapshot!(text);
+    }
+
+    #[test]
+    fn queued_tasks_are_read_from_squeue_lines_with_our_comment() {
+        let out = "4|hunting:/r/smoke\n3-5%2|hunting:/r/smoke\n7|hunting:/r/other\nN/A|x\n\
+                   [9,11-12%1]|hunting:/r/smoke\n";
+        let tasks: Vec<usize> = parse_queued(out, "hunting:/r/smoke").into_iter().collect();
+        assert_eq!(tasks, vec![3, 4, 5, 9, 11, 12]);
+        assert!(parse_queued("", "hunting:/r/smoke").is_empty());
     }
 
     #[test]
