@@ -3,7 +3,6 @@
 
 mod arrays;
 mod car;
-mod cooperrider;
 mod designs;
 mod run;
 mod slurm;

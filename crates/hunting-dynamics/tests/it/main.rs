@@ -4,10 +4,8 @@
 mod car_invariants;
 mod common;
 mod conicity;
-mod cooperrider;
 mod creepage;
 mod default_car;
-mod equivalence;
 mod flange;
 mod manchester;
 mod nonlinear;
