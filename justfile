@@ -25,9 +25,14 @@ slurm-e2e:
 test:
     cargo test --workspace
 
-# Run the criterion benchmarks (contact evaluation, linear and nonlinear critical speed)
+# Run the criterion benchmarks (contact, rhs, Jacobian, eigenvalues, linear and nonlinear critical speeds)
 bench:
     cargo bench -p hunting-dynamics
+
+# Time a whole study (default the seed's L49) in a temporary folder: wall time, time per job by
+# analysis and situation, peak RSS, and the 1- vs 2-thread speed-up of its linear half
+bench-study DESIGN="designs/l49.json":
+    python3 scripts/bench_study.py {{DESIGN}}
 
 # Exactly what CI runs: fmt, clippy, tests, and the end-to-end smoke design through the binary
 ci:

@@ -826,6 +826,7 @@ mod tests {
             trivial_multiplier: Multiplier { re: 1.0, im: 0.0 },
             max_multiplier: if stable { 0.9 } else { 1.1 },
             stable,
+            multipliers_computed: true,
             newton_iterations: 2,
             mesh_steps: 200,
         }

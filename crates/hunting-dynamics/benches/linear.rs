@@ -1,9 +1,13 @@
-//! Benchmarks of the car model: one right-hand side, one equilibrium + Jacobian,
-//! and one linear critical speed of the default car (situations A and C).
+//! Benchmarks of the car model and the linear analysis: one right-hand side, one
+//! Jacobian, the eigenvalues of the 52×52 Jacobian (nalgebra's Schur, used by the
+//! scan, and faer's, for comparison), one equilibrium + Jacobian, and one linear
+//! critical speed of the default car in each situation (A: no wind, B: 5.4 m/s,
+//! C: 10.7 m/s crosswind).
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use hunting_dynamics::linear::eigenvalues;
 use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
 
 fn benches(c: &mut Criterion) {
@@ -17,6 +21,19 @@ fn benches(c: &mut Criterion) {
     c.bench_function("rhs", |b| {
         b.iter(|| windy.rhs(black_box(v), black_box(&x), &mut dx).unwrap())
     });
+    let xe = windy.equilibrium(v).unwrap();
+    c.bench_function("jacobian (C, 300 km/h)", |b| {
+        b.iter(|| windy.jacobian(black_box(v), black_box(&xe)).unwrap())
+    });
+    let jac = windy.jacobian(v, &xe).unwrap();
+    c.bench_function("eigenvalues of the 52x52 Jacobian (nalgebra Schur)", |b| {
+        b.iter(|| eigenvalues(black_box(&jac), v).unwrap())
+    });
+    let faer_jac = faer::Mat::from_fn(jac.nrows(), jac.ncols(), |i, j| jac[(i, j)]);
+    c.bench_function(
+        "eigenvalues of the 52x52 Jacobian (faer, comparison)",
+        |b| b.iter(|| black_box(&faer_jac).eigenvalues().unwrap()),
+    );
     c.bench_function("equilibrium+jacobian (C, 300 km/h)", |b| {
         b.iter(|| {
             let x = windy.equilibrium(black_box(v)).unwrap();
@@ -25,17 +42,17 @@ fn benches(c: &mut Criterion) {
     });
     let settings = LinearSettings::default();
     let mut group = c.benchmark_group("linear_critical_speed");
-    group.sample_size(10);
-    group.bench_function("default car, A", |b| {
-        b.iter(|| linear_critical_speed(&car, &settings).unwrap())
-    });
-    group.bench_function("default car, C", |b| {
-        b.iter(|| linear_critical_speed(&windy, &settings).unwrap())
-    });
+    group.sample_size(20);
+    for (name, wind) in [("A", None), ("B", Some(5.4)), ("C", Some(10.7))] {
+        let car = car.with_aerodynamics(wind.map_or(Aerodynamics::None, Aerodynamics::crosswind));
+        group.bench_function(format!("default car, {name}"), |b| {
+            b.iter(|| linear_critical_speed(&car, &settings).unwrap())
+        });
+    }
     group.finish();
-    // The same right-hand side after faer's AVX eigenvalue kernels have run in this
-    // process: equal to `rhs` when built for the native CPU (.cargo/config.toml), 1.9×
-    // slower with the baseline x86-64 build (AVX–SSE transition penalty).
+    // The same right-hand side after the eigenvalue kernels have run in this process:
+    // equal to `rhs` when built for the native CPU (.cargo/config.toml), 1.9× slower
+    // with the baseline x86-64 build (AVX–SSE transition penalty after faer's kernels).
     c.bench_function("rhs after a linear analysis", |b| {
         b.iter(|| windy.rhs(black_box(v), black_box(&x), &mut dx).unwrap())
     });

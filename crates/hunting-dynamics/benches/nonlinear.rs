@@ -1,12 +1,17 @@
-//! Benchmark: one nonlinear critical speed of the default car (situation A),
-//! path following from 5 % above the linear critical speed to 1 km/h.
+//! Benchmarks: the fold of the default car's hunting cycles by shooting and
+//! continuation from the Hopf point (the method that sets the nonlinear critical
+//! speed of every job of the seed's study) in each situation (A: no wind, B:
+//! 5.4 m/s, C: 10.7 m/s crosswind), and path following in situation A from 5 %
+//! above the linear critical speed down to 1 km/h.
 //!
 //! Where the time goes is printed once before the measurement (right-hand-side
 //! evaluations, steps and simulated seconds per speed), since criterion only
 //! reports the total.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use hunting_dynamics::nonlinear::{NonlinearSettings, nonlinear_critical_speed};
+use hunting_dynamics::nonlinear::{
+    CarSystem, NonlinearSettings, ShootingSettings, fold_from_hopf, nonlinear_critical_speed,
+};
 use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
 use std::hint::black_box;
 
@@ -47,6 +52,27 @@ fn bench(c: &mut Criterion) {
     }
     let mut group = c.benchmark_group("nonlinear");
     group.sample_size(10);
+    let shooting = ShootingSettings::default();
+    for (name, wind) in [("A", None), ("B", Some(5.4)), ("C", Some(10.7))] {
+        let car = car.with_aerodynamics(wind.map_or(Aerodynamics::None, Aerodynamics::crosswind));
+        let hopf = linear_critical_speed(&car, &LinearSettings::default())
+            .expect("linear analysis")
+            .outcome
+            .critical_speed()
+            .expect("a Hopf point");
+        let system = CarSystem::new(&car);
+        let r = fold_from_hopf(&system, hopf, 1e-4, &shooting).expect("shooting");
+        println!(
+            "{name}: fold {:.2} km/h from the Hopf point at {:.2} km/h: {} orbits, {} rhs evaluations",
+            r.fold.map_or(f64::NAN, |f| f.parameter * 3.6),
+            hopf * 3.6,
+            r.branch.len(),
+            r.stats.rhs_evaluations
+        );
+        group.bench_function(format!("shooting_fold_from_hopf_default_car_{name}"), |b| {
+            b.iter(|| fold_from_hopf(&system, black_box(hopf), 1e-4, &shooting).expect("shooting"))
+        });
+    }
     group.bench_function("critical_speed_default_car_A", |b| {
         b.iter(|| nonlinear_critical_speed(black_box(&car), vc, &settings).expect("path following"))
     });

@@ -103,8 +103,39 @@ fn to_faer(a: &DMatrix<f64>) -> faer::Mat<f64> {
     faer::Mat::from_fn(a.nrows(), a.ncols(), |i, j| a[(i, j)])
 }
 
-/// Eigenvalues of `a` (faer). `speed` labels a failure.
+/// Most QR sweeps of the Schur decomposition before it counts as failed:
+/// Francis double-shift QR needs about 2 per eigenvalue (Golub & Van Loan,
+/// *Matrix Computations*, 4th ed., §7.5.6), so 1000 is far above the 52×52
+/// Jacobian's ~100.
+const SCHUR_MAX_SWEEPS: usize = 1000;
+
+/// Eigenvalues of `a` (nalgebra's real Schur decomposition, Francis
+/// double-shift QR), faer's where that does not converge. `speed` labels a failure.
+///
+/// Why nalgebra here and faer for the eigenvectors (`eigen`): for the car's
+/// 52×52 Jacobian, the Schur eigenvalues take half the time of faer's
+/// (criterion `benches/linear.rs`: 0.36 ms against 0.70 ms on this project's
+/// 2-core Xeon under load), and the scan needs eigenvalues only.
 pub fn eigenvalues(a: &DMatrix<f64>, speed: f64) -> Result<Vec<Eigenvalue>, DynamicsError> {
+    let Some(schur) = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, SCHUR_MAX_SWEEPS)
+    else {
+        return faer_eigenvalues(a, speed);
+    };
+    let values = schur.complex_eigenvalues();
+    if values
+        .iter()
+        .any(|c| !(c.re.is_finite() && c.im.is_finite()))
+    {
+        return Err(DynamicsError::EigenFailed { speed });
+    }
+    Ok(values
+        .iter()
+        .map(|c| Eigenvalue { re: c.re, im: c.im })
+        .collect())
+}
+
+/// Eigenvalues of `a` by faer (the fallback of [`eigenvalues`]).
+fn faer_eigenvalues(a: &DMatrix<f64>, speed: f64) -> Result<Vec<Eigenvalue>, DynamicsError> {
     let values = to_faer(a)
         .eigenvalues()
         .map_err(|_| DynamicsError::EigenFailed { speed })?;

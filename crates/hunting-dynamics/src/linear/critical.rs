@@ -1,6 +1,30 @@
 //! The linear critical speed: a scan of the largest real part of the
-//! eigenvalues over speed, bisection of the first crossing to the requested
+//! eigenvalues over speed, refinement of the first crossing to the requested
 //! tolerance, the mode at the crossing, and root-locus data.
+//!
+//! **The scan's step adapts, and why no crossing is missed.** The scan starts
+//! at `speed_min` with the step `speed_step` (10 km/h by default, the step of
+//! the fixed scan this replaces). At every later point each eigenvalue
+//! (im ≥ 0) is matched to its nearest neighbour at the previous point and its
+//! rate of rise r_i = Δ Re λ_i / ΔV is taken; an eigenvalue still in the left
+//! half-plane and rising reaches the axis after −Re λ_i / r_i if it keeps that
+//! rate. The next step is `step_safety` (½) of the smallest such distance,
+//! within [`speed_step`, `max_speed_step`]. So wherever any eigenvalue nears
+//! the axis the scan is exactly as fine as the fixed 10 km/h scan, and a
+//! crossing between two points is missed only if an eigenvalue's real part
+//! rises more than 1/`step_safety` = 2 times as fast as it did over the
+//! previous interval, or rises and falls back within one `speed_step` (which
+//! the fixed scan missed as well). Far from any crossing (every real part
+//! well below zero and rising slowly) the steps grow to `max_speed_step`.
+//! Past the first crossing the scan goes on for `scan_past_crossing` (root
+//! locus and chart only) with the largest step.
+//!
+//! **Refinement** of the bracket [stable, unstable] from the scan: the
+//! Illinois variant of regula falsi on m(V) = max Re λ(V) − threshold
+//! (Dowell & Jarratt, BIT 11, 1971), which keeps a bracket and converges
+//! superlinearly on the smooth m(V) near a crossing, until the bracket is
+//! narrower than `tolerance`; the crossing is then interpolated linearly in
+//! the final bracket, as before.
 
 use serde::{Deserialize, Serialize};
 
@@ -16,8 +40,19 @@ pub struct LinearSettings {
     pub speed_min: f64,
     /// Highest speed of the scan, m/s (default 1600 km/h: the seed's values reach ~1300 km/h).
     pub speed_max: f64,
-    /// Scan step, m/s (default 10 km/h).
+    /// Finest scan step, m/s (default 10 km/h, the fixed step the adaptive
+    /// scan replaced: module docs).
     pub speed_step: f64,
+    /// Largest scan step, m/s (default 50 km/h: estimate, a fifth of the
+    /// lowest critical speeds of the seed's designs, ~250 km/h, so that even a
+    /// fast-rising mode is seen at several points before it crosses).
+    pub max_speed_step: f64,
+    /// Fraction of the predicted distance to the nearest crossing taken as the
+    /// next step (module docs). Default 0.5.
+    pub step_safety: f64,
+    /// How far past the first crossing the scan goes on (root locus and
+    /// charts only), m/s. Default 50 km/h; `f64::INFINITY` scans to `speed_max`.
+    pub scan_past_crossing: f64,
     /// Width of the final bracket of the crossing, m/s (default 0.1 km/h).
     pub tolerance: f64,
     /// A real part above this counts as unstable, 1/s (default 1e-6: a growth time of
@@ -32,6 +67,9 @@ impl Default for LinearSettings {
             speed_min: 50.0 / 3.6,
             speed_max: 1600.0 / 3.6,
             speed_step: 10.0 / 3.6,
+            max_speed_step: 50.0 / 3.6,
+            step_safety: 0.5,
+            scan_past_crossing: 50.0 / 3.6,
             tolerance: 0.1 / 3.6,
             real_part_threshold: 1e-6,
         }
@@ -55,6 +93,23 @@ impl LinearSettings {
         }
         if !(self.speed_step.is_finite() && self.speed_step > 0.0) {
             return bad("speed_step", self.speed_step, "a positive step");
+        }
+        if !(self.max_speed_step.is_finite() && self.max_speed_step >= self.speed_step) {
+            return bad(
+                "max_speed_step",
+                self.max_speed_step,
+                "a step of at least speed_step",
+            );
+        }
+        if !(self.step_safety > 0.0 && self.step_safety <= 1.0) {
+            return bad("step_safety", self.step_safety, "a fraction in (0, 1]");
+        }
+        if self.scan_past_crossing.is_nan() || self.scan_past_crossing < 0.0 {
+            return bad(
+                "scan_past_crossing",
+                self.scan_past_crossing,
+                "a non-negative speed (or infinity)",
+            );
         }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
             return bad("tolerance", self.tolerance, "a positive tolerance");
@@ -184,9 +239,35 @@ fn dominant_mode<M: StabilityModel + ?Sized>(
     Ok(identify(&model.bodies(), values[k], &vectors[k]))
 }
 
+/// The next scan step (module docs): `step_safety` of the smallest predicted
+/// distance to the axis of a rising eigenvalue, within the step limits.
+fn adaptive_step(
+    previous: &[Eigenvalue],
+    current: &[Eigenvalue],
+    last_step: f64,
+    threshold: f64,
+    settings: &LinearSettings,
+) -> f64 {
+    let mut nearest = f64::INFINITY;
+    for e in current {
+        let Some(p) = previous.iter().min_by(|a, b| {
+            let d = |q: &Eigenvalue| (q.re - e.re).hypot(q.im - e.im);
+            d(a).total_cmp(&d(b))
+        }) else {
+            continue;
+        };
+        let rate = (e.re - p.re) / last_step;
+        let margin = threshold - e.re;
+        if rate > 0.0 && margin > 0.0 {
+            nearest = nearest.min(margin / rate);
+        }
+    }
+    (settings.step_safety * nearest).clamp(settings.speed_step, settings.max_speed_step)
+}
+
 /// The linear critical speed of `model` (seed §5): the lowest speed in the
 /// scan range where the largest real part of the Jacobian's eigenvalues at the
-/// equilibrium exceeds the threshold, refined by bisection to `tolerance`.
+/// equilibrium exceeds the threshold, refined to `tolerance` (module docs).
 pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
     model: &M,
     settings: &LinearSettings,
@@ -194,14 +275,13 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
     settings.validate()?;
     let mut stats = LinearStats::default();
     let thr = settings.real_part_threshold;
-    let n_steps = ((settings.speed_max - settings.speed_min) / settings.speed_step).ceil() as usize;
     let mut locus = RootLocus::default();
-    let mut max_re = Vec::with_capacity(n_steps + 1);
+    let mut max_re = Vec::new();
     let mut last_eq: Option<Vec<f64>> = None;
     let mut crossing: Option<usize> = None;
-    let mut equilibria = Vec::with_capacity(n_steps + 1);
-    for k in 0..=n_steps {
-        let v = (settings.speed_min + k as f64 * settings.speed_step).min(settings.speed_max);
+    let mut equilibria = Vec::new();
+    let mut v = settings.speed_min;
+    loop {
         let point = match analyse(model, v, last_eq.as_deref(), &mut stats) {
             Ok(point) => point,
             // Past the crossing the scan only feeds the root locus: where the
@@ -216,21 +296,33 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
         };
         stats.scan_points += 1;
         let m = max_real_part(&point.values);
+        let upper: Vec<Eigenvalue> = point
+            .values
+            .iter()
+            .copied()
+            .filter(|e| e.im >= 0.0)
+            .collect();
+        let step = match (crossing, locus.eigenvalues.last(), locus.speeds.last()) {
+            (None, Some(previous), Some(&v_previous)) => {
+                adaptive_step(previous, &upper, v - v_previous, thr, settings)
+            }
+            // Past the crossing (root locus only) the largest step.
+            (Some(_), ..) => settings.max_speed_step,
+            _ => settings.speed_step,
+        };
         locus.speeds.push(v);
-        locus.eigenvalues.push(
-            point
-                .values
-                .iter()
-                .copied()
-                .filter(|e| e.im >= 0.0)
-                .collect(),
-        );
+        locus.eigenvalues.push(upper);
         max_re.push(m);
         equilibria.push(point.equilibrium.clone());
         last_eq = Some(point.equilibrium);
         if m > thr && crossing.is_none() {
-            crossing = Some(k);
+            crossing = Some(locus.speeds.len() - 1);
         }
+        let done = crossing.is_some_and(|c| v >= locus.speeds[c] + settings.scan_past_crossing);
+        if done || v >= settings.speed_max {
+            break;
+        }
+        v = (v + step).min(settings.speed_max);
     }
 
     let outcome = match crossing {
@@ -246,16 +338,39 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
             let (mut lo, mut hi) = (locus.speeds[k - 1], locus.speeds[k]);
             let (mut f_lo, mut f_hi) = (max_re[k - 1] - thr, max_re[k] - thr);
             let mut guess = equilibria[k - 1].clone();
+            // Illinois (module docs): the regula-falsi point, with the value at
+            // an end kept twice in a row halved; bisection if the values do not
+            // bracket. After the first step the point is aimed 0.4 tolerance past
+            // the estimate, toward the end that has not moved: a good estimate
+            // then straddles the root and closes the bracket (regula falsi alone
+            // approaches the root from one side and shrinks the bracket slowly).
+            let mut kept: i8 = 0;
+            let (mut g_lo, mut g_hi) = (f_lo, f_hi);
             while hi - lo > settings.tolerance {
-                let mid = 0.5 * (lo + hi);
+                let edge = 1e-3 * settings.tolerance;
+                let mid = if g_hi > g_lo {
+                    let falsi = lo + (hi - lo) * (-g_lo) / (g_hi - g_lo);
+                    let aim = falsi + 0.4 * settings.tolerance * f64::from(kept.signum());
+                    aim.clamp(lo + edge, hi - edge)
+                } else {
+                    0.5 * (lo + hi)
+                };
                 let point = analyse(model, mid, Some(&guess), &mut stats)?;
                 stats.refinement_points += 1;
                 let f = max_real_part(&point.values) - thr;
                 if f > 0.0 {
-                    (hi, f_hi) = (mid, f);
+                    (hi, f_hi, g_hi) = (mid, f, f);
+                    kept = if kept < 0 { kept - 1 } else { -1 };
+                    if kept <= -2 {
+                        g_lo *= 0.5;
+                    }
                 } else {
-                    (lo, f_lo) = (mid, f);
+                    (lo, f_lo, g_lo) = (mid, f, f);
                     guess = point.equilibrium;
+                    kept = if kept > 0 { kept + 1 } else { 1 };
+                    if kept >= 2 {
+                        g_hi *= 0.5;
+                    }
                 }
             }
             // Linear interpolation of the crossing inside the final bracket.

@@ -26,9 +26,14 @@
 //! along the orbit), and the orbit is stable when all others lie inside the
 //! unit circle (Seydel §7.4; Kuznetsov §1.5).
 //!
-//! To save integrations the Jacobian is kept between Newton iterations (chord
-//! method) while the scaled residual falls by at least a factor
-//! `1 / chord_contraction` per iteration, and rebuilt otherwise.
+//! To save integrations the Jacobian is kept between Newton iterations and
+//! from one continuation point to the next (chord method), with Broyden's
+//! rank-one update after every step (`correct`), while the scaled residual
+//! falls by at least the factor `chord_contraction` per iteration and that
+//! rate reaches the tolerance within `max_newton_iterations`; it is rebuilt
+//! otherwise. A correction whose freshly built matrix does not reduce the
+//! residual, or whose iterate leaves the continuation step's neighbourhood,
+//! stops at once as diverged (the continuation then halves its step).
 
 use std::ops::ControlFlow;
 
@@ -80,15 +85,32 @@ pub struct ShootingSettings {
     pub newton_tolerance: f64,
     /// Most Newton iterations per point. Default 12.
     pub max_newton_iterations: usize,
-    /// The Jacobian is reused while the residual shrinks by at least this
-    /// factor per iteration. Default 0.3 (estimate: a chord step that contracts
-    /// less costs more than rebuilding, which takes n + 2 integrations).
+    /// The Jacobian is reused (with Broyden's update, `correct` docs) while
+    /// the residual shrinks by at least this factor per iteration and the
+    /// iterations that rate predicts to reach `newton_tolerance` fit in
+    /// `max_newton_iterations`; else it is rebuilt. Default 0.7: a rebuild
+    /// costs n + 2 integrations, a chord iteration one, so a slow chord that
+    /// converges within the budget is far cheaper (measured on the default
+    /// car, situation A, continuation from the Hopf point: 0.3 needed 19
+    /// rebuilds, most of them to take a residual of 1e-7 below 1e-8).
     pub chord_contraction: f64,
     /// The monodromy matrix for the Floquet multipliers is rebuilt at the
     /// converged orbit unless the chord Jacobian was built where the scaled
     /// residual was below this (its error in M, hence in the multipliers, is
     /// of the order of that residual). Default 1e-6.
     pub floquet_residual: f64,
+    /// Along a continuation the Floquet multipliers are computed at every
+    /// `floquet_every`-th point, at the first and last points and at the three
+    /// points around the fold; the stability of the points between is
+    /// inferred from them, and a change of stability between two computed
+    /// points away from the fold is resolved by computing the points between
+    /// (bisection). Default 4. Measured on the default car (`hunting
+    /// nonlinear`, continuation from the Hopf point, A/B/C): 0.90/0.82/1.32
+    /// million rhs evaluations against 1.46/1.35/1.72 at 1 (multipliers at
+    /// every point) and 0.83/0.73/1.23 at 8; the folds agree to 0.06 km/h
+    /// (377.36/368.42/351.38 against 377.36/368.42/351.44 km/h at 1). 1
+    /// computes them at every point.
+    pub floquet_every: usize,
     /// Scale of the parameter in the arclength, in its unit (m/s for the car).
     /// Default `None`: `DEFAULT_PARAMETER_SCALE` × max(|μ_start|, 1).
     pub parameter_scale: Option<f64>,
@@ -138,8 +160,9 @@ impl Default for ShootingSettings {
             fd_step: 1e-7,
             newton_tolerance: 1e-8,
             max_newton_iterations: 12,
-            chord_contraction: 0.3,
+            chord_contraction: 0.7,
             floquet_residual: 1e-6,
+            floquet_every: 4,
             parameter_scale: None,
             initial_step: 0.05,
             min_step: 1e-4,
@@ -187,6 +210,13 @@ impl ShootingSettings {
                 field: "shooting.chord_contraction",
                 value: self.chord_contraction,
                 expected: "a factor in (0, 1)",
+            });
+        }
+        if self.floquet_every == 0 {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.floquet_every",
+                value: 0.0,
+                expected: "at least 1 (every point)",
             });
         }
         if let Some(scale) = self.parameter_scale {
@@ -379,10 +409,20 @@ pub struct Orbit {
     pub max_multiplier: f64,
     /// All other multipliers < 1 in modulus.
     pub stable: bool,
+    /// Whether the multipliers were computed at this orbit. When false,
+    /// `trivial_multiplier` and `max_multiplier` are NaN and `stable` is
+    /// inferred from the computed orbits on either side of it on the branch
+    /// (continuation module docs, "Floquet multipliers").
+    #[serde(default = "computed")]
+    pub multipliers_computed: bool,
     /// Newton iterations used.
     pub newton_iterations: usize,
     /// Steps of the fixed mesh the orbit was solved on (`flow_map`).
     pub mesh_steps: usize,
+}
+
+fn computed() -> bool {
+    true
 }
 
 /// The extra equation closing Newton's system.
@@ -391,9 +431,13 @@ pub(crate) enum Closure<'a> {
     FixedParameter,
     /// Pseudo-arclength: tangent · W (y − predicted) = 0 with y = (x, T, μ),
     /// W the diagonal of `weights`, `tangent` a unit vector in scaled coordinates.
+    /// An iterate farther than `radius` (scaled) from the prediction ends the
+    /// correction as diverged: it is on its way to another branch (the
+    /// continuation accepts a point only within its step of the prediction).
     Arclength {
         tangent: &'a [f64],
         predicted: &'a [f64],
+        radius: f64,
     },
 }
 
@@ -442,11 +486,21 @@ fn amplitudes<S: ParametrisedSystem + ?Sized>(
 }
 
 /// Newton's method for a periodic orbit from the guess y = (x, T, μ).
-/// Returns the orbit and the monodromy matrix's multipliers.
+/// Returns the orbit (with its multipliers when `floquet` is set) and the
+/// Newton matrix for the next point's chord start.
 ///
 /// The flow is the fixed-mesh map of `flow_map`, its mesh adapted once at
 /// the guess, so that the residual and every finite difference of Newton's
 /// matrix come from the same smooth map.
+///
+/// Between rebuilds the map rows of Newton's matrix get Broyden's rank-one
+/// update (Broyden 1965; Dennis & Schnabel, *Numerical Methods for
+/// Unconstrained Optimization and Nonlinear Equations*, §8.1) in the scaled
+/// norm: A ← A + (ΔF − A δ) (W²δ)ᵀ / (δᵀW²δ), which makes the chord matrix
+/// satisfy the secant condition of the last step. The phase and closure rows
+/// are exact and stay. The finite-difference monodromy matrix is kept as
+/// built, for the multipliers.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
     system: &S,
     guess: (&[f64], f64, f64),
@@ -454,6 +508,7 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
     scales: &Scales,
     settings: &ShootingSettings,
     reuse: Option<&Jacobian>,
+    floquet: bool,
     work: &mut Work,
 ) -> Result<(Orbit, Jacobian), DynamicsError> {
     let n = system.dim();
@@ -476,6 +531,10 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
         });
     let mut previous_residual = f64::INFINITY;
     let mut residual = f64::INFINITY;
+    // The last Newton step and the residual it started from (for Broyden).
+    let mut last_step: Option<(DVector<f64>, DVector<f64>)> = None;
+    // The iteration whose state the current matrix was built at.
+    let mut built_in: Option<usize> = None;
     for iteration in 0..=settings.max_newton_iterations {
         check_period(period)?;
         let eq = system.equilibrium(mu)?;
@@ -488,7 +547,9 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
         f[n] = x[p] - eq[p];
         f[n + 1] = match closure {
             Closure::FixedParameter => 0.0,
-            Closure::Arclength { tangent, predicted } => {
+            Closure::Arclength {
+                tangent, predicted, ..
+            } => {
                 let y = x.iter().copied().chain([period, mu]);
                 y.zip(predicted.iter())
                     .enumerate()
@@ -500,47 +561,81 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             .map(|i| (f[i] * weights[i.min(n - 1)]).abs())
             .fold(f[n + 1].abs(), f64::max);
         if residual < settings.newton_tolerance {
-            let final_jacobian = match jacobian {
-                Some(j) if j.built_at < settings.floquet_residual => j,
-                _ => newton_matrix(
-                    system, &x, period, mu, &end, &mesh, closure, scales, settings, work,
-                )?,
-            };
-            let (multipliers, vectors) = crate::linear::eigen(&final_jacobian.monodromy, mu)?;
-            let mut velocity = vec![0.0; n];
-            system.rhs(mu, &x, &mut velocity)?;
-            let trivial = trivial_index(&multipliers, &vectors, &velocity);
             // Amplitudes from the adaptive run with dense output (the mesh
             // points alone are too sparse for the extremes).
             let amplitudes = amplitudes(system, mu, &x, period, &settings.integrator, work)?;
-            let orbit = orbit(
-                mu,
-                period,
-                x,
-                amplitudes,
-                &multipliers,
-                trivial,
-                iteration,
-                mesh.steps(),
-            );
+            let mut orbit = orbit(mu, period, x, amplitudes, iteration, mesh.steps());
+            let final_jacobian = match jacobian {
+                Some(j) if !floquet || j.built_at < settings.floquet_residual => j,
+                _ => newton_matrix(
+                    system,
+                    &orbit.state,
+                    period,
+                    mu,
+                    &end,
+                    &mesh,
+                    closure,
+                    scales,
+                    settings,
+                    work,
+                )?,
+            };
+            if floquet {
+                set_multipliers(system, &mut orbit, &final_jacobian.monodromy)?;
+            }
             return Ok((orbit, final_jacobian));
         }
         if iteration == settings.max_newton_iterations {
             break;
         }
-        if jacobian.is_none() || residual > settings.chord_contraction * previous_residual {
+        if let Closure::Arclength {
+            predicted, radius, ..
+        } = closure
+        {
+            let d = x
+                .iter()
+                .copied()
+                .chain([period, mu])
+                .zip(predicted.iter())
+                .zip(&weights)
+                .map(|((y, p), w)| ((y - p) * w).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if d > *radius {
+                break;
+            }
+        }
+        // Chord or rebuild (docs of `chord_contraction`): a fresh matrix that
+        // did not reduce the residual means Newton diverges from this guess.
+        let fresh = built_in == Some(iteration.wrapping_sub(1));
+        let contraction = residual / previous_residual;
+        if fresh && contraction >= 1.0 {
+            break;
+        }
+        let predicted_iterations = if contraction < 1.0 {
+            (settings.newton_tolerance / residual).ln() / contraction.ln()
+        } else {
+            f64::INFINITY
+        };
+        let rebuild = jacobian.is_none()
+            || contraction > settings.chord_contraction
+            || iteration as f64 + predicted_iterations > settings.max_newton_iterations as f64;
+        if rebuild {
             let mut j = newton_matrix(
                 system, &x, period, mu, &end, &mesh, closure, scales, settings, work,
             )?;
             j.built_at = residual;
             jacobian = Some(j);
+            built_in = Some(iteration);
+        } else if let (Some(j), Some((delta, f_prev))) = (jacobian.as_mut(), last_step.as_ref()) {
+            broyden_update(&mut j.newton, delta, &f, f_prev, &weights, n);
         }
         previous_residual = residual;
         let a = &jacobian.as_ref().expect("built above").newton;
         let delta = a
             .clone()
             .lu()
-            .solve(&(-f))
+            .solve(&(-&f))
             .ok_or(DynamicsError::ShootingSingular {
                 parameter: mu,
                 iteration,
@@ -553,6 +648,7 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
         if !(delta.iter().all(|d| d.is_finite()) && period > 0.0) {
             break;
         }
+        last_step = Some((delta, f));
     }
     Err(DynamicsError::ShootingDiverged {
         parameter: mu,
@@ -732,17 +828,45 @@ fn trivial_index(
         .unwrap_or(nearest)
 }
 
-/// The orbit record, with the trivial multiplier split off.
-fn orbit(
-    mu: f64,
-    period: f64,
-    state: Vec<f64>,
-    amplitudes: Vec<f64>,
-    multipliers: &[crate::linear::Eigenvalue],
-    trivial: usize,
-    newton_iterations: usize,
-    mesh_steps: usize,
-) -> Orbit {
+/// Broyden's update of the map rows (0..n) of Newton's matrix `a` after the
+/// step `delta` took the residual from `f_prev` to `f` (`correct` docs).
+fn broyden_update(
+    a: &mut DMatrix<f64>,
+    delta: &DVector<f64>,
+    f: &DVector<f64>,
+    f_prev: &DVector<f64>,
+    weights: &[f64],
+    n: usize,
+) {
+    let w2d: Vec<f64> = delta.iter().zip(weights).map(|(d, w)| d * w * w).collect();
+    let denom: f64 = delta.iter().zip(&w2d).map(|(d, e)| d * e).sum();
+    if !(denom.is_finite() && denom > 0.0) {
+        return;
+    }
+    let ad = &*a * delta;
+    for i in 0..n {
+        let r = (f[i] - f_prev[i] - ad[i]) / denom;
+        if r == 0.0 {
+            continue;
+        }
+        for (j, e) in w2d.iter().enumerate() {
+            a[(i, j)] += r * e;
+        }
+    }
+}
+
+/// Sets the multipliers of `orbit` from the monodromy matrix `m` built at it:
+/// the trivial one (`trivial_index`) split off, the largest of the others and
+/// the stability.
+fn set_multipliers<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    orbit: &mut Orbit,
+    m: &DMatrix<f64>,
+) -> Result<(), DynamicsError> {
+    let (multipliers, vectors) = crate::linear::eigen(m, orbit.parameter)?;
+    let mut velocity = vec![0.0; orbit.state.len()];
+    system.rhs(orbit.parameter, &orbit.state, &mut velocity)?;
+    let trivial = trivial_index(&multipliers, &vectors, &velocity);
     let max_multiplier = multipliers
         .iter()
         .enumerate()
@@ -750,17 +874,65 @@ fn orbit(
         .map(|(_, e)| e.re.hypot(e.im))
         .fold(0.0, f64::max);
     let t = multipliers.get(trivial);
+    orbit.trivial_multiplier = Multiplier {
+        re: t.map_or(f64::NAN, |e| e.re),
+        im: t.map_or(f64::NAN, |e| e.im),
+    };
+    orbit.max_multiplier = max_multiplier;
+    orbit.stable = max_multiplier < 1.0;
+    orbit.multipliers_computed = true;
+    Ok(())
+}
+
+/// Computes the multipliers of an orbit solved earlier (without them): the
+/// mesh adapted at it, then the finite-difference monodromy matrix of the
+/// fixed-mesh map, as at the end of `correct`.
+pub(crate) fn compute_multipliers<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    orbit: &mut Orbit,
+    scales: &Scales,
+    settings: &ShootingSettings,
+    work: &mut Work,
+) -> Result<(), DynamicsError> {
+    let (mu, period) = (orbit.parameter, orbit.period);
+    let mesh = Mesh::adapt(system, mu, &orbit.state, period, &settings.integrator, work)?;
+    let end = run_map(system, mu, &orbit.state, period, &mesh, work)?;
+    let j = newton_matrix(
+        system,
+        &orbit.state,
+        period,
+        mu,
+        &end,
+        &mesh,
+        &Closure::FixedParameter,
+        scales,
+        settings,
+        work,
+    )?;
+    set_multipliers(system, orbit, &j.monodromy)
+}
+
+/// The orbit record; multipliers NaN until `set_multipliers`.
+fn orbit(
+    mu: f64,
+    period: f64,
+    state: Vec<f64>,
+    amplitudes: Vec<f64>,
+    newton_iterations: usize,
+    mesh_steps: usize,
+) -> Orbit {
     Orbit {
         parameter: mu,
         period,
         state,
         amplitudes,
         trivial_multiplier: Multiplier {
-            re: t.map_or(f64::NAN, |e| e.re),
-            im: t.map_or(f64::NAN, |e| e.im),
+            re: f64::NAN,
+            im: f64::NAN,
         },
-        max_multiplier,
-        stable: max_multiplier < 1.0,
+        max_multiplier: f64::NAN,
+        stable: false,
+        multipliers_computed: false,
         newton_iterations,
         mesh_steps,
     }

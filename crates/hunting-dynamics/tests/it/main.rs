@@ -6,6 +6,7 @@ mod common;
 mod conicity;
 mod creepage;
 mod default_car;
+mod equivalence;
 mod flange;
 mod manchester;
 mod nonlinear;

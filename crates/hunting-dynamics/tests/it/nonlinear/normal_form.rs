@@ -19,6 +19,10 @@
 //! observed coordinates are u = c(μ) + Q z with z = (a, b, s1, s2), Q a fixed
 //! rotation mixing all four and c(μ) a shift of the equilibrium. On the cycle
 //! s = 0, so u_i oscillates about c_i with amplitude r·sqrt(Q_i0² + Q_i1²).
+//!
+//! With `transverse_crossing = Some(μc)` the first decaying state has the rate
+//! 4 (μc − μ) instead of −2: its Floquet multiplier exp(4 (μc − μ) T) crosses
+//! 1 at μ = μc on every cycle, a change of stability away from any fold.
 
 use hunting_dynamics::DynamicsError;
 use hunting_dynamics::nonlinear::{Observable, ParametrisedSystem};
@@ -48,6 +52,8 @@ pub struct NormalForm {
     pub observables: Vec<Observable>,
     /// `rhs` fails with `StateOutOfDomain` when |u_0 − c_0| exceeds this.
     pub domain: f64,
+    /// μc where the transverse multiplier crosses 1 (module docs), if any.
+    pub transverse_crossing: Option<f64>,
 }
 
 /// Product of Givens rotations in the planes (0,2), (1,3), (0,1), (2,3): orthogonal by construction.
@@ -80,6 +86,7 @@ impl NormalForm {
                 Observable::new("u3", 3),
             ],
             domain: f64::INFINITY,
+            transverse_crossing: None,
         }
     }
 
@@ -148,7 +155,7 @@ impl ParametrisedSystem for NormalForm {
         let fz = [
             g * z[0] - self.omega * z[1],
             g * z[1] + self.omega * z[0],
-            -2.0 * z[2],
+            self.transverse_crossing.map_or(-2.0, |c| 4.0 * (c - mu)) * z[2],
             z[2] - 5.0 * z[3],
         ];
         for i in 0..4 {

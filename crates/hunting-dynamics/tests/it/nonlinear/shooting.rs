@@ -76,6 +76,7 @@ fn shooting_finds_the_fold_and_both_branches_of_the_subcritical_normal_form() {
     );
 
     let mut unstable = 0;
+    let mut computed = 0;
     for orbit in &result.branch {
         let mu = orbit.parameter;
         let r = orbit.amplitudes[0] / gain;
@@ -106,6 +107,19 @@ fn shooting_finds_the_fold_and_both_branches_of_the_subcritical_normal_form() {
         // the forward difference's truncation, ≈ fd_step × (s_x + |x|) / s_x
         // ≈ 1e-7 × 3 (flow_map docs): 1e-5 leaves a factor 30. The radial
         // one is exp(λ T) with λ = μ + 3r² − 5r⁴, T = 1, the transverse ones e^−2 and e^−5.
+        if (r * r - 0.5).abs() > 0.01 {
+            assert_eq!(orbit.stable, r * r > 0.5, "μ {mu}, r {r}");
+        }
+        if !orbit.stable {
+            unstable += 1;
+        }
+        // Multipliers are computed at every `floquet_every`-th point and around
+        // the fold; the stability of the others is inferred (checked above).
+        if !orbit.multipliers_computed {
+            assert!(orbit.max_multiplier.is_nan());
+            continue;
+        }
+        computed += 1;
         let t = orbit.trivial_multiplier;
         assert!(
             (t.re - 1.0).abs() < 1e-5 && t.im.abs() < 1e-5,
@@ -120,14 +134,58 @@ fn shooting_finds_the_fold_and_both_branches_of_the_subcritical_normal_form() {
             "μ {mu}, r {r}: multiplier {} vs {expected}",
             orbit.max_multiplier
         );
-        if (r * r - 0.5).abs() > 0.01 {
-            assert_eq!(orbit.stable, r * r > 0.5, "μ {mu}, r {r}");
-        }
-        if !orbit.stable {
-            unstable += 1;
-        }
     }
     assert!(unstable >= 10, "{unstable} unstable points");
+    // First, last, the three around the fold and every 4th (default settings).
+    let expected_computed = 5.max(result.branch.len() / 4);
+    assert!(
+        computed >= expected_computed,
+        "{computed} of {} orbits with multipliers",
+        result.branch.len()
+    );
+}
+
+#[test]
+fn a_change_of_stability_away_from_the_fold_is_found_between_computed_orbits() {
+    // The stable cycles r² = (1 + sqrt(1 + 4μ))/2 lose stability at μc = −0.1,
+    // before the fold at μ = −1/4, through the transverse multiplier
+    // exp(4 (μc − μ)) (normal_form.rs docs): no fold marks it, so the
+    // multipliers computed at every 4th orbit must bracket it and the orbits
+    // between be computed until the change lies between neighbours.
+    let mc = -0.1;
+    let system = NormalForm {
+        transverse_crossing: Some(mc),
+        ..NormalForm::shifted(Kind::Subcritical)
+    };
+    let result = fold_by_shooting(&system, &start(&system, 0.1), &settings()).expect("shooting");
+    assert!(result.fold.is_some());
+    let gain = system.observable_gain(0);
+    let mut changes = 0;
+    for (k, orbit) in result.branch.iter().enumerate() {
+        let (mu, r) = (orbit.parameter, orbit.amplitudes[0] / gain);
+        // Stable: on the outer branch (r² > 1/2) and above μc. Skipped within
+        // 0.01 of either boundary, where a multiplier is within ~4 % of 1.
+        if (mu - mc).abs() > 0.01 && (r * r - 0.5).abs() > 0.01 {
+            assert_eq!(
+                orbit.stable,
+                r * r > 0.5 && mu > mc,
+                "orbit {k}: μ {mu}, r {r}, computed {}",
+                orbit.multipliers_computed
+            );
+        }
+        if k > 0 && result.branch[k - 1].stable != orbit.stable {
+            changes += 1;
+            // Every change of stability lies between two computed orbits.
+            assert!(
+                orbit.multipliers_computed && result.branch[k - 1].multipliers_computed,
+                "change at orbit {k} not between computed orbits"
+            );
+        }
+    }
+    assert_eq!(
+        changes, 1,
+        "one change of stability, at μc (the fold adds none)"
+    );
 }
 
 #[test]

@@ -1,0 +1,147 @@
+//! The faster methods of issue 12 against the methods before them, on the same physics:
+//! the adaptive linear scan with Illinois refinement and Schur eigenvalues against the
+//! fixed 10 km/h scan with bisection; shooting with Broyden-updated chord matrices and
+//! multipliers at every 4th orbit against multipliers everywhere and the plain chord.
+//! The old values are frozen in `tests/data/equivalence/before-issue-12.jsonl`
+//! (`tests/data/README.md` says how they were made).
+//!
+//! Tolerances are the issue's equivalence targets: 0.1 km/h for the linear critical speed
+//! (the search tolerance of both methods: each brackets the crossing to 0.1 km/h) and
+//! 0.5 km/h for the fold (both solve the same shooting equations to the same Newton
+//! tolerance; they differ in the continuation points, hence in the quadratic that locates
+//! the fold between them).
+
+use hunting_dynamics::nonlinear::{CarSystem, ShootingSettings, fold_from_hopf};
+use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
+use serde::Deserialize;
+
+#[derive(Debug, Deserialize)]
+struct Frozen {
+    case: u32,
+    situation: String,
+    linear_critical_speed_kmh: f64,
+    hopf_fold_kmh: Option<f64>,
+}
+
+const NAMES: [&str; 8] = [
+    "lateral_damper.damping",
+    "lateral_damper.series_stiffness",
+    "primary.lateral_stiffness",
+    "primary.longitudinal_stiffness",
+    "secondary.horizontal_stiffness",
+    "secondary.vertical_stiffness",
+    "yaw_damper.damping",
+    "yaw_damper.series_stiffness",
+];
+
+/// The factor values of cases 1, 25 and 49 of `designs/l49.json` (levels 1, 4 and 7 of
+/// every factor; the example `equivalence_data` uses the same).
+fn car(case: u32, situation: &str) -> Car {
+    let values: [f64; 8] = match case {
+        1 => [
+            96432.0, 28126000.0, 4501800.0, 11234000.0, 130954.0, 812456.0, 200900.0, 7232400.0,
+        ],
+        25 => [
+            117600.0, 34300000.0, 5490000.0, 13700000.0, 159700.0, 812456.0, 245000.0, 8820000.0,
+        ],
+        49 => [
+            138768.0, 40474000.0, 6478200.0, 16166000.0, 188446.0, 812456.0, 289100.0, 10407600.0,
+        ],
+        other => panic!("no case {other} in the frozen data"),
+    };
+    let mut p = VehicleParams::crh2_default();
+    for (name, value) in NAMES.iter().zip(values) {
+        p.set(name, value).expect("a registry parameter");
+    }
+    let aero = match situation {
+        "A" => Aerodynamics::None,
+        "B" => Aerodynamics::crosswind(5.4),
+        "C" => Aerodynamics::crosswind(10.7),
+        other => panic!("no situation {other}"),
+    };
+    Car::new(&p, aero).expect("car")
+}
+
+fn frozen() -> Vec<Frozen> {
+    let path = crate::data("equivalence/before-issue-12.jsonl");
+    let text = std::fs::read_to_string(&path).expect("frozen data");
+    text.lines()
+        .map(|l| serde_json::from_str(l).expect("a frozen record"))
+        .collect()
+}
+
+#[test]
+fn the_adaptive_linear_scan_gives_the_old_critical_speeds() {
+    let records = frozen();
+    assert_eq!(records.len(), 9);
+    for r in &records {
+        let car = car(r.case, &r.situation);
+        let result = linear_critical_speed(&car, &LinearSettings::default()).expect("linear");
+        let vc = result.outcome.critical_speed().expect("a crossing") * 3.6;
+        assert!(
+            (vc - r.linear_critical_speed_kmh).abs() < 0.1,
+            "case {} {}: {vc:.4} km/h now, {:.4} before",
+            r.case,
+            r.situation,
+            r.linear_critical_speed_kmh
+        );
+        // The old scan took 156 points and 7 bisections; the adaptive one must do fewer.
+        assert!(
+            result.stats.scan_points + result.stats.refinement_points < 100,
+            "{:?}",
+            result.stats
+        );
+    }
+}
+
+fn check_fold(case: u32, situation: &str) {
+    let r = frozen()
+        .into_iter()
+        .find(|r| r.case == case && r.situation == situation)
+        .expect("a frozen record");
+    let car = car(case, situation);
+    let vc = r.linear_critical_speed_kmh / 3.6;
+    let system = CarSystem::new(&car);
+    let result = fold_from_hopf(&system, vc, 1e-4, &ShootingSettings::default()).expect("shooting");
+    match (result.fold, r.hopf_fold_kmh) {
+        (Some(fold), Some(old)) => {
+            let now = fold.parameter * 3.6;
+            assert!(
+                (now - old).abs() < 0.5,
+                "case {case} {situation}: fold {now:.3} km/h now, {old:.3} before"
+            );
+        }
+        (None, None) => {}
+        (now, old) => panic!("case {case} {situation}: fold {now:?} now, {old:?} before"),
+    }
+}
+
+#[test]
+fn shooting_gives_the_old_fold_in_situation_a() {
+    check_fold(25, "A");
+}
+
+#[test]
+fn shooting_gives_the_old_fold_in_situation_c() {
+    check_fold(25, "C");
+}
+
+#[test]
+fn a_supercritical_hopf_point_stays_supercritical() {
+    check_fold(1, "B");
+}
+
+#[test]
+#[ignore = "≈ 15 s: the remaining four folds of the frozen data"]
+fn shooting_gives_the_old_folds_of_the_other_cases() {
+    for (case, situation) in [
+        (1, "A"),
+        (1, "C"),
+        (25, "B"),
+        (49, "A"),
+        (49, "B"),
+        (49, "C"),
+    ] {
+        check_fold(case, situation);
+    }
+}

@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""Benchmark of a whole study (`just bench-study`): runs a design (default designs/l49.json)
+with the release binary in a temporary folder and prints
+
+- the wall time of `hunting run --report` and its peak resident memory (the child's
+  ru_maxrss, which on Linux is the peak RSS of the largest process waited for);
+- the time per job by analysis and situation, median and max (each job runs on one
+  worker thread, so its wall time is its CPU time unless the machine is oversubscribed);
+- the 1- versus 2-thread speed-up of the design's linear half, and whether the two
+  runs' tables are byte-identical.
+
+Measure on an idle machine and say so: other processes inflate every figure here.
+"""
+
+import csv
+import json
+import os
+import pathlib
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+BIN = ROOT / "target" / "release" / "hunting"
+
+
+def run(args, log: pathlib.Path):
+    """Runs the binary (its output to `log`); returns (wall seconds, peak RSS of the
+    children in MiB so far)."""
+    t = time.perf_counter()
+    with open(log, "w") as out:
+        done = subprocess.run([str(BIN), *args], stdout=out, stderr=subprocess.STDOUT)
+    wall = time.perf_counter() - t
+    if done.returncode not in (0, 1):  # 1: some jobs failed, reported below
+        sys.exit(f"hunting {' '.join(args)} exited with {done.returncode}:\n"
+                 + "\n".join(log.read_text().splitlines()[-20:]))
+    rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    return wall, rss
+
+
+def jobs(results: pathlib.Path):
+    return [json.loads(l) for l in (results / "jobs.jsonl").read_text().splitlines() if l.strip()]
+
+
+def main():
+    design_path = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ROOT / "designs" / "l49.json")
+    subprocess.run(
+        ["cargo", "build", "--release", "-q", "-p", "hunting-cli"], cwd=ROOT, check=True
+    )
+    design = json.loads(design_path.read_text())
+    name = design["name"]
+    with tempfile.TemporaryDirectory(prefix="hunting-bench-") as tmp:
+        tmp = pathlib.Path(tmp)
+        wall, rss = run(
+            ["run", str(design_path), "--threads", "2", "--results", str(tmp / "results"),
+             "--report", str(tmp / "reports")],
+            tmp / "study.log",
+        )
+        records = jobs(tmp / "results" / name)
+        print(f"study {design_path.name}: {len(records)} jobs, {wall:.1f} s wall on 2 threads "
+              f"(report included), peak RSS {rss:.0f} MiB")
+        failed = [r["job_id"] for r in records if r["status"] != "ok"]
+        if failed:
+            print(f"  {len(failed)} jobs failed: {', '.join(failed[:10])}")
+        groups = {}
+        for r in records:
+            groups.setdefault((r["analysis"], r["situation"]), []).append(r["wall_time_s"])
+        print(f"  {'analysis':<10} {'situation':<9} {'jobs':>4} {'median s':>9} {'max s':>8} {'total s':>8}")
+        for (analysis, situation), times in sorted(groups.items()):
+            print(f"  {analysis:<10} {situation:<9} {len(times):>4} {statistics.median(times):>9.3f} "
+                  f"{max(times):>8.3f} {sum(times):>8.1f}")
+        cpu = sum(r["wall_time_s"] for r in records)
+        print(f"  job time in total {cpu:.1f} s; wall × 2 threads / job time = "
+              f"{2 * wall / cpu:.2f} (1.00 is perfect packing)")
+
+        if "linear" in design["analyses"]:
+            linear = dict(design, name=f"{name}-linear", analyses=["linear"])
+            lin_path = tmp / f"{name}-linear.json"
+            lin_path.write_text(json.dumps(linear))
+            walls = {}
+            for threads in (1, 2):
+                out = tmp / f"lin{threads}"
+                walls[threads], _ = run(["run", str(lin_path), "--threads", str(threads),
+                                         "--results", str(out)], tmp / f"lin{threads}.log")
+            same = (tmp / "lin1" / linear["name"] / "table.csv").read_bytes() == (
+                tmp / "lin2" / linear["name"] / "table.csv").read_bytes()
+            print(f"linear half: {walls[1]:.2f} s on 1 thread, {walls[2]:.2f} s on 2: speed-up "
+                  f"{walls[1] / walls[2]:.2f}; tables {'byte-identical' if same else 'DIFFER'}")
+    load = os.getloadavg()
+    print(f"load average after the run: {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} "
+          f"({os.cpu_count()} CPUs)")
+
+
+if __name__ == "__main__":
+    main()
