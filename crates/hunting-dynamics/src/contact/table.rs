@@ -22,6 +22,7 @@ use super::spline::akima_spline;
 use super::track::TrackGeometry;
 use crate::DynamicsError;
 use crate::contact::{ContactGeometry, WheelContact, WheelsetContact};
+use rayon::prelude::*;
 
 /// Number of interpolated quantities: 10 per wheel, roll, vertical.
 const Q: usize = 22;
@@ -171,26 +172,46 @@ impl ContactTable {
         let cells = 2 * half_cells;
         let y0 = -(half_cells as f64) * grid.step;
         let node_y = |i: usize| y0 + i as f64 * grid.step;
-        // Solve outward from the centre so that each roll search starts from its neighbour.
-        let mut nodes = vec![WheelsetContact::default(); cells + 1];
-        nodes[half_cells] = solver.solve(0.0, 0.0)?;
-        for i in half_cells + 1..=cells {
-            nodes[i] = solver.solve(node_y(i), nodes[i - 1].roll)?;
-        }
-        for i in (0..half_cells).rev() {
-            nodes[i] = solver.solve(node_y(i), nodes[i + 1].roll)?;
-        }
-        // Jumps.
+        // Solve outward from the centre so that each roll search starts from its
+        // neighbour; the two sides are independent and run in parallel (rayon), each
+        // in the same order as serially, so the table does not depend on the threads.
+        let centre = solver.solve(0.0, 0.0)?;
+        let side = |indices: Vec<usize>| -> Result<Vec<WheelsetContact>, DynamicsError> {
+            let mut previous = centre;
+            indices
+                .into_iter()
+                .map(|i| {
+                    previous = solver.solve(node_y(i), previous.roll)?;
+                    Ok(previous)
+                })
+                .collect()
+        };
+        let (right, left) = rayon::join(
+            || side((half_cells + 1..=cells).collect()),
+            || side((0..half_cells).rev().collect()),
+        );
+        let mut nodes: Vec<WheelsetContact> = left?.into_iter().rev().collect();
+        nodes.push(centre);
+        nodes.extend(right?);
+        // Jumps, cell by cell in parallel, gathered in cell order.
+        let per_cell: Vec<Result<Vec<ContactJump>, DynamicsError>> = (0..cells)
+            .into_par_iter()
+            .map(|i| {
+                let mut found = Vec::new();
+                Self::find_jumps(
+                    &solver,
+                    node_y(i),
+                    nodes[i],
+                    node_y(i + 1),
+                    nodes[i + 1],
+                    &mut found,
+                )?;
+                Ok(found)
+            })
+            .collect();
         let mut jumps = Vec::new();
-        for i in 0..cells {
-            Self::find_jumps(
-                &solver,
-                node_y(i),
-                nodes[i],
-                node_y(i + 1),
-                nodes[i + 1],
-                &mut jumps,
-            )?;
+        for found in per_cell {
+            jumps.extend(found?);
         }
         jumps.sort_by(|a, b| a.lateral_displacement.total_cmp(&b.lateral_displacement));
         // Segments between jumps: knots = segment ends (exact jump-side states) + interior nodes.

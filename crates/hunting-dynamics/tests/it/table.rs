@@ -63,3 +63,21 @@ fn table_is_mirror_symmetric() {
     assert!((c.left.contact_angle - 0.025).abs() < 1e-3);
     assert!((table.half_contact_distance() - 0.7465).abs() < 0.01);
 }
+
+#[test]
+fn the_table_does_not_depend_on_the_number_of_threads() {
+    // The two sides of the centre and the jump search run in parallel; each side
+    // keeps its serial order, so one and two threads must build the same table.
+    let build = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("a thread pool")
+            .install(|| ContactTable::lma_60e1(&TrackGeometry::default()).expect("table"))
+    };
+    let (one, two) = (build(1), build(2));
+    for k in -2000..=2000 {
+        let y = k as f64 * 1e-5;
+        assert_eq!(one.at(y), two.at(y), "y = {y}");
+    }
+}
