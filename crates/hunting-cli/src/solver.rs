@@ -22,17 +22,18 @@ use std::sync::{Arc, Mutex};
 use anyhow::Context;
 use hunting_design::{Analysis, JobInput, JobOutput, JobSolver};
 use hunting_dynamics::contact::ContactTable;
+use hunting_dynamics::cooperrider::RsgeoTable;
 use hunting_dynamics::linear::RootLocus;
+use hunting_dynamics::linear::with_crossing_mode;
 use hunting_dynamics::nonlinear::{
-    AttractorKind, BranchPoint, CarShooting, CarSystem, ClassifySettings, CrossCheck,
-    IntegratorSettings, MotionState, NonlinearResult, NonlinearSettings, Outcome,
-    ParametrisedSystem, SearchResult, SearchSettings, ShootingSettings, cross_check,
-    refine_by_shooting, search_critical,
+    AttractorKind, BranchPoint, CarShooting, ClassifySettings, CrossCheck, IntegratorSettings,
+    MotionState, NonlinearResult, NonlinearSettings, Outcome, SearchResult, SearchSettings,
+    ShootingSettings, cross_check, refine_by_shooting, search_critical,
 };
 use hunting_dynamics::vehicle::WheelRailParams;
 use hunting_dynamics::{
-    Aerodynamics, Car, LinearOutcome, LinearResult, LinearSettings, VehicleParams,
-    linear_critical_speed,
+    Aerodynamics, Car, CooperriderCar, HuntingModel, LinearOutcome, LinearResult, LinearSettings,
+    VehicleParams, VehicleSpec, linear_critical_speed,
 };
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
@@ -44,8 +45,9 @@ const KMH: f64 = 1.0 / 3.6;
 #[derive(Debug, Clone, Default, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverSpec {
-    /// A vehicle file (JSON, `VehicleParams`), relative to the working directory; default the
-    /// built-in CRH2-type car.
+    /// A vehicle file (JSON: `VehicleParams`, or a tagged model such as
+    /// `"model": "cooperrider"`), relative to the working directory; default the built-in
+    /// CRH2-type car.
     pub vehicle: Option<PathBuf>,
     pub linear: LinearSpec,
     pub nonlinear: NonlinearSpec,
@@ -201,11 +203,12 @@ impl SolverSpec {
         self.nonlinear.refine.unwrap_or_default()
     }
 
-    /// The base vehicle: the file named by `vehicle`, or the built-in CRH2-type car.
-    pub fn base_vehicle(&self) -> anyhow::Result<VehicleParams> {
+    /// The base vehicle: the file named by `vehicle` (either model kind), or the built-in
+    /// CRH2-type car.
+    pub fn base_vehicle(&self) -> anyhow::Result<VehicleSpec> {
         match &self.vehicle {
-            None => Ok(VehicleParams::crh2_default()),
-            Some(path) => VehicleParams::from_json_file(path)
+            None => Ok(VehicleSpec::Crh2(VehicleParams::crh2_default())),
+            Some(path) => VehicleSpec::from_json_file(path)
                 .with_context(|| format!("field `solver.vehicle`: reading {}", path.display())),
         }
     }
@@ -214,7 +217,9 @@ impl SolverSpec {
 /// The vehicle-dynamics solver for design jobs.
 #[derive(Debug)]
 pub struct DynamicsSolver {
-    base: VehicleParams,
+    base: VehicleSpec,
+    /// The Cooperrider car's RSGEO table, read once (design factors do not change it).
+    rsgeo: Option<Arc<RsgeoTable>>,
     linear: LinearSettings,
     nonlinear: NonlinearSettings,
     refine: Refine,
@@ -231,6 +236,13 @@ impl DynamicsSolver {
         let base = spec.base_vehicle()?;
         base.validate()
             .context("field `solver.vehicle`: invalid vehicle")?;
+        let rsgeo = match &base {
+            VehicleSpec::Cooperrider(p) => Some(Arc::new(
+                RsgeoTable::from_file(&p.rsgeo_table)
+                    .context("field `solver.vehicle`: the RSGEO table")?,
+            )),
+            VehicleSpec::Crh2(_) => None,
+        };
         let linear = spec.linear_settings();
         let nonlinear = spec.nonlinear_settings();
         nonlinear
@@ -242,6 +254,7 @@ impl DynamicsSolver {
             .context("field `solver.nonlinear.shooting`: invalid settings")?;
         Ok(DynamicsSolver {
             base,
+            rsgeo,
             linear,
             nonlinear,
             refine: spec.refine(),
@@ -266,28 +279,43 @@ impl DynamicsSolver {
     }
 
     /// The base vehicle every job starts from (before the design's parameters are applied).
-    pub fn base_vehicle(&self) -> &VehicleParams {
+    pub fn base_vehicle(&self) -> &VehicleSpec {
         &self.base
     }
 
-    fn car(&self, job: &JobInput) -> Result<Car, String> {
-        let mut params = self.base.clone();
+    fn car(&self, job: &JobInput) -> Result<Box<dyn HuntingModel>, String> {
+        let mut spec = self.base.clone();
         for (name, value) in &job.parameters {
-            params
-                .set(name, *value)
+            spec.set(name, *value)
                 .map_err(|e| format!("parameter {name} = {value}: {e}"))?;
         }
-        params
-            .validate()
+        spec.validate()
             .map_err(|e| format!("invalid vehicle: {e}"))?;
-        let table = self.table(&params)?;
-        Car::with_contact(
-            &params,
-            aerodynamics(job.situation.crosswind_ms),
-            table,
-            Car::creep_law(&params),
-        )
-        .map_err(|e| format!("building the car: {e}"))
+        match &spec {
+            VehicleSpec::Crh2(params) => {
+                let table = self.table(params)?;
+                Car::with_contact(
+                    params,
+                    aerodynamics(job.situation.crosswind_ms),
+                    table,
+                    Car::creep_law(params),
+                )
+                .map(|car| Box::new(car) as Box<dyn HuntingModel>)
+                .map_err(|e| format!("building the car: {e}"))
+            }
+            VehicleSpec::Cooperrider(params) => {
+                if let Some(u) = job.situation.crosswind_ms {
+                    return Err(format!(
+                        "the cooperrider model has no aerodynamic loads: situation with \
+                         crosswind {u} m/s"
+                    ));
+                }
+                let table = self.rsgeo.clone().ok_or("the RSGEO table was not read")?;
+                CooperriderCar::with_table(params, table)
+                    .map(|car| Box::new(car) as Box<dyn HuntingModel>)
+                    .map_err(|e| format!("building the cooperrider car: {e}"))
+            }
+        }
     }
 
     fn table(&self, params: &VehicleParams) -> Result<Arc<ContactTable>, String> {
@@ -312,10 +340,12 @@ pub fn aerodynamics(crosswind_ms: Option<f64>) -> Aerodynamics {
 impl JobSolver for DynamicsSolver {
     fn solve(&self, job: &JobInput, linear: Option<&Value>) -> Result<JobOutput, String> {
         let car = self.car(job)?;
+        let car = car.as_ref();
         match job.analysis {
             Analysis::Linear => {
-                let result =
-                    linear_critical_speed(&car, &self.linear).map_err(|e| e.to_string())?;
+                let result = linear_critical_speed(car, &self.linear)
+                    .and_then(|r| with_crossing_mode(car, r))
+                    .map_err(|e| e.to_string())?;
                 linear_output(&result, &self.linear)
             }
             Analysis::Nonlinear => {
@@ -323,7 +353,7 @@ impl JobSolver for DynamicsSolver {
                     .and_then(|v| v.get("critical_speed_kmh"))
                     .and_then(Value::as_f64);
                 let analysis = nonlinear_analysis(
-                    &car,
+                    car,
                     linear_kmh.map(|v| v * KMH),
                     &self.nonlinear,
                     self.refine,
@@ -433,14 +463,15 @@ impl NonlinearAnalysis {
 /// cross-check. A shooting or cross-check failure does not fail the analysis:
 /// path following's fold is kept and the error recorded.
 pub fn nonlinear_analysis(
-    car: &Car,
+    car: &dyn HuntingModel,
     linear_critical: Option<f64>,
     settings: &NonlinearSettings,
     refine: Refine,
     shooting: &ShootingSettings,
 ) -> Result<NonlinearAnalysis, hunting_dynamics::DynamicsError> {
-    let system = CarSystem::new(car);
-    let search = search_critical(&system, linear_critical, settings)?;
+    let system = car.system();
+    let system = &*system;
+    let search = search_critical(system, linear_critical, settings)?;
     let path = match search.adopted_path() {
         Some(p) => p.clone(),
         None => match search.branches.iter().find(|b| b.joins.is_none()) {
@@ -477,7 +508,7 @@ pub fn nonlinear_analysis(
         && let Some(start) = cross_check_start(&analysis, method)
     {
         analysis.cross_check =
-            Some(cross_check(&system, vn, &start, settings).map_err(|e| e.to_string()));
+            Some(cross_check(system, vn, &start, settings).map_err(|e| e.to_string()));
     }
     Ok(analysis)
 }
@@ -779,15 +810,32 @@ pub fn nonlinear_detail(analysis: &NonlinearAnalysis, linear_kmh: Option<f64>) -
 }
 
 /// `vehicle.json` for the results directory: every parameter with value, unit and source.
-pub fn write_vehicle_json(params: &VehicleParams, dir: &Path) -> anyhow::Result<()> {
-    let entries: Vec<Value> = params
-        .entries()
-        .iter()
-        .map(|e| {
-            json!({ "name": e.info.name, "value": e.value, "unit": e.info.unit,
-                    "description": e.info.description, "source": e.source })
-        })
-        .collect();
+pub fn write_vehicle_json(spec: &VehicleSpec, dir: &Path) -> anyhow::Result<()> {
+    let entries: Vec<Value> = match spec {
+        VehicleSpec::Crh2(params) => params
+            .entries()
+            .iter()
+            .map(|e| {
+                json!({ "name": e.info.name, "value": e.value, "unit": e.info.unit,
+                        "description": e.info.description, "source": e.source })
+            })
+            .collect(),
+        VehicleSpec::Cooperrider(params) => params
+            .entries()
+            .iter()
+            .map(|e| {
+                json!({ "name": e.info.name, "value": e.value, "unit": e.info.unit,
+                        "description": e.info.description, "source": e.source })
+            })
+            .chain(std::iter::once(json!({
+                "name": "cooperrider.rsgeo_table",
+                "value": params.rsgeo_table.display().to_string(),
+                "unit": "file",
+                "description": "RSGEO contact table (S1002 / UIC60 1:40)",
+                "source": "DYTSI RSGEO/1o40/RSGEO.dat (LGPL-3.0)",
+            })))
+            .collect(),
+    };
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = dir.join("vehicle.json");
     let text = serde_json::to_string_pretty(&entries)?;

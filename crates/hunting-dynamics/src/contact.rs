@@ -37,7 +37,7 @@ mod kalker;
 mod profile;
 mod profile_file;
 mod report;
-mod spline;
+pub(crate) mod spline;
 mod table;
 mod track;
 

@@ -305,4 +305,19 @@ pub enum DynamicsError {
         parameter: f64,
         message: String,
     },
+
+    /// A line of an RSGEO contact table (DYTSI format) that cannot be used.
+    #[error("{}:{line}: field `{field}`: {expected}", path.display())]
+    RsgeoLine {
+        path: PathBuf,
+        line: usize,
+        field: String,
+        expected: String,
+    },
+    /// An RSGEO contact table that is not usable as a whole (no rows, no header).
+    #[error("{}: {expected}", path.display())]
+    RsgeoFormat { path: PathBuf, expected: String },
+    /// A vehicle file whose `model` field names no known model.
+    #[error("{}: field `model` = {found}: expected \"cooperrider\" (or no `model` field for the default car)", path.display())]
+    InvalidVehicleModel { path: PathBuf, found: String },
 }

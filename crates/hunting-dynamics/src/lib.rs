@@ -27,17 +27,21 @@
 
 pub use aero::{AeroLoads, AeroTable, Aerodynamics};
 pub use car::Car;
+pub use cooperrider::{CooperriderCar, CooperriderParams};
 pub use error::DynamicsError;
 pub use linear::{LinearOutcome, LinearResult, LinearSettings, linear_critical_speed};
+pub use model::{HuntingModel, VehicleSpec};
 pub use vehicle::VehicleParams;
 pub use vehicle::linear_creep::LinearCreep;
 
 pub mod aero;
 pub mod car;
 pub mod contact;
+pub mod cooperrider;
 pub mod equilibrium;
 pub mod error;
 pub mod linear;
+pub mod model;
 pub mod nonlinear;
 pub mod parameters;
 pub mod vehicle;

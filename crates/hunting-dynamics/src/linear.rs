@@ -6,6 +6,7 @@
 //! single-wheelset oracle go through the same code.
 
 mod critical;
+mod crossing;
 mod mode;
 
 use nalgebra::DMatrix;
@@ -15,6 +16,7 @@ pub use critical::{
     KinematicCheck, LinearOutcome, LinearResult, LinearSettings, LinearStats, RootLocus,
     linear_critical_speed,
 };
+pub use crossing::{crossing_mode, with_crossing_mode};
 pub use mode::{BodyShare, ModeBody, ModeKind, ModeShape};
 
 use crate::car::Car;

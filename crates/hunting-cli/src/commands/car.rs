@@ -6,16 +6,35 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
+use hunting_dynamics::linear::with_crossing_mode;
 use hunting_dynamics::nonlinear::{
-    CarSystem, InitialState, IntegratorSettings, MotionState, Outcome, running_safety, simulate,
+    InitialState, IntegratorSettings, MotionState, Outcome, running_safety, simulate,
 };
-use hunting_dynamics::{Car, LinearOutcome, VehicleParams, linear_critical_speed};
+use hunting_dynamics::{
+    Car, CooperriderCar, HuntingModel, LinearOutcome, VehicleParams, VehicleSpec,
+    linear_critical_speed,
+};
 
 use crate::charts;
 use crate::solver::{SolverSpec, aerodynamics, nonlinear_analysis};
 
 /// km/h → m/s.
 const KMH: f64 = 1.0 / 3.6;
+
+/// A built car of either model kind.
+pub enum BuiltCar {
+    Crh2(Box<Car>),
+    Cooperrider(Box<CooperriderCar>),
+}
+
+impl BuiltCar {
+    fn model(&self) -> &dyn HuntingModel {
+        match self {
+            BuiltCar::Crh2(car) => car.as_ref(),
+            BuiltCar::Cooperrider(car) => car.as_ref(),
+        }
+    }
+}
 
 /// The car and situation shared by the one-car commands.
 #[derive(Debug, clap::Args)]
@@ -55,7 +74,7 @@ impl CarArgs {
         Ok(spec)
     }
 
-    fn params(&self, spec: &SolverSpec) -> anyhow::Result<VehicleParams> {
+    fn params(&self, spec: &SolverSpec) -> anyhow::Result<VehicleSpec> {
         let mut params = spec.base_vehicle()?;
         for item in &self.set {
             let Some((name, value)) = item.split_once('=') else {
@@ -73,8 +92,20 @@ impl CarArgs {
         Ok(params)
     }
 
-    fn car(&self, params: &VehicleParams) -> anyhow::Result<Car> {
-        Car::new(params, aerodynamics(self.crosswind)).context("building the car")
+    fn car(&self, spec: &VehicleSpec) -> anyhow::Result<BuiltCar> {
+        match spec {
+            VehicleSpec::Crh2(params) => Car::new(params, aerodynamics(self.crosswind))
+                .map(|car| BuiltCar::Crh2(Box::new(car)))
+                .context("building the car"),
+            VehicleSpec::Cooperrider(params) => {
+                if self.crosswind.is_some() {
+                    bail!("--crosswind: the cooperrider model has no aerodynamic loads");
+                }
+                CooperriderCar::new(params)
+                    .map(|car| BuiltCar::Cooperrider(Box::new(car)))
+                    .context("building the cooperrider car")
+            }
+        }
     }
 
     fn situation(&self) -> String {
@@ -97,10 +128,40 @@ pub fn vehicle_show(
     vehicle: Option<&PathBuf>,
     json: bool,
 ) -> anyhow::Result<ExitCode> {
-    let params = match vehicle {
-        None => VehicleParams::crh2_default(),
-        Some(path) => VehicleParams::from_json_file(path)
+    let spec = match vehicle {
+        None => VehicleSpec::Crh2(VehicleParams::crh2_default()),
+        Some(path) => VehicleSpec::from_json_file(path)
             .with_context(|| format!("reading {}", path.display()))?,
+    };
+    let params = match spec {
+        VehicleSpec::Crh2(params) => params,
+        VehicleSpec::Cooperrider(params) => {
+            if json {
+                writeln!(out, "{}", serde_json::to_string_pretty(&params)?)?;
+                return Ok(ExitCode::SUCCESS);
+            }
+            writeln!(
+                out,
+                "model: cooperrider (DYTSI), RSGEO table {}",
+                params.rsgeo_table.display()
+            )?;
+            writeln!(
+                out,
+                "{:<40} {:>16} {:<8} source",
+                "parameter", "value", "unit"
+            )?;
+            for e in params.entries() {
+                writeln!(
+                    out,
+                    "{:<40} {:>16} {:<8} {}",
+                    e.info.name,
+                    format!("{}", e.value),
+                    e.info.unit,
+                    e.source
+                )?;
+            }
+            return Ok(ExitCode::SUCCESS);
+        }
     };
     if json {
         writeln!(out, "{}", serde_json::to_string_pretty(&params)?)?;
@@ -128,9 +189,12 @@ pub fn vehicle_show(
 pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> {
     let spec = args.spec()?;
     let params = args.params(&spec)?;
-    let car = args.car(&params)?;
+    let built = args.car(&params)?;
+    let car = built.model();
     let settings = spec.linear_settings();
-    let r = linear_critical_speed(&car, &settings).context("linear critical speed")?;
+    let r = linear_critical_speed(car, &settings)
+        .and_then(|r| with_crossing_mode(car, r))
+        .context("linear critical speed")?;
     writeln!(out, "situation: {}", args.situation())?;
     match &r.outcome {
         LinearOutcome::Critical {
@@ -223,12 +287,14 @@ pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> 
 pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> {
     let spec = args.spec()?;
     let params = args.params(&spec)?;
-    let car = args.car(&params)?;
-    let linear =
-        linear_critical_speed(&car, &spec.linear_settings()).context("linear critical speed")?;
+    let built = args.car(&params)?;
+    let car = built.model();
+    let linear = linear_critical_speed(car, &spec.linear_settings())
+        .and_then(|r| with_crossing_mode(car, r))
+        .context("linear critical speed")?;
     let vc = linear.outcome.critical_speed();
     let analysis = nonlinear_analysis(
-        &car,
+        car,
         vc,
         &spec.nonlinear_settings(),
         spec.refine(),
@@ -394,6 +460,24 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             )?;
         }
     }
+    if let Some(p) = r.lowest_cycle() {
+        let amplitudes: Vec<String> = r
+            .observables
+            .iter()
+            .zip(&p.amplitudes)
+            .map(|(name, a)| format!("{name} {:.2}", a * 1e3))
+            .collect();
+        writeln!(
+            out,
+            "branch at its fold (lowest cycle, {:.1} km/h): amplitudes {} mm; {}; flange \
+             contact {}",
+            p.parameter / KMH,
+            amplitudes.join(", "),
+            p.frequency
+                .map_or("frequency -".to_string(), |f| format!("{f:.3} Hz")),
+            if p.flange_contact { "yes" } else { "no" }
+        )?;
+    }
     if let Some((v, method)) = analysis.critical() {
         writeln!(
             out,
@@ -549,10 +633,11 @@ pub struct SimulateArgs {
 pub fn simulate_cmd(out: &mut impl Write, args: &SimulateArgs) -> anyhow::Result<ExitCode> {
     let spec = args.car.spec()?;
     let params = args.car.params(&spec)?;
-    let car = args.car.car(&params)?;
+    let built = args.car.car(&params)?;
     let integrator: IntegratorSettings = spec.nonlinear_settings().integrator;
+    let system = built.model().system();
     let h = simulate(
-        &CarSystem::new(&car),
+        &*system,
         args.speed_kmh * KMH,
         &InitialState::Disturbed {
             size: args.disturbance_mm * 1e-3,
@@ -617,7 +702,19 @@ pub fn simulate_cmd(out: &mut impl Write, args: &SimulateArgs) -> anyhow::Result
         args.car.situation(),
         last.join(", ")
     )?;
-    let safety = running_safety(&car, &h).context("running safety of the time history")?;
+    let car = match &built {
+        BuiltCar::Crh2(car) => car.as_ref(),
+        BuiltCar::Cooperrider(_) => {
+            cooperrider_safety(out, &h)?;
+            writeln!(
+                out,
+                "wrote {c}, time_history.csv ({} rhs evaluations, {:.2} s wall)",
+                h.stats.rhs_evaluations, h.stats.wall_time
+            )?;
+            return Ok(ExitCode::SUCCESS);
+        }
+    };
+    let safety = running_safety(car, &h).context("running safety of the time history")?;
     let max_y: Vec<String> = safety
         .max_lateral
         .iter()
@@ -661,4 +758,49 @@ pub fn simulate_cmd(out: &mut impl Write, args: &SimulateArgs) -> anyhow::Result
         h.stats.rhs_evaluations, h.stats.wall_time
     )?;
     Ok(ExitCode::SUCCESS)
+}
+
+/// The Cooperrider car's running summary: largest |y| per wheelset from the equilibrium,
+/// flange contact (contact angle above `cooperrider::FLANGE_CONTACT_ANGLE`) and derailment
+/// (a wheelset past its RSGEO table). DYTSI's model has no Y/Q or wheel-lift criterion.
+fn cooperrider_safety(
+    out: &mut impl Write,
+    h: &hunting_dynamics::nonlinear::TimeHistory,
+) -> anyhow::Result<()> {
+    let max_y: Vec<String> = (0..4)
+        .map(|w| {
+            let largest = h
+                .observable(w)
+                .unwrap_or_default()
+                .iter()
+                .fold(0.0f64, |m, y| m.max(y.abs()));
+            format!("wheelset{} {:.2} mm", w + 1, largest * 1e3)
+        })
+        .collect();
+    writeln!(out, "largest |y|: {}", max_y.join(", "))?;
+    let dt = match h.time.as_slice() {
+        [a, b, ..] => b - a,
+        _ => 0.0,
+    };
+    match h.flange_contact.iter().position(|&f| f) {
+        Some(i) => writeln!(
+            out,
+            "flange contact: first at t = {:.3} s, {:.3} s in contact in all",
+            h.time[i],
+            dt * h.flange_contact.iter().filter(|&&f| f).count() as f64
+        )?,
+        None => writeln!(out, "flange contact: none")?,
+    }
+    match &h.derailment {
+        Some(d) => writeln!(
+            out,
+            "DERAILED at t = {:.3} s, {:.1} km/h: {} ({})",
+            d.time,
+            d.parameter / KMH,
+            d.criterion,
+            d.detail
+        )?,
+        None => writeln!(out, "derailment: none")?,
+    }
+    Ok(())
 }

@@ -3,6 +3,7 @@
 
 mod arrays;
 mod car;
+mod cooperrider;
 mod designs;
 mod run;
 mod slurm;

@@ -10,6 +10,7 @@ use super::{
 };
 use crate::DynamicsError;
 use crate::car::{Car, state};
+use crate::model::HuntingModel;
 
 /// The car seen by path following: speed (m/s) is the parameter; the
 /// observables are the lateral displacements (m) of the four wheelsets
@@ -105,8 +106,8 @@ impl ParametrisedSystem for CarSystem<'_> {
 /// `linear_critical` (above the linear critical speed the equilibrium is
 /// unstable, so the motion cannot stay there; with the default 8 mm
 /// disturbance it reaches flange contact at once), else `max_parameter`.
-pub fn nonlinear_critical_speed(
-    car: &Car,
+pub fn nonlinear_critical_speed<M: HuntingModel + ?Sized>(
+    car: &M,
     linear_critical: Option<f64>,
     settings: &NonlinearSettings,
 ) -> Result<NonlinearResult, DynamicsError> {
@@ -115,7 +116,7 @@ pub fn nonlinear_critical_speed(
             .map(|v| v * (1.0 + settings.start_margin))
             .unwrap_or(settings.max_parameter)
     });
-    follow_branch(&CarSystem::new(car), start, settings)
+    follow_branch(&*car.system(), start, settings)
 }
 
 /// Time from a path-following state to the first upward crossing used by
@@ -198,17 +199,18 @@ pub struct CarShooting {
 /// returned (`BranchEnd::Supercritical`, no fold). Errors: the last failure
 /// when every start fails, or `NoCycleCrossing` when there was nothing to
 /// start from.
-pub fn refine_by_shooting(
-    car: &Car,
+pub fn refine_by_shooting<M: HuntingModel + ?Sized>(
+    car: &M,
     path: &NonlinearResult,
     linear_critical: Option<f64>,
     settings: &ShootingSettings,
 ) -> Result<CarShooting, DynamicsError> {
-    let system = CarSystem::new(car);
+    let system = car.system();
+    let system = &*system;
     let cycles: Vec<_> = path
         .bifurcation
         .iter()
-        .filter(|p| p.state == MotionState::LimitCycle && p.final_state.len() == Car::STATES)
+        .filter(|p| p.state == MotionState::LimitCycle && p.final_state.len() == system.dim())
         .collect();
     let mut settled: Vec<_> = cycles.iter().filter(|p| !p.decided_by_trend).collect();
     settled.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
@@ -287,17 +289,17 @@ pub fn refine_by_shooting(
     };
     let from_cycle = |point: &BranchPoint| {
         ShootingStart::by_simulation(
-            &system,
+            system,
             point.parameter,
             &point.final_state,
             SHOOTING_SETTLE_TIME,
             SHOOTING_SEARCH_TIME,
             &settings.integrator,
         )
-        .and_then(|start| fold_by_shooting(&system, &start, settings))
+        .and_then(|start| fold_by_shooting(system, &start, settings))
     };
     if let Some(vc) = linear_critical {
-        let attempt = fold_from_hopf(&system, vc, HOPF_AMPLITUDE, settings);
+        let attempt = fold_from_hopf(system, vc, HOPF_AMPLITUDE, settings);
         consider("hopf", vc, attempt, &mut best, &mut supercritical);
     }
     // The settled cycles from the lowest up, until one gives a fold: the lowest may

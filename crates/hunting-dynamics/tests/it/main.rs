@@ -4,6 +4,7 @@
 mod car_invariants;
 mod common;
 mod conicity;
+mod cooperrider;
 mod creepage;
 mod default_car;
 mod equivalence;
