@@ -121,6 +121,9 @@ const SCHUR_MAX_SWEEPS: usize = 1000;
 pub fn eigenvalues(a: &DMatrix<f64>, speed: f64) -> Result<Vec<Eigenvalue>, DynamicsError> {
     let Some(schur) = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, SCHUR_MAX_SWEEPS)
     else {
+        // nalgebra's QR does not converge on 68 % of the Cooperrider car's 66×66
+        // Jacobians (entries 1e-3 … 3e6, two undamped double pairs) where faer's does
+        // (measured over 2000 speeds, 14–114 m/s).
         return faer_eigenvalues(a, speed);
     };
     let values = schur.complex_eigenvalues();
