@@ -60,6 +60,9 @@ pub struct LinearSpec {
     pub speed_min_kmh: Option<f64>,
     pub speed_max_kmh: Option<f64>,
     pub speed_step_kmh: Option<f64>,
+    pub max_speed_step_kmh: Option<f64>,
+    pub step_safety: Option<f64>,
+    pub scan_past_crossing_kmh: Option<f64>,
     pub tolerance_kmh: Option<f64>,
 }
 
@@ -149,7 +152,8 @@ impl SolverSpec {
         }
         serde_json::from_value(value.clone()).context(
             "field `solver`: expected { vehicle?, linear?: {speed_min_kmh, speed_max_kmh, \
-             speed_step_kmh, tolerance_kmh}, nonlinear?: {step_kmh, resolution_kmh, min_speed_kmh, \
+             speed_step_kmh, max_speed_step_kmh, step_safety, scan_past_crossing_kmh, \
+             tolerance_kmh}, nonlinear?: {step_kmh, resolution_kmh, min_speed_kmh, \
              max_speed_kmh, start_speed_kmh, start_margin, disturbance_mm, integrator, classify, \
              refine: \"by_trend\" | \"always\" | \"never\", shooting, search: {start_factors, \
              start_speeds_kmh, amplitudes_mm, same_attractor_tolerance, attractor_max_time, \
@@ -164,6 +168,11 @@ impl SolverSpec {
             speed_min: l.speed_min_kmh.map_or(d.speed_min, |v| v * KMH),
             speed_max: l.speed_max_kmh.map_or(d.speed_max, |v| v * KMH),
             speed_step: l.speed_step_kmh.map_or(d.speed_step, |v| v * KMH),
+            max_speed_step: l.max_speed_step_kmh.map_or(d.max_speed_step, |v| v * KMH),
+            step_safety: l.step_safety.unwrap_or(d.step_safety),
+            scan_past_crossing: l
+                .scan_past_crossing_kmh
+                .map_or(d.scan_past_crossing, |v| v * KMH),
             tolerance: l.tolerance_kmh.map_or(d.tolerance, |v| v * KMH),
             ..d
         }
