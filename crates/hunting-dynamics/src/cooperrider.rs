@@ -796,23 +796,11 @@ impl ParametrisedSystem for CooperriderSystem<'_> {
             x[state::wheelset(w) + state::Y] += size;
         }
     }
-    /// The same six shapes as the default car's (`CarSystem::start_patterns`).
+    /// The same six shapes as the default car's (`StartPattern::four_wheelset_shapes`).
     fn start_patterns(&self) -> Vec<StartPattern> {
-        let shapes: [(&str, [f64; 4]); 3] = [
-            ("in_phase", [1.0, 1.0, 1.0, 1.0]),
-            ("anti_phase", [1.0, 1.0, -1.0, -1.0]),
-            ("bogie_yaw", [1.0, -1.0, 1.0, -1.0]),
-        ];
-        let mut patterns = Vec::new();
-        for (name, shape) in shapes {
-            for (sign, suffix) in [(1.0, "+"), (-1.0, "-")] {
-                let mut d = vec![0.0; CooperriderCar::STATES];
-                for (w, v) in shape.iter().enumerate() {
-                    d[state::wheelset(w) + state::Y] = sign * v;
-                }
-                patterns.push(StartPattern::new(format!("{name}{suffix}"), d));
-            }
-        }
-        patterns
+        StartPattern::four_wheelset_shapes(
+            CooperriderCar::STATES,
+            std::array::from_fn(|w| state::wheelset(w) + state::Y),
+        )
     }
 }

@@ -741,7 +741,21 @@ pub fn simulate_cmd(out: &mut impl Write, args: &SimulateArgs) -> anyhow::Result
         safety.nadal_limit,
         safety.flange_angle.to_degrees()
     )?;
-    match &safety.derailment {
+    write_derailment(out, safety.derailment.as_ref())?;
+    writeln!(
+        out,
+        "wrote {c}, time_history.csv ({} rhs evaluations, {:.2} s wall)",
+        h.stats.rhs_evaluations, h.stats.wall_time
+    )?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// The derailment line of a simulation's summary.
+fn write_derailment(
+    out: &mut impl Write,
+    derailment: Option<&hunting_dynamics::nonlinear::DerailmentEvent>,
+) -> anyhow::Result<()> {
+    match derailment {
         Some(d) => writeln!(
             out,
             "DERAILED at t = {:.3} s, {:.1} km/h: {} ({})",
@@ -752,12 +766,7 @@ pub fn simulate_cmd(out: &mut impl Write, args: &SimulateArgs) -> anyhow::Result
         )?,
         None => writeln!(out, "derailment: none")?,
     }
-    writeln!(
-        out,
-        "wrote {c}, time_history.csv ({} rhs evaluations, {:.2} s wall)",
-        h.stats.rhs_evaluations, h.stats.wall_time
-    )?;
-    Ok(ExitCode::SUCCESS)
+    Ok(())
 }
 
 /// The Cooperrider car's running summary: largest |y| per wheelset from the equilibrium,
@@ -791,16 +800,6 @@ fn cooperrider_safety(
         )?,
         None => writeln!(out, "flange contact: none")?,
     }
-    match &h.derailment {
-        Some(d) => writeln!(
-            out,
-            "DERAILED at t = {:.3} s, {:.1} km/h: {} ({})",
-            d.time,
-            d.parameter / KMH,
-            d.criterion,
-            d.detail
-        )?,
-        None => writeln!(out, "derailment: none")?,
-    }
+    write_derailment(out, h.derailment.as_ref())?;
     Ok(())
 }

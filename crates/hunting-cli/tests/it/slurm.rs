@@ -186,7 +186,11 @@ fn torn_lines_are_tolerated_and_shards_of_another_build_or_design_are_refused() 
     // A task killed while writing its last record: reported, that job not done.
     let shard0 = dir.join("shards/task-0.jsonl");
     let text = read(shard0.clone());
-    let cut = text.trim_end().rfind('\n').unwrap() + 40;
+    let last_start = text.trim_end().rfind('\n').unwrap() + 1;
+    // The task's jobs run on its thread pool, so which one finished last varies.
+    let last: serde_json::Value = serde_json::from_str(text[last_start..].trim_end()).unwrap();
+    let torn_job = last["job_id"].as_str().unwrap().to_owned();
+    let cut = last_start + 39;
     std::fs::write(&shard0, &text[..cut]).unwrap();
     let out = collect(&dir);
     assert_eq!(out.code, 1);
@@ -198,7 +202,7 @@ fn torn_lines_are_tolerated_and_shards_of_another_build_or_design_are_refused() 
     );
     assert!(out.stdout.contains("5 of 18 jobs ok"), "{}", out.stdout);
     assert!(
-        out.stdout.contains("  task 0: c02-A-linear"),
+        out.stdout.contains(&format!("  task 0: {torn_job}")),
         "{}",
         out.stdout
     );

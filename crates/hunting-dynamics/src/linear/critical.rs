@@ -360,14 +360,14 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
                 let f = max_real_part(&point.values) - thr;
                 if f > 0.0 {
                     (hi, f_hi, g_hi) = (mid, f, f);
-                    kept = if kept < 0 { kept - 1 } else { -1 };
+                    kept = if kept < 0 { kept.saturating_sub(1) } else { -1 };
                     if kept <= -2 {
                         g_lo *= 0.5;
                     }
                 } else {
                     (lo, f_lo, g_lo) = (mid, f, f);
                     guess = point.equilibrium;
-                    kept = if kept > 0 { kept + 1 } else { 1 };
+                    kept = if kept > 0 { kept.saturating_add(1) } else { 1 };
                     if kept >= 2 {
                         g_hi *= 0.5;
                     }

@@ -72,31 +72,13 @@ impl ParametrisedSystem for CarSystem<'_> {
     }
 
     /// The starts of the multi-start search (True 1999; Polach & Kaiser 2012 start
-    /// brute-force runs from several shapes): wheelsets laterally
-    /// - `in_phase`: all four toward the same rail (lateral bogie and body motion);
-    /// - `anti_phase`: the front bogie's toward one rail, the rear bogie's toward
-    ///   the other (body yaw);
-    /// - `bogie_yaw`: in each bogie the leading one toward one rail, the trailing
-    ///   one toward the other (bogie yaw, the classic bogie hunting shape);
-    ///
-    /// each toward +y and −y: with crosswind the car is not symmetric.
+    /// brute-force runs from several shapes): the six wheelset shapes of
+    /// [`super::StartPattern::four_wheelset_shapes`].
     fn start_patterns(&self) -> Vec<super::StartPattern> {
-        let shapes: [(&str, [f64; 4]); 3] = [
-            ("in_phase", [1.0, 1.0, 1.0, 1.0]),
-            ("anti_phase", [1.0, 1.0, -1.0, -1.0]),
-            ("bogie_yaw", [1.0, -1.0, 1.0, -1.0]),
-        ];
-        let mut patterns = Vec::new();
-        for (name, shape) in shapes {
-            for (sign, suffix) in [(1.0, "+"), (-1.0, "-")] {
-                let mut d = vec![0.0; Car::STATES];
-                for (i, v) in shape.iter().enumerate() {
-                    d[state::wheelset_lateral(i)] = sign * v;
-                }
-                patterns.push(super::StartPattern::new(format!("{name}{suffix}"), d));
-            }
-        }
-        patterns
+        super::StartPattern::four_wheelset_shapes(
+            Car::STATES,
+            std::array::from_fn(state::wheelset_lateral),
+        )
     }
 }
 

@@ -42,6 +42,37 @@ impl StartPattern {
     }
 }
 
+impl StartPattern {
+    /// The six wheelset start shapes of a four-axle car (multi-start search):
+    /// the wheelsets' lateral displacements, leading first, at `lateral` in a
+    /// state of `dim` components,
+    /// - `in_phase`: all four toward the same rail (lateral bogie and body motion);
+    /// - `anti_phase`: the front bogie's toward one rail, the rear bogie's toward
+    ///   the other (body yaw);
+    /// - `bogie_yaw`: in each bogie the leading one toward one rail, the trailing
+    ///   one toward the other (bogie yaw, the classic bogie hunting shape);
+    ///
+    /// each toward +y and −y (with crosswind the car is not symmetric).
+    pub fn four_wheelset_shapes(dim: usize, lateral: [usize; 4]) -> Vec<StartPattern> {
+        let shapes: [(&str, [f64; 4]); 3] = [
+            ("in_phase", [1.0, 1.0, 1.0, 1.0]),
+            ("anti_phase", [1.0, 1.0, -1.0, -1.0]),
+            ("bogie_yaw", [1.0, -1.0, 1.0, -1.0]),
+        ];
+        let mut patterns = Vec::new();
+        for (name, shape) in shapes {
+            for (sign, suffix) in [(1.0, "+"), (-1.0, "-")] {
+                let mut d = vec![0.0; dim];
+                for (&index, v) in lateral.iter().zip(shape) {
+                    d[index] = sign * v;
+                }
+                patterns.push(StartPattern::new(format!("{name}{suffix}"), d));
+            }
+        }
+        patterns
+    }
+}
+
 /// An autonomous system `dx/dt = f(μ, x)` depending on one parameter μ
 /// (for the car: the running speed, m/s).
 ///
