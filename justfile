@@ -1,6 +1,6 @@
 # hunting: critical speeds of high-speed railway cars. `just --list` explains each recipe.
 
-# Run a design from designs/NAME.json (results in results/NAME), then write its report (reports/NAME)
+# Run a design from designs/NAME.json (results in results/NAME), then write its report (reports/NAME); pass --fresh or --resume when results/NAME already holds a run
 run-design NAME *ARGS:
     cargo run --release -p hunting-cli -- run designs/{{NAME}}.json {{ARGS}}
     cargo run --release -p hunting-cli -- report results/{{NAME}}

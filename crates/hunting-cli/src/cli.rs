@@ -4,10 +4,17 @@ use std::path::PathBuf;
 
 use clap::{Parser, Subcommand};
 
+/// The exit status of every command, as `--help` and the README give it.
+pub const EXIT_STATUS: &str = "Exit status:
+  0  everything asked for was done (every job of a run solved)
+  1  some jobs failed: their records in jobs.jsonl say why, the other jobs were solved
+     (also `collect` with jobs still missing)
+  2  bad input or usage: the message names the file, field or flag; nothing was solved";
+
 /// Linear and nonlinear hunting critical speeds of a high-speed railway car over orthogonal
 /// designs of its suspension parameters, with and without crosswind.
 #[derive(Debug, Parser)]
-#[command(name = "hunting", version, about, long_about = None)]
+#[command(name = "hunting", version, about, long_about = None, after_help = EXIT_STATUS)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -97,6 +104,11 @@ pub struct RunArgs {
     /// holds, so not with --slurm).
     #[arg(long, conflicts_with = "slurm")]
     pub resume: bool,
+    /// Start over where the results directory already holds a run: its files move to
+    /// DIR/<design>/previous/<n>/ (nothing is deleted). Without --resume or --fresh such a
+    /// directory is refused.
+    #[arg(long, conflicts_with_all = ["resume", "slurm"])]
+    pub fresh: bool,
     /// Results root; the run writes DIR/<design>/.
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub results: PathBuf,

@@ -9,6 +9,7 @@ mod charts;
 mod cli;
 mod commands;
 mod progress;
+mod record;
 mod slurm;
 mod solver;
 

@@ -27,10 +27,17 @@ impl ParameterCatalog for AnyName {
 struct Instant;
 
 impl JobSolver for Instant {
-    fn solve(&self, job: &JobInput, _: Option<&serde_json::Value>) -> Result<JobOutput, String> {
+    fn solve(
+        &self,
+        job: &JobInput,
+        _: Option<&hunting_results::LinearRecord>,
+    ) -> Result<JobOutput, hunting_design::JobFailure> {
         let sum: f64 = job.parameters.values().sum();
         Ok(JobOutput {
-            result: json!({ "critical_speed_kmh": sum * 1e-5, "outcome": "critical" }),
+            result: hunting_results::JobResult::Linear(hunting_results::LinearRecord::critical(
+                sum * 1e-5,
+                1500.0,
+            )),
             detail: None,
             stats: json!({}),
         })
@@ -71,7 +78,7 @@ fn benches(c: &mut Criterion) {
             let dir = tempfile::tempdir().unwrap();
             let options = RunOptions {
                 threads: 2,
-                resume: false,
+                mode: hunting_design::RunMode::New,
                 program: "bench".into(),
                 version: "0".into(),
             };

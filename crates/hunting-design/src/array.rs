@@ -11,7 +11,7 @@ use serde_json::Value;
 use crate::design::Design;
 use crate::error::DesignError;
 use crate::job::{Chain, canonical_hash};
-use crate::store::write_json_atomic;
+use hunting_results::write_json_atomic;
 
 /// The folder of a results directory that holds the array's plan and batch script.
 pub const ARRAY_DIR: &str = "slurm";
@@ -174,7 +174,7 @@ impl ArrayPlan {
             what: "the array plan".into(),
             source,
         })?;
-        write_json_atomic(&path, &value)
+        Ok(write_json_atomic(&path, &value)?)
     }
 
     /// Reads `dir/slurm/plan.json`.
@@ -265,7 +265,9 @@ pub fn array_ranges(ids: &[usize]) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::job::{Analysis, JobInput, PlannedJob, Situation};
+    use crate::Situation;
+    use crate::job::{JobInput, PlannedJob};
+    use hunting_results::Analysis;
 
     fn chain(case: usize, n: usize) -> Chain {
         let jobs = (0..n)

@@ -11,7 +11,8 @@ use crate::array::ArrayPlan;
 use crate::design::Design;
 use crate::error::DesignError;
 use crate::shard::{ShardRecord, read_shard, shard_path, shard_tasks};
-use crate::store::{JobCounts, JobRecord, JobStatus, Manifest, write_manifest, write_table};
+use crate::store::{write_manifest, write_table};
+use hunting_results::{FORMAT_VERSION, JobCounts, JobRecord, JobStatus, Manifest};
 
 /// Why a shard record was not collected.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -190,6 +191,7 @@ pub fn collect(design: &Design, dir: &Path, plan: &ArrayPlan) -> Result<Collecte
     write_manifest(
         dir,
         &Manifest {
+            format_version: FORMAT_VERSION,
             program: plan.program.clone(),
             version: plan.version.clone(),
             design: design.name.clone(),

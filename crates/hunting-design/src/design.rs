@@ -4,13 +4,26 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
+use hunting_results::Analysis;
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::catalog::{ParameterCatalog, nearest_names};
 use crate::error::DesignError;
-use crate::job::{Analysis, Situation};
 use crate::orthogonal_array::{self, OrthogonalArray};
 use crate::spec::DesignSpec;
+
+/// An aerodynamic situation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Situation {
+    /// Short name, e.g. `A`.
+    pub name: String,
+    /// Label for reports.
+    pub label: String,
+    /// Crosswind speed, m/s; `None` = no aerodynamic load at all, `Some(0.0)` = loads from the
+    /// running speed only.
+    pub crosswind_ms: Option<f64>,
+}
 
 /// Default worker threads when neither the design nor the command line sets them: two, the
 /// size of the project's CI machines (estimate; any value gives the same results).

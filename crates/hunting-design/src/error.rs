@@ -196,11 +196,15 @@ pub enum DesignError {
         planned: String,
         found: String,
     },
-    /// Building or writing the results table failed.
-    #[error("cannot write the results table {}", path.display())]
-    Table {
-        path: PathBuf,
-        #[source]
-        source: polars::error::PolarsError,
-    },
+    /// A plain run on a results directory that already holds one.
+    #[error(
+        "{} already holds a run ({records} job records in jobs.jsonl): run again with `--resume` \
+         to keep its finished jobs and solve the rest, or with `--fresh` to move it to \
+         {}/previous/<n>/ and start over",
+        dir.display(), dir.display()
+    )]
+    ExistingRun { dir: PathBuf, records: usize },
+    /// Reading or writing a results file (records, table, manifest, detail) failed.
+    #[error(transparent)]
+    Results(#[from] hunting_results::ResultsError),
 }

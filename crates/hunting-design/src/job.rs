@@ -2,42 +2,11 @@
 
 use std::collections::BTreeMap;
 
-use serde::{Deserialize, Serialize};
+use hunting_results::{Analysis, JobFailure, JobOutput, LinearRecord};
+use serde::Serialize;
 use serde_json::{Value, json};
 
-use crate::design::Design;
-
-/// An aerodynamic situation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Situation {
-    /// Short name, e.g. `A`.
-    pub name: String,
-    /// Label for reports.
-    pub label: String,
-    /// Crosswind speed, m/s; `None` = no aerodynamic load at all, `Some(0.0)` = loads from the
-    /// running speed only.
-    pub crosswind_ms: Option<f64>,
-}
-
-/// Which stability analysis a job runs. Ordered: linear before nonlinear.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Analysis {
-    /// Eigenvalue (root-locus) critical speed.
-    Linear,
-    /// Bifurcation (limit-cycle) critical speed; may use the linear result.
-    Nonlinear,
-}
-
-impl Analysis {
-    /// `linear` or `nonlinear`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Linear => "linear",
-            Self::Nonlinear => "nonlinear",
-        }
-    }
-}
+use crate::design::{Design, Situation};
 
 /// Everything a solver needs for one job.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -58,23 +27,13 @@ pub struct JobInput {
     pub solver: Value,
 }
 
-/// What a solver returns for a finished job.
-#[derive(Debug, Clone, PartialEq)]
-pub struct JobOutput {
-    /// Must contain `critical_speed_kmh` (number or null) and `outcome` (docs/results-format.md).
-    pub result: Value,
-    /// Bulky data written to `detail/<job_id>.json`, if any.
-    pub detail: Option<Value>,
-    /// Solver statistics.
-    pub stats: Value,
-}
-
 /// The solver the pipeline calls. Implementations must be deterministic for the results to be
 /// identical with any thread count.
 pub trait JobSolver: Sync {
     /// Solves one job. `linear` is the finished linear result of the same case and situation
     /// when the job is nonlinear and the linear job succeeded (`None` otherwise).
-    fn solve(&self, job: &JobInput, linear: Option<&Value>) -> Result<JobOutput, String>;
+    fn solve(&self, job: &JobInput, linear: Option<&LinearRecord>)
+    -> Result<JobOutput, JobFailure>;
 }
 
 /// A planned job with its input hash.

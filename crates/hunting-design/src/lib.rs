@@ -29,13 +29,13 @@ pub use array::{
 };
 pub use catalog::{ParameterCatalog, ParameterMeta, nearest_names};
 pub use collect::{Collected, Refusal, ShardReport, Unfinished, collect, finished_jobs};
-pub use design::{Case, DEFAULT_THREADS, Design, Factor};
+pub use design::{Case, DEFAULT_THREADS, Design, Factor, Situation};
 pub use error::DesignError;
 pub use galois::GaloisField;
-pub use job::{
-    Analysis, Chain, JobInput, JobOutput, JobSolver, PlannedJob, Situation, canonical_hash,
-    input_hash, plan,
+pub use hunting_results::{
+    Analysis, JobCounts, JobFailure, JobOutput, JobRecord, JobStatus, Manifest,
 };
+pub use job::{Chain, JobInput, JobSolver, PlannedJob, canonical_hash, input_hash, plan};
 pub use orthogonal_array::{OrthogonalArray, STANDARD_ARRAYS};
 pub use scheduler::{
     LocalPool, NoProgress, Progress, RunOptions, RunSummary, Scheduler, TaskOptions, TaskSummary,
@@ -46,7 +46,8 @@ pub use shard::{
 };
 pub use spec::{DesignSpec, FactorSpec, SituationSpec};
 pub use store::{
-    ExistingRecords, JobCounts, JobRecord, JobStatus, Manifest, ResultsStore, results_table,
+    ExistingRecords, PREVIOUS_DIR, ResultsStore, RunMode, now, prepare_results_dir, results_table,
+    table_layout,
 };
 
 mod array;

@@ -11,14 +11,17 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use rayon::prelude::*;
-use serde_json::Value;
 
 use crate::array::ArrayPlan;
 use crate::design::Design;
 use crate::error::DesignError;
-use crate::job::{Analysis, Chain, JobOutput, JobSolver, PlannedJob, plan};
+use crate::job::{Chain, JobSolver, PlannedJob, plan};
 use crate::shard::{ShardHeader, read_shard, shard_path};
-use crate::store::{JobCounts, JobRecord, JobStatus, Manifest, ResultsStore, now};
+use crate::store::{ResultsStore, RunMode, now, prepare_results_dir};
+use hunting_results::{
+    Analysis, FORMAT_VERSION, FailureKind, JobCounts, JobFailure, JobMeta, JobOutput, JobRecord,
+    JobResult, JobStatus, LinearRecord, Manifest,
+};
 
 /// Worker threads are named with this prefix, so that a caller's panic hook can stay quiet for
 /// solver panics (they are caught and recorded as failed jobs) and loud for anything else.
@@ -49,8 +52,9 @@ impl Progress for NoProgress {
 pub struct RunOptions {
     /// Worker threads (≥ 1).
     pub threads: usize,
-    /// Skip jobs with an ok record and an identical input hash.
-    pub resume: bool,
+    /// What to do with a directory that already holds a run: refuse, resume (skip jobs with
+    /// an ok record and an identical input hash) or move it aside.
+    pub mode: RunMode,
     /// Program name and version for the manifest.
     pub program: String,
     /// Program version for the manifest.
@@ -138,16 +142,16 @@ impl Scheduler for LocalPool<'_> {
         let (design, results_dir, options) = (work.design, work.dir, self.options);
         let started_at = now();
         let threads = options.threads.max(1);
+        prepare_results_dir(results_dir, options.mode)?;
         let existing = ResultsStore::read_records(results_dir)?;
         let store = ResultsStore::open(results_dir, design)?;
+        let resume = options.mode == RunMode::Resume;
         let total = work.total_jobs();
         let kept = |job: &PlannedJob| {
             existing
                 .latest
                 .get(&job.input.job_id)
-                .filter(|r| {
-                    options.resume && r.status == JobStatus::Ok && r.input_hash == job.input_hash
-                })
+                .filter(|r| resume && r.status == JobStatus::Ok && r.input_hash == job.input_hash)
                 .cloned()
         };
         let chains: Vec<&Chain> = work.chains.iter().collect();
@@ -167,6 +171,7 @@ impl Scheduler for LocalPool<'_> {
         };
         store.write_table(design, &records)?;
         store.write_manifest(&Manifest {
+            format_version: FORMAT_VERSION,
             program: options.program.clone(),
             version: options.version.clone(),
             design: design.name.clone(),
@@ -377,7 +382,7 @@ fn execute(
         .map_err(|source| DesignError::ThreadPool { threads, source })?;
     pool.install(|| {
         chains.par_iter().for_each(|chain| {
-            let mut linear: Option<Value> = None;
+            let mut linear: Option<LinearRecord> = None;
             for job in &chain.jobs {
                 let record = match kept(job) {
                     Some(record) => record,
@@ -388,9 +393,10 @@ fn execute(
                     }
                 };
                 if record.analysis == Analysis::Linear {
-                    linear = (record.status == JobStatus::Ok)
-                        .then(|| record.result.clone())
-                        .flatten();
+                    linear = match (&record.status, &record.result) {
+                        (JobStatus::Ok, Some(JobResult::Linear(r))) => Some(r.clone()),
+                        _ => None,
+                    };
                 }
                 lock(&records).insert(record.job_id.clone(), record);
             }
@@ -408,7 +414,7 @@ fn execute(
 fn run_one(
     solver: &dyn JobSolver,
     job: &PlannedJob,
-    linear: Option<&Value>,
+    linear: Option<&LinearRecord>,
     store: &Mutex<ResultsStore>,
     store_error: &Mutex<Option<DesignError>>,
 ) -> JobRecord {
@@ -420,24 +426,14 @@ fn run_one(
     let clock = Instant::now();
     let outcome = catch_unwind(AssertUnwindSafe(|| solver.solve(&job.input, linear)))
         .unwrap_or_else(|payload| {
-            Err(format!(
-                "solver panicked: {}",
-                panic_message(payload.as_ref())
+            Err(JobFailure::new(
+                FailureKind::Panic,
+                format!("solver panicked: {}", panic_message(payload.as_ref())),
             ))
         })
-        .and_then(check_result);
+        .and_then(|out| check_result(out, job.input.analysis));
     let wall_time_s = clock.elapsed().as_secs_f64();
-    let (status, result, error, stats, detail) = match outcome {
-        Ok(out) => (JobStatus::Ok, Some(out.result), None, out.stats, out.detail),
-        Err(message) => (
-            JobStatus::Failed,
-            None,
-            Some(message),
-            Value::Object(Default::default()),
-            None,
-        ),
-    };
-    let record = JobRecord {
+    let meta = JobMeta {
         job_id: job.input.job_id.clone(),
         case: job.input.case,
         situation: job.input.situation.name.clone(),
@@ -445,33 +441,32 @@ fn run_one(
         levels: job.input.levels.clone(),
         values: job.input.parameters.clone(),
         input_hash: job.input_hash.clone(),
-        status,
-        result,
-        error,
-        stats,
-        wall_time_s,
-        finished_at: now(),
     };
+    let (record, detail) = JobRecord::finished(meta, outcome, wall_time_s, now());
     if let Err(e) = lock(store).append(&record, detail.as_ref()) {
         lock(store_error).get_or_insert(e);
     }
     record
 }
 
-/// The result contract of docs/results-format.md: an object with `critical_speed_kmh`
-/// (number or null) and `outcome` (string).
-fn check_result(out: JobOutput) -> Result<JobOutput, String> {
-    let speed = out.result.get("critical_speed_kmh");
-    let outcome = out.result.get("outcome");
-    let speed_ok = matches!(speed, Some(Value::Null | Value::Number(_)));
-    if speed_ok && matches!(outcome, Some(Value::String(_))) {
-        Ok(out)
-    } else {
-        Err(format!(
-            "solver result lacks a numeric-or-null `critical_speed_kmh` and a string `outcome`: {}",
-            out.result
-        ))
+/// The result contract of docs/results-format.md: the result belongs to the job's analysis,
+/// and a critical outcome has a finite speed while a stable-to-limit one has none.
+fn check_result(out: JobOutput, analysis: Analysis) -> Result<JobOutput, JobFailure> {
+    let broken = |why: String| {
+        JobFailure::new(
+            FailureKind::Panic,
+            format!("solver broke the results contract: {why}"),
+        )
+    };
+    if out.result.analysis() != analysis {
+        return Err(broken(format!(
+            "a {} result for a {} job",
+            out.result.analysis().as_str(),
+            analysis.as_str()
+        )));
     }
+    out.result.check().map_err(broken)?;
+    Ok(out)
 }
 
 fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::error::DesignError;
-use crate::store::JobRecord;
+use hunting_results::JobRecord;
 
 /// The folder of a results directory that holds the shards.
 pub const SHARDS_DIR: &str = "shards";
@@ -97,6 +97,8 @@ pub fn read_shard(path: &Path) -> Result<ShardContents, DesignError> {
             continue;
         }
         if let Ok(record) = serde_json::from_str::<JobRecord>(line) {
+            // A record of a newer results format: this build does not know its fields.
+            hunting_results::check_version(record.format_version, path, Some(i + 1))?;
             found.records.push(ShardRecord {
                 record,
                 line: line.to_string(),

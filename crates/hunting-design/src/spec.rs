@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Deserializer, Serialize};
 
-use crate::job::Analysis;
+use hunting_results::Analysis;
 
 /// A design file as written. See `docs/design-format.md`.
 #[derive(Debug, Clone, Deserialize, Serialize)]

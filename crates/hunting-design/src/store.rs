@@ -8,94 +8,88 @@ use std::fs::{File, OpenOptions};
 use std::io::{Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
+use hunting_results::{
+    Detail, JobRecord, Manifest, TableLayout, read_journal, write_json_atomic, write_table_atomic,
+};
 use polars::prelude::*;
-use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
 use crate::design::Design;
 use crate::error::DesignError;
-use crate::job::Analysis;
 use crate::shard::{SHARDS_DIR, ShardHeader, shard_path};
 
-/// Whether a job succeeded.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum JobStatus {
-    /// The solver returned a result.
-    Ok,
-    /// The solver returned an error or panicked.
-    Failed,
+/// What a run does with a results directory that already holds one (a non-empty
+/// `jobs.jsonl`). A run never appends a second full set to an earlier one's journal.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum RunMode {
+    /// Refuse ([`DesignError::ExistingRun`]) when the directory holds a run; else start one.
+    #[default]
+    New,
+    /// Keep the finished jobs whose input hash is unchanged, run the rest, append their records.
+    Resume,
+    /// Move the earlier run's files into `previous/<n>/` ([`PREVIOUS_DIR`]), then start anew.
+    Fresh,
 }
 
-/// One line of `jobs.jsonl`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct JobRecord {
-    /// e.g. `c01-A-linear`.
-    pub job_id: String,
-    /// Case number, 1-based.
-    pub case: usize,
-    /// Situation name.
-    pub situation: String,
-    /// The analysis.
-    pub analysis: Analysis,
-    /// Factor levels, 1-based.
-    pub levels: Vec<usize>,
-    /// Resolved parameter values, SI units.
-    pub values: BTreeMap<String, f64>,
-    /// See [`crate::job::input_hash`].
-    pub input_hash: String,
-    /// ok or failed.
-    pub status: JobStatus,
-    /// The solver's result (`critical_speed_kmh`, `outcome`, …) when ok.
-    pub result: Option<Value>,
-    /// The error or panic message when failed.
-    pub error: Option<String>,
-    /// Solver statistics.
-    pub stats: Value,
-    /// Wall time of the job, s.
-    pub wall_time_s: f64,
-    /// RFC 3339 time the job finished.
-    pub finished_at: String,
-}
+/// Where `RunMode::Fresh` keeps earlier runs: `dir/previous/1/`, `dir/previous/2/`, ….
+pub const PREVIOUS_DIR: &str = "previous";
 
-/// `manifest.json`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Manifest {
-    /// Program name.
-    pub program: String,
-    /// Program version.
-    pub version: String,
-    /// Design name.
-    pub design: String,
-    /// RFC 3339.
-    pub started_at: String,
-    /// RFC 3339.
-    pub finished_at: String,
-    /// Worker threads.
-    pub threads: usize,
-    /// Job counts.
-    pub jobs: JobCounts,
-}
+/// The files of a run that `RunMode::Fresh` moves aside (the CLI's `vehicle.json` included).
+const RUN_FILES: [&str; 7] = [
+    "jobs.jsonl",
+    "detail",
+    "table.csv",
+    "table.parquet",
+    "manifest.json",
+    "design.resolved.json",
+    "vehicle.json",
+];
 
-/// Job counts of a run.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub struct JobCounts {
-    /// Jobs in the design.
-    pub total: usize,
-    /// Jobs ok (run now or kept from before).
-    pub ok: usize,
-    /// Jobs failed in this run.
-    pub failed: usize,
-    /// Jobs skipped because an ok record with the same input hash existed (`--resume`).
-    pub skipped: usize,
-    /// Jobs with no record yet: a collected job array whose tasks have not all finished
-    /// (`hunting collect`). Left out of the manifest when zero, as in every local run.
-    #[serde(default, skip_serializing_if = "is_zero")]
-    pub missing: usize,
-}
-
-fn is_zero(n: &usize) -> bool {
-    *n == 0
+/// Makes `dir` ready for a run in `mode`: refuses a directory that holds a run under
+/// [`RunMode::New`], moves it aside under [`RunMode::Fresh`] (returning where to), and leaves
+/// it as it is under [`RunMode::Resume`]. Call it before writing anything into `dir`.
+pub fn prepare_results_dir(dir: &Path, mode: RunMode) -> Result<Option<PathBuf>, DesignError> {
+    let jobs = dir.join("jobs.jsonl");
+    let held = match std::fs::read(&jobs) {
+        Ok(bytes) => bytes.iter().any(|b| !b.is_ascii_whitespace()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => false,
+        Err(source) => return Err(DesignError::Read { path: jobs, source }),
+    };
+    if !held {
+        return Ok(None);
+    }
+    match mode {
+        RunMode::Resume => Ok(None),
+        RunMode::New => {
+            let records = read_journal(&jobs)?.records.len();
+            Err(DesignError::ExistingRun {
+                dir: dir.to_path_buf(),
+                records,
+            })
+        }
+        RunMode::Fresh => {
+            let previous = dir.join(PREVIOUS_DIR);
+            std::fs::create_dir_all(&previous).map_err(|source| DesignError::Write {
+                path: previous.clone(),
+                source,
+            })?;
+            let n = (1..)
+                .find(|n| !previous.join(n.to_string()).exists())
+                .unwrap_or(usize::MAX);
+            let to = previous.join(n.to_string());
+            std::fs::create_dir(&to).map_err(|source| DesignError::Write {
+                path: to.clone(),
+                source,
+            })?;
+            for name in RUN_FILES {
+                let from = dir.join(name);
+                if from.exists() {
+                    std::fs::rename(&from, to.join(name))
+                        .map_err(|source| DesignError::Write { path: from, source })?;
+                }
+            }
+            Ok(Some(to))
+        }
+    }
 }
 
 /// What was found in an existing `jobs.jsonl`.
@@ -105,6 +99,8 @@ pub struct ExistingRecords {
     pub latest: BTreeMap<String, JobRecord>,
     /// Lines that could not be read (a partial last line after a crash, for example), 1-based.
     pub unreadable_lines: Vec<usize>,
+    /// The oldest results format met, when older than this build's (read all the same).
+    pub older_format: Option<u32>,
 }
 
 /// An open results directory, appending job records to `jobs.jsonl` (a local run) or to one
@@ -167,28 +163,17 @@ impl ResultsStore {
     }
 
     /// Reads `dir/jobs.jsonl` if it exists; later records of a job id supersede earlier ones.
+    /// A record of a newer results format is an error (this build does not know its fields).
     pub fn read_records(dir: &Path) -> Result<ExistingRecords, DesignError> {
-        let path = dir.join("jobs.jsonl");
-        let text = match std::fs::read(&path) {
-            Ok(bytes) => String::from_utf8_lossy(&bytes).into_owned(),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                return Ok(ExistingRecords::default());
-            }
-            Err(source) => return Err(DesignError::Read { path, source }),
-        };
-        let mut found = ExistingRecords::default();
-        for (i, line) in text.lines().enumerate() {
-            if line.trim().is_empty() {
-                continue;
-            }
-            match serde_json::from_str::<JobRecord>(line) {
-                Ok(record) => {
-                    found.latest.insert(record.job_id.clone(), record);
-                }
-                Err(_) => found.unreadable_lines.push(i + 1),
-            }
-        }
-        Ok(found)
+        let journal = read_journal(&dir.join("jobs.jsonl"))?;
+        let mut unreadable_lines: Vec<usize> = journal.unreadable.iter().map(|u| u.0).collect();
+        unreadable_lines.extend(journal.torn_last_line);
+        unreadable_lines.sort_unstable();
+        Ok(ExistingRecords {
+            latest: journal.latest(),
+            unreadable_lines,
+            older_format: journal.older_format,
+        })
     }
 
     /// Writes the detail file (if any) and then appends the record as one line, at once: a
@@ -196,7 +181,7 @@ impl ResultsStore {
     pub fn append(
         &mut self,
         record: &JobRecord,
-        detail: Option<&Value>,
+        detail: Option<&Detail>,
     ) -> Result<(), DesignError> {
         if let Some(detail) = detail {
             let path = self
@@ -205,7 +190,7 @@ impl ResultsStore {
                 .join(format!("{}.json", record.job_id));
             write_json_atomic(&path, detail)?;
         }
-        let line = serde_json::to_string(record).map_err(|source| DesignError::Serialise {
+        let line = record.to_line().map_err(|source| DesignError::Serialise {
             path: self.jobs_path.clone(),
             what: format!("job {}", record.job_id),
             source,
@@ -272,55 +257,32 @@ pub(crate) fn write_table(
     design: &Design,
     records: &BTreeMap<String, JobRecord>,
 ) -> Result<(), DesignError> {
-    let mut df = results_table(design, records).map_err(|source| DesignError::Table {
-        path: dir.join("table.csv"),
-        source,
+    let df = results_table(design, records).map_err(|source| {
+        DesignError::Results(hunting_results::ResultsError::Table {
+            path: dir.join("table.csv"),
+            source,
+        })
     })?;
-    for (file, parquet) in [("table.csv", false), ("table.parquet", true)] {
-        let path = dir.join(file);
-        let tmp = dir.join(tmp_name(file));
-        let table_err = |source| DesignError::Table {
-            path: path.clone(),
-            source,
-        };
-        let mut out = File::create(&tmp).map_err(|source| DesignError::Write {
-            path: tmp.clone(),
-            source,
-        })?;
-        if parquet {
-            ParquetWriter::new(&mut out)
-                .finish(&mut df)
-                .map_err(table_err)?;
-        } else {
-            CsvWriter::new(&mut out)
-                .finish(&mut df)
-                .map_err(table_err)?;
-        }
-        out.sync_all().map_err(|source| DesignError::Write {
-            path: tmp.clone(),
-            source,
-        })?;
-        std::fs::rename(&tmp, &path).map_err(|source| DesignError::Write { path, source })?;
-    }
-    Ok(())
+    Ok(write_table_atomic(dir, "table", &df)?)
 }
 
 /// Writes `dir/manifest.json`.
 pub(crate) fn write_manifest(dir: &Path, manifest: &Manifest) -> Result<(), DesignError> {
-    let path = dir.join("manifest.json");
-    let value = serde_json::to_value(manifest).map_err(|source| DesignError::Serialise {
-        path: path.clone(),
-        what: "the manifest".into(),
-        source,
-    })?;
-    write_json_atomic(&path, &value)
+    Ok(write_json_atomic(&dir.join("manifest.json"), manifest)?)
 }
 
-/// A temporary name beside `file` for a write-and-rename: hidden, and with the process id in
-/// it, so that two processes writing the same file (a task and its re-run on another node of
-/// a shared file system) never write into each other's temporary file.
-fn tmp_name(file: &str) -> String {
-    format!(".{file}.{}.tmp", std::process::id())
+/// The design's table layout (docs/results-format.md, "table.csv").
+pub fn table_layout(design: &Design) -> TableLayout {
+    TableLayout {
+        factors: design.factors.iter().map(|f| f.name.clone()).collect(),
+        cases: design
+            .cases
+            .iter()
+            .map(|c| (c.case, c.levels.clone()))
+            .collect(),
+        situations: design.situations.iter().map(|s| s.name.clone()).collect(),
+        analyses: design.analyses.clone(),
+    }
 }
 
 /// The results table as a polars frame (docs/results-format.md, "table.csv").
@@ -328,109 +290,10 @@ pub fn results_table(
     design: &Design,
     records: &BTreeMap<String, JobRecord>,
 ) -> PolarsResult<DataFrame> {
-    let mut by_key: BTreeMap<(usize, &str, Analysis), &JobRecord> = BTreeMap::new();
-    for r in records.values() {
-        by_key.insert((r.case, r.situation.as_str(), r.analysis), r);
-    }
-    let mut case = Vec::new();
-    let mut situation = Vec::new();
-    let mut levels: Vec<Vec<u32>> = vec![Vec::new(); design.factors.len()];
-    let mut speed: [Vec<Option<f64>>; 2] = [Vec::new(), Vec::new()];
-    let mut outcome: [Vec<Option<String>>; 2] = [Vec::new(), Vec::new()];
-    let mut method: [Vec<Option<String>>; 2] = [Vec::new(), Vec::new()];
-    let mut status: [Vec<&str>; 2] = [Vec::new(), Vec::new()];
-    for c in &design.cases {
-        for s in &design.situations {
-            case.push(c.case as u32);
-            situation.push(s.name.clone());
-            for (f, &l) in c.levels.iter().enumerate() {
-                levels[f].push(l as u32);
-            }
-            for (a, analysis) in [Analysis::Linear, Analysis::Nonlinear]
-                .into_iter()
-                .enumerate()
-            {
-                let record = by_key.get(&(c.case, s.name.as_str(), analysis));
-                let ok = record.and_then(|r| {
-                    (r.status == JobStatus::Ok)
-                        .then_some(r.result.as_ref())
-                        .flatten()
-                });
-                speed[a].push(
-                    ok.and_then(|v| v.get("critical_speed_kmh"))
-                        .and_then(Value::as_f64),
-                );
-                outcome[a].push(
-                    ok.and_then(|v| v.get("outcome"))
-                        .and_then(Value::as_str)
-                        .map(str::to_string),
-                );
-                // Which method gave the speed, when the solver says (optional field).
-                method[a].push(
-                    ok.and_then(|v| v.get("method"))
-                        .and_then(Value::as_str)
-                        .map(str::to_string),
-                );
-                status[a].push(match record.map(|r| r.status) {
-                    Some(JobStatus::Ok) => "ok",
-                    Some(JobStatus::Failed) => "failed",
-                    None => "missing",
-                });
-            }
-        }
-    }
-    let height = case.len();
-    let mut columns = vec![
-        Column::new("case".into(), case),
-        Column::new("situation".into(), situation),
-    ];
-    for (f, l) in design.factors.iter().zip(levels) {
-        columns.push(Column::new(f.name.as_str().into(), l));
-    }
-    for (a, prefix) in ["linear", "nonlinear"].into_iter().enumerate() {
-        columns.push(Column::new(
-            format!("{prefix}_critical_speed_kmh").into(),
-            std::mem::take(&mut speed[a]),
-        ));
-        columns.push(Column::new(
-            format!("{prefix}_outcome").into(),
-            std::mem::take(&mut outcome[a]),
-        ));
-        columns.push(Column::new(
-            format!("{prefix}_method").into(),
-            std::mem::take(&mut method[a]),
-        ));
-        columns.push(Column::new(
-            format!("{prefix}_status").into(),
-            std::mem::take(&mut status[a]),
-        ));
-    }
-    DataFrame::new(height, columns)
-}
-
-/// Writes pretty JSON to a temporary file beside `path` and renames it into place.
-pub(crate) fn write_json_atomic(path: &Path, value: &Value) -> Result<(), DesignError> {
-    let text = serde_json::to_string_pretty(value).map_err(|source| DesignError::Serialise {
-        path: path.to_path_buf(),
-        what: "JSON".into(),
-        source,
-    })?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(tmp_name(&name));
-    std::fs::write(&tmp, text + "\n").map_err(|source| DesignError::Write {
-        path: tmp.clone(),
-        source,
-    })?;
-    std::fs::rename(&tmp, path).map_err(|source| DesignError::Write {
-        path: path.to_path_buf(),
-        source,
-    })
+    hunting_results::results_table(&table_layout(design), records.values())
 }
 
 /// The time now, RFC 3339 with milliseconds, UTC.
-pub(crate) fn now() -> String {
+pub fn now() -> String {
     chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Millis, true)
 }

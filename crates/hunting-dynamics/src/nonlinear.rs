@@ -72,6 +72,9 @@ pub use car::{
 };
 pub use classify::MotionState;
 pub use continuation::{BranchEnd, Fold, ShootingResult, fold_by_shooting, fold_from_hopf};
+pub use critical::{
+    CriticalMethod, CriticalSpeedSettings, NonlinearAnalysis, Refine, critical_speed,
+};
 pub use path_following::follow_branch;
 pub use ramp::{RampResult, RampSample, ramp};
 pub use result::{BranchPoint, NonlinearResult, Outcome, RunStats};
@@ -88,6 +91,7 @@ pub use system::{Observable, ParametrisedSystem, StartPattern};
 mod car;
 mod classify;
 mod continuation;
+mod critical;
 mod flow_map;
 mod integrator;
 mod path_following;

@@ -39,6 +39,9 @@ pub enum ReportError {
         #[source]
         source: polars::error::PolarsError,
     },
+    /// A results file (record, detail, manifest) could not be read, or is of a newer format.
+    #[error(transparent)]
+    Results(#[from] hunting_results::ResultsError),
     /// Drawing a chart failed (the plotters backend reported an error).
     #[error("{path}: chart: {message}")]
     Chart { path: PathBuf, message: String },

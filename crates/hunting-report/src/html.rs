@@ -93,11 +93,7 @@ fn run_section(h: &mut String, results: &Results) {
         escape(&d.array.name),
         d.array.runs
     );
-    let threads = results
-        .manifest
-        .as_ref()
-        .and_then(|m| m.threads)
-        .or(d.threads);
+    let threads = results.manifest.as_ref().map(|m| m.threads).or(d.threads);
     let _ = writeln!(
         h,
         "<tr><th class=\"l\">Threads</th><td class=\"l\">{}</td></tr>",
@@ -106,14 +102,13 @@ fn run_section(h: &mut String, results: &Results) {
     match &results.manifest {
         Some(m) => {
             let row = |k: &str, v: String| format!("<tr><th class=\"l\">{k}</th><td class=\"l\">{}</td></tr>\n", escape(&v));
-            h.push_str(&row("Program version", m.program_version().unwrap_or("—".into())));
-            h.push_str(&row("Start", m.started_at.clone().unwrap_or("—".into())));
-            h.push_str(&row("End", m.finished_at.clone().unwrap_or("—".into())));
-            h.push_str(&row("Run time", run_time(m.started_at.as_deref(), m.finished_at.as_deref())));
-            let n = |v: Option<usize>| v.map_or("—".to_string(), |v| v.to_string());
+            h.push_str(&row("Program version", m.program_version()));
+            h.push_str(&row("Start", m.started_at.clone()));
+            h.push_str(&row("End", m.finished_at.clone()));
+            h.push_str(&row("Run time", run_time(Some(&m.started_at), Some(&m.finished_at))));
             h.push_str(&row(
                 "Jobs total / ok / failed / skipped",
-                format!("{} / {} / {} / {}", n(m.jobs.total), n(m.jobs.ok), n(m.jobs.failed), n(m.jobs.skipped)),
+                format!("{} / {} / {} / {}", m.jobs.total, m.jobs.ok, m.jobs.failed, m.jobs.skipped),
             ));
         }
         None => h.push_str("<tr><th class=\"l\">Manifest</th><td class=\"l failed\">manifest.json absent: the run has not finished (or was interrupted)</td></tr>\n"),
@@ -310,7 +305,12 @@ fn methods_section(h: &mut String, results: &Results) {
             else {
                 continue;
             };
-            let Some(r) = job.result.as_ref().filter(|_| job.status == JobStatus::Ok) else {
+            let Some(r) = job
+                .result
+                .as_ref()
+                .filter(|_| job.status == JobStatus::Ok)
+                .and_then(|r| r.as_nonlinear())
+            else {
                 continue;
             };
             let Some(v) = r.critical_speed_kmh else {
@@ -320,7 +320,7 @@ fn methods_section(h: &mut String, results: &Results) {
             if r.decided_by_trend == Some(true) {
                 trend += 1;
             }
-            match r.method.as_deref() {
+            match r.method.map(|m| m.as_str()) {
                 Some("shooting") => {
                     shot += 1;
                     if let Some(p) = r.path_following_kmh {

@@ -41,7 +41,7 @@ pub fn generate(results_dir: &Path, reports_root: &Path) -> Result<PathBuf, Repo
     let figures = figures::draw_all(&results, &analysis, &dir)?;
     let page = html::render(&results, &analysis, &figures);
     let index = dir.join("index.html");
-    std::fs::write(&index, page).map_err(|e| ReportError::io(&index, e))?;
+    hunting_results::write_text_atomic(&index, &page)?;
     Ok(dir)
 }
 
@@ -76,7 +76,7 @@ fn write_level_means(
         }
     }
     let path = dir.join("level_means.csv");
-    let mut df = DataFrame::new_infer_height(vec![
+    let df = DataFrame::new_infer_height(vec![
         Column::new("analysis".into(), an),
         Column::new("situation".into(), sit),
         Column::new("factor".into(), factor),
@@ -91,18 +91,6 @@ fn write_level_means(
         path: path.clone(),
         source,
     })?;
-    let file = std::fs::File::create(&path).map_err(|e| ReportError::io(&path, e))?;
-    CsvWriter::new(file)
-        .include_header(true)
-        .finish(&mut df)
-        .map_err(|source| ReportError::Table {
-            path: path.clone(),
-            source,
-        })?;
-    let pq = dir.join("level_means.parquet");
-    let file = std::fs::File::create(&pq).map_err(|e| ReportError::io(&pq, e))?;
-    ParquetWriter::new(file)
-        .finish(&mut df)
-        .map_err(|source| ReportError::Table { path: pq, source })?;
+    hunting_results::write_table_atomic(dir, "level_means", &df)?;
     Ok(())
 }

@@ -1,12 +1,16 @@
 //! Reading a results directory (`docs/results-format.md`) into validated, typed results.
 //!
-//! The raw serde types mirror the JSON; [`Results::read`] validates them against the design
-//! (every job's case, situation and analysis must exist in `design.resolved.json`) so that
-//! nothing downstream sees the raw form.
+//! The job records, detail files and manifest are the results contract's types
+//! (`hunting-results`, shared with the runner); the resolved design is read here as the report
+//! needs it. [`Results::read`] validates the records against the design (every job's case,
+//! situation and analysis must exist in `design.resolved.json`) so that nothing downstream
+//! sees a record of another design.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+use hunting_results::read_journal;
+pub use hunting_results::{JobRecord, JobStatus, Manifest, Response};
 use serde::Deserialize;
 
 use crate::ReportError;
@@ -65,51 +69,6 @@ pub struct Design {
     pub threads: Option<usize>,
 }
 
-/// Job counts of a run (`manifest.json` → `jobs`).
-#[derive(Debug, Clone, Copy, Default, Deserialize)]
-pub struct JobCounts {
-    #[serde(default)]
-    pub total: Option<usize>,
-    #[serde(default)]
-    pub ok: Option<usize>,
-    #[serde(default)]
-    pub failed: Option<usize>,
-    #[serde(default)]
-    pub skipped: Option<usize>,
-}
-
-/// `manifest.json` (written at the end; absent while a run is still going). Field names as
-/// the design runner writes them (`hunting_design::store::Manifest`).
-#[derive(Debug, Clone, Deserialize)]
-pub struct Manifest {
-    #[serde(default)]
-    pub program: Option<String>,
-    #[serde(default)]
-    pub version: Option<String>,
-    /// RFC 3339.
-    #[serde(default)]
-    pub started_at: Option<String>,
-    /// RFC 3339.
-    #[serde(default)]
-    pub finished_at: Option<String>,
-    #[serde(default)]
-    pub threads: Option<usize>,
-    #[serde(default)]
-    pub jobs: JobCounts,
-}
-
-impl Manifest {
-    /// "hunting 0.1.0", from the program name and version.
-    pub fn program_version(&self) -> Option<String> {
-        match (&self.program, &self.version) {
-            (Some(p), Some(v)) => Some(format!("{p} {v}")),
-            (None, Some(v)) => Some(v.clone()),
-            (Some(p), None) => Some(p.clone()),
-            (None, None) => None,
-        }
-    }
-}
-
 /// One vehicle parameter from the optional `vehicle.json`.
 #[derive(Debug, Clone, Deserialize)]
 pub struct VehicleParameter {
@@ -119,117 +78,6 @@ pub struct VehicleParameter {
     pub unit: String,
     #[serde(default)]
     pub source: String,
-}
-
-/// Whether a critical-speed search found a crossing.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Outcome {
-    /// A crossing was found at `critical_speed_kmh`.
-    Critical,
-    /// No crossing up to `search_limit_kmh`: the critical speed is "> limit".
-    StableToLimit,
-}
-
-/// The `result` object of an ok job.
-#[derive(Debug, Clone, Deserialize)]
-pub struct JobResult {
-    /// Critical speed in km/h (null when `outcome` is `stable_to_limit`).
-    pub critical_speed_kmh: Option<f64>,
-    pub outcome: Outcome,
-    /// Upper end of the speed search in km/h.
-    #[serde(default)]
-    pub search_limit_kmh: Option<f64>,
-    /// Hunting frequency at the critical speed in Hz.
-    #[serde(default)]
-    pub frequency_hz: Option<f64>,
-    /// Nonlinear: `path_following` or `shooting`, the method that gave `critical_speed_kmh`.
-    #[serde(default)]
-    pub method: Option<String>,
-    /// Nonlinear: the fold by path following in km/h (also when shooting refined it).
-    #[serde(default)]
-    pub path_following_kmh: Option<f64>,
-    /// Nonlinear: whether path following needed its end-of-time trend rule.
-    #[serde(default)]
-    pub decided_by_trend: Option<bool>,
-    /// Nonlinear: why shooting failed, when it was tried and path following stands.
-    #[serde(default)]
-    pub shooting_error: Option<String>,
-}
-
-/// Job status as the runner records it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum JobStatus {
-    Ok,
-    Failed,
-}
-
-/// One record of `jobs.jsonl`.
-#[derive(Debug, Clone, Deserialize)]
-pub struct JobRecord {
-    pub job_id: String,
-    pub case: usize,
-    pub situation: String,
-    pub analysis: String,
-    pub status: JobStatus,
-    pub result: Option<JobResult>,
-    #[serde(default)]
-    pub error: Option<String>,
-    #[serde(default)]
-    pub wall_time_s: Option<f64>,
-}
-
-/// The response of one (case, situation, analysis): what the analysis may use.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Response {
-    /// A critical speed in km/h.
-    Critical { speed_kmh: f64 },
-    /// Stable up to the search limit (km/h, when recorded): shown as "> limit", never a number.
-    StableToLimit { limit_kmh: Option<f64> },
-    /// The job ran and failed, with its error message.
-    Failed { error: String },
-    /// No record in `jobs.jsonl` (not run yet, or the run was interrupted).
-    Missing,
-}
-
-impl Response {
-    /// The critical speed in km/h when there is one.
-    pub fn speed_kmh(&self) -> Option<f64> {
-        match self {
-            Response::Critical { speed_kmh } => Some(*speed_kmh),
-            _ => None,
-        }
-    }
-
-    /// Short status word, as in `table.csv`: `ok`, `failed` or `missing`.
-    pub fn status(&self) -> &'static str {
-        match self {
-            Response::Critical { .. } | Response::StableToLimit { .. } => "ok",
-            Response::Failed { .. } => "failed",
-            Response::Missing => "missing",
-        }
-    }
-
-    /// Outcome word, as in `table.csv` (empty when the job did not finish ok).
-    pub fn outcome(&self) -> &'static str {
-        match self {
-            Response::Critical { .. } => "critical",
-            Response::StableToLimit { .. } => "stable_to_limit",
-            _ => "",
-        }
-    }
-
-    /// How the report prints it: a number, "> limit", "failed" or "missing".
-    pub fn display(&self) -> String {
-        match self {
-            Response::Critical { speed_kmh } => format!("{speed_kmh:.1}"),
-            Response::StableToLimit { limit_kmh: Some(l) } => format!("> {l:.0}"),
-            Response::StableToLimit { limit_kmh: None } => "> limit".to_string(),
-            Response::Failed { .. } => "failed".to_string(),
-            Response::Missing => "missing".to_string(),
-        }
-    }
 }
 
 /// A validated results directory.
@@ -244,6 +92,9 @@ pub struct Results {
     /// 1-based line of an unreadable, unterminated last line of `jobs.jsonl` (a run killed
     /// while writing), which was skipped.
     pub partial_last_line: Option<usize>,
+    /// The oldest results format among the records and the manifest, when older than this
+    /// build's (read all the same: the fields kept their names).
+    pub older_format: Option<u32>,
 }
 
 impl Results {
@@ -254,8 +105,13 @@ impl Results {
         validate_design(&design, &design_path)?;
 
         let manifest_path = dir.join("manifest.json");
+        let mut older_format = None;
         let manifest = if manifest_path.exists() {
-            Some(read_json(&manifest_path, "the run manifest")?)
+            let (m, current) = Manifest::read(&manifest_path)?;
+            if !current {
+                older_format = Some(m.format_version);
+            }
+            Some(m)
         } else {
             None
         };
@@ -270,44 +126,31 @@ impl Results {
         };
 
         let jobs_path = dir.join("jobs.jsonl");
+        let journal = read_journal(&jobs_path)?;
+        // A run killed mid-write leaves a partial last line without its newline: that job is
+        // simply not finished. Anywhere else a line that is not a record is corrupt input.
+        if let Some((line, why)) = journal.unreadable.first() {
+            return Err(ReportError::Invalid {
+                path: jobs_path,
+                field: format!("line {line}"),
+                problem: format!("expected a job record (docs/results-format.md): {why}"),
+            });
+        }
+        if let Some(v) = journal.older_format {
+            older_format = Some(older_format.map_or(v, |o: u32| o.min(v)));
+        }
         let mut jobs = BTreeMap::new();
-        let mut partial_last_line = None;
-        if jobs_path.exists() {
-            let text =
-                std::fs::read_to_string(&jobs_path).map_err(|e| ReportError::io(&jobs_path, e))?;
-            let n_lines = text.lines().count();
-            for (i, line) in text.lines().enumerate() {
-                if line.trim().is_empty() {
-                    continue;
-                }
-                let record: JobRecord = match serde_json::from_str(line) {
-                    Ok(r) => r,
-                    // A run killed mid-write leaves a partial last line without its newline:
-                    // that job is simply not finished. Anywhere else it is corrupt input.
-                    Err(_) if i + 1 == n_lines && !text.ends_with('\n') => {
-                        partial_last_line = Some(i + 1);
-                        continue;
-                    }
-                    Err(source) => {
-                        return Err(ReportError::Json {
-                            path: jobs_path.clone(),
-                            line: Some(i + 1),
-                            expected: "a job record (docs/results-format.md)",
-                            source,
-                        });
-                    }
-                };
-                validate_job(&record, &design, &jobs_path, i + 1)?;
-                // A later record for the same job supersedes an earlier one.
-                jobs.insert(
-                    (
-                        record.case,
-                        record.situation.clone(),
-                        record.analysis.clone(),
-                    ),
-                    record,
-                );
-            }
+        for (line, record) in journal.records {
+            validate_job(&record, &design, &jobs_path, line)?;
+            // A later record for the same job supersedes an earlier one.
+            jobs.insert(
+                (
+                    record.case,
+                    record.situation.clone(),
+                    record.analysis.as_str().to_string(),
+                ),
+                record,
+            );
         }
         Ok(Results {
             dir: dir.to_path_buf(),
@@ -315,37 +158,14 @@ impl Results {
             manifest,
             vehicle,
             jobs,
-            partial_last_line,
+            partial_last_line: journal.torn_last_line,
+            older_format,
         })
     }
 
     /// The response of one (case, situation, analysis).
     pub fn response(&self, case: usize, situation: &str, analysis: &str) -> Response {
-        let Some(job) = self
-            .jobs
-            .get(&(case, situation.to_string(), analysis.to_string()))
-        else {
-            return Response::Missing;
-        };
-        match (job.status, &job.result) {
-            (JobStatus::Failed, _) => Response::Failed {
-                error: job.error.clone().unwrap_or_default(),
-            },
-            (JobStatus::Ok, None) => Response::Failed {
-                error: "status ok but no result recorded".to_string(),
-            },
-            (JobStatus::Ok, Some(r)) => match (r.outcome, r.critical_speed_kmh) {
-                (Outcome::Critical, Some(v)) if v.is_finite() => {
-                    Response::Critical { speed_kmh: v }
-                }
-                (Outcome::Critical, _) => Response::Failed {
-                    error: "outcome critical without a finite critical_speed_kmh".to_string(),
-                },
-                (Outcome::StableToLimit, _) => Response::StableToLimit {
-                    limit_kmh: r.search_limit_kmh,
-                },
-            },
-        }
+        Response::of(self.job(case, situation, analysis))
     }
 
     /// The job record of one (case, situation, analysis), if any.
@@ -451,11 +271,14 @@ fn validate_job(
             ),
         ));
     }
-    if !design.analyses.contains(&job.analysis) {
+    if !design.analyses.iter().any(|a| a == job.analysis.as_str()) {
         return Err(invalid(
             path,
             at("analysis"),
-            format!("analysis `{}` is not in design.resolved.json", job.analysis),
+            format!(
+                "analysis `{}` is not in design.resolved.json",
+                job.analysis.as_str()
+            ),
         ));
     }
     Ok(())

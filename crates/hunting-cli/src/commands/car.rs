@@ -8,15 +8,17 @@ use std::process::ExitCode;
 use anyhow::{Context, bail};
 use hunting_dynamics::linear::with_crossing_mode;
 use hunting_dynamics::nonlinear::{
-    InitialState, IntegratorSettings, MotionState, Outcome, running_safety, simulate,
+    InitialState, IntegratorSettings, MotionState, Outcome, critical_speed, running_safety,
+    simulate,
 };
 use hunting_dynamics::{
     Car, CooperriderCar, HuntingModel, LinearOutcome, VehicleParams, VehicleSpec,
     linear_critical_speed,
 };
+use hunting_results::Analysis;
 
 use crate::charts;
-use crate::solver::{SolverSpec, aerodynamics, nonlinear_analysis};
+use crate::solver::{SolverSpec, aerodynamics};
 
 /// km/h → m/s.
 const KMH: f64 = 1.0 / 3.6;
@@ -54,6 +56,10 @@ pub struct CarArgs {
     /// Output folder for CSV files and charts.
     #[arg(long, value_name = "DIR", default_value = "reports/car")]
     pub out: PathBuf,
+    /// Print the job record a design run writes to jobs.jsonl (one JSON line,
+    /// docs/results-format.md) instead of the text, and write no files (`linear`, `nonlinear`).
+    #[arg(long)]
+    pub json: bool,
 }
 
 impl CarArgs {
@@ -192,9 +198,14 @@ pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> 
     let built = args.car(&params)?;
     let car = built.model();
     let settings = spec.linear_settings();
+    let clock = std::time::Instant::now();
     let r = linear_critical_speed(car, &settings)
         .and_then(|r| with_crossing_mode(car, r))
         .context("linear critical speed")?;
+    if args.json {
+        let outcome = crate::record::linear_output(&r, &settings);
+        return print_record(out, args, Analysis::Linear, outcome, clock);
+    }
     writeln!(out, "situation: {}", args.situation())?;
     match &r.outcome {
         LinearOutcome::Critical {
@@ -282,6 +293,50 @@ pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> 
     Ok(ExitCode::SUCCESS)
 }
 
+/// `--json`: the job record as a design run writes it (case 0: not from a design; the
+/// values are the `--set` overrides, SI), one line; exit 1 when the job failed.
+fn print_record(
+    out: &mut impl Write,
+    args: &CarArgs,
+    analysis: Analysis,
+    outcome: Result<hunting_results::JobOutput, hunting_results::JobFailure>,
+    clock: std::time::Instant,
+) -> anyhow::Result<ExitCode> {
+    let mut values = std::collections::BTreeMap::new();
+    for item in &args.set {
+        if let Some((name, value)) = item.split_once('=')
+            && let Ok(v) = value.trim().parse::<f64>()
+        {
+            values.insert(name.trim().to_string(), v);
+        }
+    }
+    let situation = match args.crosswind {
+        None => "no_wind".to_string(),
+        Some(u) => format!("crosswind_{u}"),
+    };
+    let meta = hunting_results::JobMeta {
+        job_id: format!("{situation}-{}", analysis.as_str()),
+        case: 0,
+        situation,
+        analysis,
+        levels: Vec::new(),
+        values,
+        input_hash: String::new(),
+    };
+    let (record, _) = hunting_results::JobRecord::finished(
+        meta,
+        outcome,
+        clock.elapsed().as_secs_f64(),
+        hunting_design::now(),
+    );
+    writeln!(out, "{}", record.to_line()?)?;
+    Ok(if record.status == hunting_results::JobStatus::Ok {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}
+
 /// `hunting nonlinear`: nonlinear critical speed by path following (refined by shooting per
 /// the settings' `refine`) and the bifurcation diagram.
 pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> {
@@ -293,14 +348,17 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
         .and_then(|r| with_crossing_mode(car, r))
         .context("linear critical speed")?;
     let vc = linear.outcome.critical_speed();
-    let analysis = nonlinear_analysis(
-        car,
-        vc,
-        &spec.nonlinear_settings(),
-        spec.refine(),
-        &spec.shooting_settings(),
-    )
-    .context("nonlinear critical speed")?;
+    let clock = std::time::Instant::now();
+    let analysis = critical_speed(car, vc, &spec.critical_speed_settings())
+        .context("nonlinear critical speed")?;
+    if args.json {
+        let outcome = crate::record::nonlinear_output(
+            &analysis,
+            vc.map(|v| v / KMH),
+            &spec.nonlinear_settings(),
+        );
+        return print_record(out, args, Analysis::Nonlinear, outcome, clock);
+    }
     let r = &analysis.path;
     writeln!(out, "situation: {}", args.situation())?;
     match vc {
@@ -481,8 +539,9 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     if let Some((v, method)) = analysis.critical() {
         writeln!(
             out,
-            "nonlinear critical speed: {:.1} km/h ({method})",
-            v / KMH
+            "nonlinear critical speed: {:.1} km/h ({})",
+            v / KMH,
+            method.as_str()
         )?;
     }
     match &analysis.cross_check {

@@ -40,6 +40,32 @@ pub struct ContactArgs {
     /// Output folder for the CSV files and charts.
     #[arg(long, default_value = "reports/contact")]
     pub out: PathBuf,
+    /// Print the result as one JSON line (mm; the contact jumps and the EN 15302 equivalent
+    /// conicity per amplitude) instead of the text, and write no files.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// What `hunting contact --json` prints.
+#[derive(Debug, serde::Serialize)]
+struct ContactRecord<'a> {
+    /// The pair, e.g. `LMA on 60E1 1:40`.
+    name: &'a str,
+    gauge_mm: f64,
+    flange_back_mm: f64,
+    nominal_radius_mm: f64,
+    /// Rail inclination 1:N.
+    inclination: f64,
+    /// Lateral displacements where the contact point jumps, mm.
+    jumps_mm: Vec<f64>,
+    /// EN 15302 equivalent conicity per wheelset amplitude.
+    conicity: Vec<ConicityPoint>,
+}
+
+#[derive(Debug, serde::Serialize)]
+struct ConicityPoint {
+    amplitude_mm: f64,
+    equivalent_conicity: f64,
 }
 
 pub fn contact(out: &mut impl Write, args: &ContactArgs) -> anyhow::Result<ExitCode> {
@@ -65,6 +91,28 @@ pub fn contact(out: &mut impl Write, args: &ContactArgs) -> anyhow::Result<ExitC
     let report =
         contact_report(&table, 0.05e-3, &amplitudes).context("sampling the contact table")?;
 
+    if args.json {
+        let record = ContactRecord {
+            name: &report.name,
+            gauge_mm: args.gauge_mm,
+            flange_back_mm: track.flange_back_spacing * 1e3,
+            nominal_radius_mm: track.nominal_radius * 1e3,
+            inclination: args.inclination,
+            jumps_mm: report.jumps.iter().map(|j| j * 1e3).collect(),
+            conicity: report
+                .conicity
+                .amplitude
+                .iter()
+                .zip(&report.conicity.conicity)
+                .map(|(a, c)| ConicityPoint {
+                    amplitude_mm: a * 1e3,
+                    equivalent_conicity: *c,
+                })
+                .collect(),
+        };
+        writeln!(out, "{}", serde_json::to_string(&record)?)?;
+        return Ok(ExitCode::SUCCESS);
+    }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     writeln!(

@@ -1,12 +1,17 @@
-//! `hunting run FILE|NAME [--threads N] [--resume] [--results DIR] [--slurm …]`: the design's
-//! jobs go to a [`Scheduler`], this machine's pool or a Slurm job array.
+//! `hunting run FILE|NAME [--threads N] [--resume | --fresh] [--results DIR] [--slurm …]`: the
+//! design's jobs go to a [`Scheduler`], this machine's pool or a Slurm job array. A results
+//! directory that holds a run is refused unless `--resume` (keep its finished jobs) or
+//! `--fresh` (move it to `previous/<n>/`) says what to do with it.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use anyhow::Context;
-use hunting_design::{Design, LocalPool, RunOptions, Scheduler, WORKER_THREAD_PREFIX, Work};
+use hunting_design::{
+    Design, LocalPool, RunMode, RunOptions, Scheduler, WORKER_THREAD_PREFIX, Work,
+    prepare_results_dir,
+};
 
 use crate::catalog::Registry;
 use crate::cli::RunArgs;
@@ -37,9 +42,20 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         }
         return Ok(code);
     }
+    let mode = if args.resume {
+        RunMode::Resume
+    } else if args.fresh {
+        RunMode::Fresh
+    } else {
+        RunMode::New
+    };
+    // Before anything is written: refuse a directory holding a run, or move it aside.
+    if let Some(previous) = prepare_results_dir(&dir, mode)? {
+        writeln!(out, "earlier run moved to {}", previous.display())?;
+    }
     let options = RunOptions {
         threads,
-        resume: args.resume,
+        mode,
         program: env!("CARGO_BIN_NAME").to_string(),
         version: env!("CARGO_PKG_VERSION").to_string(),
     };

@@ -114,3 +114,60 @@ fn simulate_from_the_flanges_runs_and_reports_flange_contact() {
     );
     assert!(out.stdout.contains("derailment: none"), "{}", out.stdout);
 }
+
+/// `--json` prints the runner's job record: it reads back through the results contract, and
+/// its speed is the one the text output prints.
+#[test]
+fn linear_json_is_the_runners_record_with_the_texts_speed() {
+    let out_dir = tempfile::tempdir().unwrap();
+    let dir = out_dir.path().to_str().unwrap();
+    let text = hunting(&root(), &["linear", "--out", dir]);
+    assert_eq!(text.code, 0, "{}", text.stderr);
+    let printed: f64 = text
+        .stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("linear critical speed: "))
+        .and_then(|l| l.strip_suffix(" km/h"))
+        .expect("a speed line")
+        .parse()
+        .unwrap();
+    let json = hunting(
+        &root(),
+        &["linear", "--json", "--set", "yaw_damper.damping=245000"],
+    );
+    assert_eq!(json.code, 0, "{}", json.stderr);
+    assert_eq!(json.stdout.lines().count(), 1, "{}", json.stdout);
+    let record = hunting_results::JobRecord::from_line(json.stdout.trim()).unwrap();
+    assert_eq!(record.analysis, hunting_results::Analysis::Linear);
+    assert_eq!(record.format_version, hunting_results::FORMAT_VERSION);
+    assert_eq!(record.values["yaw_damper.damping"], 245000.0);
+    let speed = record.response().speed_kmh().unwrap();
+    // 245000 N·s/m is the default yaw damping (vehicle.md), so the speed is the default car's;
+    // the text prints it to 0.1 km/h.
+    assert!(
+        (speed - printed).abs() <= 0.05 + 1e-9,
+        "{speed} vs {printed}"
+    );
+}
+
+#[test]
+fn contact_json_gives_the_conicity_the_csv_has() {
+    let out_dir = tempfile::tempdir().unwrap();
+    let dir = out_dir.path().to_str().unwrap();
+    let files = hunting(&root(), &["contact", "--wheel", "s1002", "--out", dir]);
+    assert_eq!(files.code, 0, "{}", files.stderr);
+    let json = hunting(&root(), &["contact", "--wheel", "s1002", "--json"]);
+    assert_eq!(json.code, 0, "{}", json.stderr);
+    let v: serde_json::Value = serde_json::from_str(json.stdout.trim()).unwrap();
+    assert!(v["name"].as_str().unwrap().contains("S1002 on 60E1"));
+    let csv = std::fs::read_to_string(out_dir.path().join("conicity.csv")).unwrap();
+    let points = v["conicity"].as_array().unwrap();
+    assert_eq!(points.len(), csv.lines().count() - 1);
+    for (p, line) in points.iter().zip(csv.lines().skip(1)) {
+        let (a, c) = line.split_once(',').unwrap();
+        let (a, c): (f64, f64) = (a.parse().unwrap(), c.parse().unwrap());
+        assert!((p["amplitude_mm"].as_f64().unwrap() - a).abs() < 1e-9);
+        // The CSV prints the shortest round-trip float, so they agree to the last bit.
+        assert_eq!(p["equivalent_conicity"].as_f64().unwrap(), c);
+    }
+}

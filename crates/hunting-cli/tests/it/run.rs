@@ -70,6 +70,85 @@ fn run_smoke_writes_every_output_and_resume_skips_finished_jobs() {
         18,
         "finished jobs with identical inputs are skipped"
     );
+
+    // A plain run on a directory that holds a run is refused, exit 2, and changes nothing.
+    let before = std::fs::read(smoke.join("jobs.jsonl")).unwrap();
+    let plain = hunting(&root(), &["run", "smoke", "--results", dir]);
+    assert_eq!(plain.code, 2, "{}", plain.stderr);
+    for word in ["already holds a run", "--resume", "--fresh"] {
+        assert!(plain.stderr.contains(word), "{word}: {}", plain.stderr);
+    }
+    assert_eq!(std::fs::read(smoke.join("jobs.jsonl")).unwrap(), before);
+
+    // --fresh moves the earlier run aside whole and writes one run's records.
+    let fresh = hunting(&root(), &["run", "smoke", "--fresh", "--results", dir]);
+    assert_eq!(fresh.code, 0, "{}", fresh.stderr);
+    assert!(
+        fresh.stdout.contains("earlier run moved to"),
+        "{}",
+        fresh.stdout
+    );
+    let previous = smoke.join("previous").join("1");
+    assert_eq!(std::fs::read(previous.join("jobs.jsonl")).unwrap(), before);
+    assert!(previous.join("vehicle.json").is_file());
+    assert!(previous.join("detail").is_dir());
+    let lines = std::fs::read_to_string(smoke.join("jobs.jsonl")).unwrap();
+    assert_eq!(lines.lines().count(), 18);
+}
+
+/// The three exit codes of `--help`: 0 all done, 1 some jobs failed, 2 bad input or usage.
+#[test]
+fn exit_codes_are_0_when_done_1_when_jobs_failed_2_for_bad_input() {
+    let help = hunting(&root(), &["--help"]);
+    assert_eq!(help.code, 0);
+    for line in [
+        "Exit status:",
+        "0  everything",
+        "1  some jobs failed",
+        "2  bad input",
+    ] {
+        assert!(help.stdout.contains(line), "{line}: {}", help.stdout);
+    }
+    // 1: a linear search range that starts above the critical speed fails every job there
+    // with an out-of-range failure (the default car's is ~ 400-500 km/h).
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(root().join("designs/smoke.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["solver"] = serde_json::json!({ "linear": { "speed_min_kmh": 1000, "speed_max_kmh": 1100 } });
+    v["situations"] =
+        serde_json::json!([{ "name": "A", "label": "no wind", "crosswind_ms": null }]);
+    let design = dir.path().join("high.json");
+    std::fs::write(&design, v.to_string()).unwrap();
+    let results = dir.path().join("results");
+    let out = hunting(
+        &root(),
+        &[
+            "run",
+            design.to_str().unwrap(),
+            "--results",
+            results.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(out.code, 1, "{}", out.stderr);
+    let jobs = std::fs::read_to_string(results.join("smoke/jobs.jsonl")).unwrap();
+    assert_eq!(jobs.lines().count(), 9);
+    for line in jobs.lines() {
+        let r: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert_eq!(r["status"], "failed", "{line}");
+        assert_eq!(r["failure"], "out_of_range", "{line}");
+    }
+    // 2: usage (an unknown flag) and bad input (a missing design file).
+    assert_eq!(
+        hunting(&root(), &["run", "smoke", "--no-such-flag"]).code,
+        2
+    );
+    let missing = hunting(&root(), &["run", "designs/no-such-design.json"]);
+    assert_eq!(missing.code, 2, "{}", missing.stderr);
+    assert!(
+        missing.stderr.contains("no-such-design.json"),
+        "{}",
+        missing.stderr
+    );
 }
 
 #[test]

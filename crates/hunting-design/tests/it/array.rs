@@ -94,7 +94,7 @@ fn tasks_and_collect_give_the_local_table_and_name_failed_jobs_by_task() {
     let local = tmp.path().join("local");
     let opts = RunOptions {
         threads: 2,
-        resume: false,
+        mode: hunting_design::RunMode::New,
         program: "test".into(),
         version: "0".into(),
     };

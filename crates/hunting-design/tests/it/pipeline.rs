@@ -6,8 +6,12 @@ use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hunting_design::{
-    Analysis, Design, JobInput, JobOutput, JobSolver, JobStatus, NoProgress, RunOptions,
-    RunSummary, run,
+    Analysis, Design, DesignError, JobFailure, JobInput, JobOutput, JobSolver, JobStatus,
+    NoProgress, RunMode, RunOptions, RunSummary, run,
+};
+use hunting_results::{
+    Detail, FailureKind, JobResult, LinearDetail, LinearRecord, MaxRealPart, NonlinearMethod,
+    NonlinearRecord,
 };
 use serde_json::{Value, json};
 
@@ -36,26 +40,48 @@ pub(crate) fn expected_linear(p: &BTreeMap<String, f64>, wind: Option<f64>) -> f
 }
 
 impl JobSolver for Analytic {
-    fn solve(&self, job: &JobInput, linear: Option<&Value>) -> Result<JobOutput, String> {
+    fn solve(
+        &self,
+        job: &JobInput,
+        linear: Option<&LinearRecord>,
+    ) -> Result<JobOutput, JobFailure> {
         self.calls.fetch_add(1, Ordering::SeqCst);
+        let fail = |m: &str| JobFailure::new(FailureKind::Solver, m);
         if job.case == 3 {
-            return Err(format!("no convergence for case {}", job.case));
+            return Err(fail(&format!("no convergence for case {}", job.case)));
         }
-        let speed = match job.analysis {
-            Analysis::Linear => expected_linear(&job.parameters, job.situation.crosswind_ms),
+        let result = match job.analysis {
+            Analysis::Linear => JobResult::Linear(LinearRecord::critical(
+                expected_linear(&job.parameters, job.situation.crosswind_ms),
+                1500.0,
+            )),
             Analysis::Nonlinear => {
                 if job.case == 5 {
                     panic!("index out of bounds in case 5");
                 }
-                let linear = linear.ok_or("nonlinear job given no linear result")?;
-                0.8 * linear["critical_speed_kmh"]
-                    .as_f64()
-                    .ok_or("linear speed missing")?
+                let linear = linear.ok_or_else(|| fail("nonlinear job given no linear result"))?;
+                let v = linear
+                    .critical_speed_kmh
+                    .ok_or_else(|| fail("linear speed missing"))?;
+                JobResult::Nonlinear(NonlinearRecord::critical(
+                    0.8 * v,
+                    NonlinearMethod::PathFollowing,
+                ))
             }
         };
+        let speed = result.critical_speed_kmh().unwrap_or(f64::NAN);
+        // A detail file that carries the speed, so the test can find it there.
+        let detail = Detail::Linear(LinearDetail {
+            root_locus: None,
+            max_real_part: Some(MaxRealPart {
+                speeds_kmh: vec![speed],
+                values: vec![0.0],
+            }),
+            hunting: None,
+        });
         Ok(JobOutput {
-            result: json!({ "critical_speed_kmh": speed, "outcome": "critical", "search_limit_kmh": 1500.0 }),
-            detail: Some(json!({ "speed": speed })),
+            result,
+            detail: Some(detail),
             stats: json!({ "iterations": job.case }),
         })
     }
@@ -64,7 +90,11 @@ impl JobSolver for Analytic {
 fn options(threads: usize, resume: bool) -> RunOptions {
     RunOptions {
         threads,
-        resume,
+        mode: if resume {
+            RunMode::Resume
+        } else {
+            RunMode::New
+        },
         program: "test".into(),
         version: "0".into(),
     }
@@ -134,7 +164,10 @@ fn jobs_jsonl_holds_every_job_with_the_analytic_answer() {
                     .unwrap(),
                 )
                 .unwrap();
-                assert_eq!(detail["speed"].as_f64().unwrap(), v);
+                assert_eq!(
+                    detail["max_real_part"]["speeds_kmh"][0].as_f64().unwrap(),
+                    v
+                );
             }
         }
         assert_eq!(r["input_hash"].as_str().unwrap().len(), 64);
@@ -182,9 +215,7 @@ fn resume_skips_identical_jobs_and_recomputes_changed_or_failed_ones() {
     let r = &summary.records["c07-A-linear"];
     assert_eq!(r.values["primary.longitudinal_stiffness"], 1.5e7);
     assert_eq!(
-        r.result.as_ref().unwrap()["critical_speed_kmh"]
-            .as_f64()
-            .unwrap(),
+        r.result.as_ref().unwrap().critical_speed_kmh().unwrap(),
         expected_linear(&r.values, None)
     );
 
@@ -196,11 +227,76 @@ fn resume_skips_identical_jobs_and_recomputes_changed_or_failed_ones() {
     go(&parse(&settings).unwrap(), &solver, tmp.path(), 2, true);
     assert_eq!(solver.calls.load(Ordering::SeqCst), 36);
 
-    // Without --resume everything runs again, appended (a later record supersedes).
+    // Without --resume a run on a directory that holds one is refused: nothing is solved and
+    // nothing on disk changes.
+    let before = std::fs::read(tmp.path().join("jobs.jsonl")).unwrap();
     let solver = Analytic::new();
-    go(&design, &solver, tmp.path(), 1, false);
-    assert_eq!(solver.calls.load(Ordering::SeqCst), 36);
-    assert_eq!(lines(tmp.path()).len(), 36 + 6 + 18 + 36 + 36);
+    let err = run(
+        &design,
+        &solver,
+        tmp.path(),
+        &options(1, false),
+        &NoProgress,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, DesignError::ExistingRun { records: 96, .. }),
+        "{err}"
+    );
+    let text = err.to_string();
+    assert!(
+        text.contains("--resume") && text.contains("--fresh"),
+        "{text}"
+    );
+    assert_eq!(solver.calls.load(Ordering::SeqCst), 0);
+    assert_eq!(
+        std::fs::read(tmp.path().join("jobs.jsonl")).unwrap(),
+        before
+    );
+}
+
+#[test]
+fn a_fresh_run_moves_the_earlier_one_aside_whole_and_never_mixes_them() {
+    let design = parse(&small_design()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    go(&design, &Analytic::new(), tmp.path(), 2, false);
+    let first = std::fs::read(tmp.path().join("jobs.jsonl")).unwrap();
+    let fresh = |_: &Path| RunOptions {
+        mode: RunMode::Fresh,
+        ..options(2, false)
+    };
+    let solver = Analytic::new();
+    run(
+        &design,
+        &solver,
+        tmp.path(),
+        &fresh(tmp.path()),
+        &NoProgress,
+    )
+    .unwrap();
+    assert_eq!(
+        solver.calls.load(Ordering::SeqCst),
+        36,
+        "everything solved again"
+    );
+    assert_eq!(lines(tmp.path()).len(), 36, "the new journal holds one run");
+    let kept = tmp.path().join("previous/1");
+    assert_eq!(std::fs::read(kept.join("jobs.jsonl")).unwrap(), first);
+    for f in ["table.csv", "manifest.json", "design.resolved.json"] {
+        assert!(kept.join(f).is_file(), "{f}");
+    }
+    assert!(kept.join("detail/c01-A-linear.json").is_file());
+    // A second fresh run keeps the first one's archive and adds another.
+    run(
+        &design,
+        &Analytic::new(),
+        tmp.path(),
+        &fresh(tmp.path()),
+        &NoProgress,
+    )
+    .unwrap();
+    assert_eq!(std::fs::read(kept.join("jobs.jsonl")).unwrap(), first);
+    assert!(tmp.path().join("previous/2/jobs.jsonl").is_file());
 }
 
 #[test]
@@ -221,9 +317,7 @@ fn nonlinear_runs_with_the_stored_linear_result_when_only_it_is_missing() {
     let r = &summary.records["c02-B-nonlinear"];
     assert_eq!(r.status, JobStatus::Ok);
     assert_eq!(
-        r.result.as_ref().unwrap()["critical_speed_kmh"]
-            .as_f64()
-            .unwrap(),
+        r.result.as_ref().unwrap().critical_speed_kmh().unwrap(),
         0.8 * expected_linear(&r.values, Some(5.4))
     );
 }
@@ -234,7 +328,7 @@ fn one_and_two_threads_give_identical_results_bit_for_bit() {
     let (a, b) = (tempfile::tempdir().unwrap(), tempfile::tempdir().unwrap());
     let one = go(&design, &Analytic::new(), a.path(), 1, false);
     let two = go(&design, &Analytic::new(), b.path(), 2, false);
-    let strip = |s: &RunSummary| -> Vec<(String, Option<Value>, Option<String>, String)> {
+    let strip = |s: &RunSummary| -> Vec<(String, Option<JobResult>, Option<String>, String)> {
         s.records
             .values()
             .map(|r| {
@@ -279,8 +373,9 @@ fn table_has_one_row_per_case_and_situation_with_the_documented_columns() {
         ("", "failed", "failed")
     );
     assert_eq!((rows[8][8], rows[8][12]), ("ok", "failed"));
-    // The analytic solver gives no `method`: the column is there and empty.
-    assert_eq!((rows[0][7], rows[0][11]), ("", ""));
+    // A linear result has no `method` (always the eigenvalue scan): its column is empty; the
+    // nonlinear one names its method.
+    assert_eq!((rows[0][7], rows[0][11]), ("", "path_following"));
     assert_eq!(rows[0][6], "critical");
 
     let file = std::fs::File::open(tmp.path().join("table.parquet")).unwrap();

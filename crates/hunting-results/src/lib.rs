@@ -1,0 +1,54 @@
+//! The results contract of `hunting`: what a run writes to `results/<design>/` and what the
+//! report reads back (`docs/results-format.md`). One set of serde types, used by the runner
+//! (`hunting-design`), the CLI (which converts the dynamics crate's SI results into them, in
+//! km/h and mm) and the report (`hunting-report`, which never calls the solver).
+//!
+//! ```
+//! use hunting_results::{Analysis, JobRecord, JobResult, JobStatus, LinearOutcome, LinearRecord};
+//! let record = JobRecord::ok(
+//!     "c01-A-linear", 1, "A", Analysis::Linear,
+//!     JobResult::Linear(LinearRecord::critical(512.3, 1500.0)),
+//! );
+//! let line = serde_json::to_string(&record)?;
+//! let back = JobRecord::from_line(&line).unwrap();
+//! assert_eq!(back.status, JobStatus::Ok);
+//! assert_eq!(back.response().speed_kmh(), Some(512.3));
+//! # let _ = LinearOutcome::Critical;
+//! # Ok::<(), serde_json::Error>(())
+//! ```
+//!
+//! Every record and manifest carries `format_version` ([`FORMAT_VERSION`]); a reader meeting
+//! a newer one refuses it with [`ResultsError::NewerFormat`], one meeting an older one reads it
+//! (the fields kept their names) and says so ([`Journal::older_format`]).
+
+pub use detail::{
+    Attractor, AttractorKind, BifurcationPoint, BranchState, CycleBranch, Detail, LinearDetail,
+    MaxRealPart, NonlinearDetail, RootLocus, ShootingOrbit,
+};
+pub use error::ResultsError;
+pub use journal::{Journal, read_journal};
+pub use linear::{LinearOutcome, LinearRecord};
+pub use manifest::{JobCounts, Manifest};
+pub use nonlinear::{
+    AdoptedBranch, CheckRun, CrossCheckRecord, NonlinearMethod, NonlinearOutcome, NonlinearRecord,
+    SearchBranch, SearchSummary, ShootingCandidateRecord, ShootingSummary,
+};
+pub use record::{
+    Analysis, FailureKind, JobFailure, JobMeta, JobOutput, JobRecord, JobResult, JobStatus,
+    LineError, Response,
+};
+pub use table::{TableLayout, results_table, speed_column};
+pub use write::{write_frame_atomic, write_json_atomic, write_table_atomic, write_text_atomic};
+
+pub mod detail;
+mod error;
+mod journal;
+pub mod linear;
+mod manifest;
+pub mod nonlinear;
+mod record;
+mod table;
+mod version;
+mod write;
+
+pub use version::{FORMAT_VERSION, check_version};

@@ -1,0 +1,95 @@
+//! The `result` of a linear job: the linear critical speed (the speed where the largest real
+//! part of the eigenvalues at the equilibrium crosses zero), in km/h.
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+/// Whether the linear search found a crossing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LinearOutcome {
+    /// A crossing at `critical_speed_kmh`.
+    Critical,
+    /// No crossing up to `search_limit_kmh`.
+    StableToLimit,
+}
+
+impl LinearOutcome {
+    /// `critical` or `stable_to_limit`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            LinearOutcome::Critical => "critical",
+            LinearOutcome::StableToLimit => "stable_to_limit",
+        }
+    }
+}
+
+/// The `result` object of an ok linear job (docs/results-format.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LinearRecord {
+    /// The linear critical speed, km/h; `None` when stable to the limit.
+    pub critical_speed_kmh: Option<f64>,
+    /// Crossing found or not.
+    pub outcome: LinearOutcome,
+    /// Upper end of the speed scan, km/h.
+    #[serde(default)]
+    pub search_limit_kmh: Option<f64>,
+    /// `[stable, unstable]` speeds around the crossing, km/h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bracket_kmh: Option<[f64; 2]>,
+    /// Frequency of the crossing mode, Hz.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency_hz: Option<f64>,
+    /// Damping ratio of the crossing mode at the critical speed, - (≈ 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damping_ratio: Option<f64>,
+    /// The crossing mode's kind (e.g. `bogie_hunting`), as the dynamics crate names it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mode: Option<String>,
+    /// The bodies' shares of the crossing mode's kinetic energy, largest first.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub participation: Vec<BodyShare>,
+    /// Klingel's kinematic-frequency check of the crossing mode (diagnostic; read by no
+    /// program).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kinematic: Option<Value>,
+    /// Largest real part of the eigenvalues at the limit when stable to it, 1/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_real_part_at_limit: Option<f64>,
+}
+
+impl LinearRecord {
+    /// A crossing at `speed_kmh` with nothing else known (tests, examples).
+    pub fn critical(speed_kmh: f64, search_limit_kmh: f64) -> Self {
+        Self {
+            critical_speed_kmh: Some(speed_kmh),
+            outcome: LinearOutcome::Critical,
+            search_limit_kmh: Some(search_limit_kmh),
+            bracket_kmh: None,
+            frequency_hz: None,
+            damping_ratio: None,
+            mode: None,
+            participation: Vec::new(),
+            kinematic: None,
+            max_real_part_at_limit: None,
+        }
+    }
+
+    /// Stable up to `search_limit_kmh`.
+    pub fn stable_to_limit(search_limit_kmh: f64) -> Self {
+        Self {
+            critical_speed_kmh: None,
+            outcome: LinearOutcome::StableToLimit,
+            ..Self::critical(0.0, search_limit_kmh)
+        }
+    }
+}
+
+/// One body's share of a mode's kinetic energy.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BodyShare {
+    /// The body, e.g. `bogie1`.
+    pub body: String,
+    /// Its share, 0–1.
+    pub share: f64,
+}

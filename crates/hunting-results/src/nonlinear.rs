@@ -1,0 +1,244 @@
+//! The `result` of a nonlinear job: the nonlinear critical speed (the lowest speed at which a
+//! stable hunting limit cycle survives, over every branch the multi-start search found), in
+//! km/h and mm, with the method that gave it and the evidence: the search, the adopted
+//! branch, shooting and the cross-check.
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+
+/// Whether the nonlinear analysis found a fold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NonlinearOutcome {
+    /// The lowest fold is at `critical_speed_kmh`.
+    Critical,
+    /// No limit cycle at the start speed while the linear analysis was stable to its limit.
+    StableToLimit,
+}
+
+impl NonlinearOutcome {
+    /// `critical` or `stable_to_limit`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NonlinearOutcome::Critical => "critical",
+            NonlinearOutcome::StableToLimit => "stable_to_limit",
+        }
+    }
+}
+
+/// Which method gave the nonlinear critical speed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NonlinearMethod {
+    /// Path following: simulations stepped down in speed, bisected at the fold.
+    PathFollowing,
+    /// Shooting and pseudo-arclength continuation of the periodic orbit to its fold.
+    Shooting,
+}
+
+impl NonlinearMethod {
+    /// `path_following` or `shooting`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            NonlinearMethod::PathFollowing => "path_following",
+            NonlinearMethod::Shooting => "shooting",
+        }
+    }
+}
+
+/// The `result` object of an ok nonlinear job (docs/results-format.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct NonlinearRecord {
+    /// The nonlinear critical speed, km/h; `None` when stable to the limit.
+    pub critical_speed_kmh: Option<f64>,
+    /// Fold found or not.
+    pub outcome: NonlinearOutcome,
+    /// Which method gave `critical_speed_kmh`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<NonlinearMethod>,
+    /// The start speed when stable to the limit, km/h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search_limit_kmh: Option<f64>,
+    /// Why the outcome is stable to the limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
+    /// Path following's fold, km/h (also when shooting refined it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path_following_kmh: Option<f64>,
+    /// True when a run at path following's bracket ended undecided at the time limit and the
+    /// amplitude trend decided it: the fold is then less certain than the bracket says.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub decided_by_trend: Option<bool>,
+    /// Path following's `[decayed, kept the cycle]` speeds, km/h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bracket_kmh: Option<[f64; 2]>,
+    /// Primary lateral amplitude of the cycle at the fold, mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude_at_fold_mm: Option<f64>,
+    /// Frequency of the cycle at the fold, Hz.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency_hz: Option<f64>,
+    /// The linear critical speed this analysis started from, km/h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear_critical_speed_kmh: Option<f64>,
+    /// The multi-start search in brief.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<SearchSummary>,
+    /// The adopted branch: the one with the lowest fold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub branch: Option<AdoptedBranch>,
+    /// Shooting on the adopted branch, when it ran and succeeded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shooting: Option<ShootingSummary>,
+    /// Why shooting failed, when it was tried and path following's fold stands.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shooting_error: Option<String>,
+    /// The runs at V_n ± the offset from the adopted cycle.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cross_check: Option<CrossCheckRecord>,
+    /// Why the cross-check could not run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cross_check_error: Option<String>,
+}
+
+impl NonlinearRecord {
+    /// A fold at `speed_kmh` found by `method`, nothing else known (tests, examples).
+    pub fn critical(speed_kmh: f64, method: NonlinearMethod) -> Self {
+        Self {
+            critical_speed_kmh: Some(speed_kmh),
+            outcome: NonlinearOutcome::Critical,
+            method: Some(method),
+            search_limit_kmh: None,
+            note: None,
+            path_following_kmh: None,
+            decided_by_trend: None,
+            bracket_kmh: None,
+            amplitude_at_fold_mm: None,
+            frequency_hz: None,
+            linear_critical_speed_kmh: None,
+            search: None,
+            branch: None,
+            shooting: None,
+            shooting_error: None,
+            cross_check: None,
+            cross_check_error: None,
+        }
+    }
+}
+
+/// The multi-start search: its start speeds, its runs by how they ended, its branches.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SearchSummary {
+    /// Start speeds of the brute-force runs, km/h.
+    pub start_speeds_kmh: Vec<f64>,
+    /// Brute-force runs made.
+    pub runs: usize,
+    /// Runs that ended on a sustained oscillation.
+    pub cycles: usize,
+    /// Runs that decayed to the equilibrium.
+    pub decayed: usize,
+    /// Runs that derailed.
+    pub derailed: usize,
+    /// Runs that failed otherwise.
+    pub failed: usize,
+    /// Every branch followed down in speed.
+    pub branches: Vec<SearchBranch>,
+    /// Index of the adopted branch in `branches`.
+    pub adopted: Option<usize>,
+}
+
+/// One branch of the search, in brief.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SearchBranch {
+    /// Start pattern of its brute-force run (e.g. `in_phase+`).
+    pub pattern: String,
+    /// Speed of that run, km/h.
+    pub start_kmh: f64,
+    /// Start amplitude of that run, mm.
+    pub start_amplitude_mm: f64,
+    /// Amplitude of the cycle that run settled on, mm.
+    pub cycle_amplitude_mm: f64,
+    /// The branch's fold, km/h (`None`: it joined another or held to the end of the range).
+    pub fold_kmh: Option<f64>,
+    /// The branch it merged into.
+    pub joins: Option<usize>,
+    /// How its path following ended, as the dynamics crate writes it (SI; diagnostic).
+    pub outcome: Value,
+    /// Primary amplitude of its lowest cycle, mm.
+    pub amplitude_at_fold_mm: Option<f64>,
+    /// Whether its lowest cycle touched a flange.
+    pub flange_contact: Option<bool>,
+}
+
+/// The adopted branch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AdoptedBranch {
+    /// Index in the search's branches.
+    pub index: usize,
+    /// Start pattern.
+    pub pattern: String,
+    /// Start speed, km/h.
+    pub start_kmh: f64,
+    /// Start amplitude, mm.
+    pub start_amplitude_mm: f64,
+    /// Primary amplitude of its lowest cycle, mm.
+    pub amplitude_at_fold_mm: Option<f64>,
+    /// Whether its lowest cycle touched a flange.
+    pub flange_contact: Option<bool>,
+}
+
+/// Shooting on the adopted branch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShootingSummary {
+    /// The fold by shooting, km/h.
+    pub fold_kmh: Option<f64>,
+    /// Primary amplitude at the fold, mm.
+    pub amplitude_at_fold_mm: Option<f64>,
+    /// Orbits computed.
+    pub points: usize,
+    /// How the continuation ended (e.g. `past_fold`).
+    pub end: String,
+    /// Every start tried; the lowest valid fold over them is adopted.
+    pub candidates: Vec<ShootingCandidateRecord>,
+}
+
+/// One start of shooting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ShootingCandidateRecord {
+    /// `hopf`, `settled_cycle` or `highest_cycle`.
+    pub start: String,
+    /// Speed of the start, km/h.
+    pub start_kmh: f64,
+    /// Its fold, km/h.
+    pub fold_kmh: Option<f64>,
+    /// How its continuation ended.
+    pub end: Option<String>,
+    /// Why it failed.
+    pub error: Option<String>,
+}
+
+/// The cross-check: runs just above and below V_n from the adopted cycle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CrossCheckRecord {
+    /// The run above V_n (expected to keep oscillating).
+    pub above: CheckRun,
+    /// The run below V_n (expected to decay).
+    pub below: CheckRun,
+    /// Both went as expected.
+    pub agrees: bool,
+}
+
+/// One cross-check run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CheckRun {
+    /// Its speed, km/h.
+    pub speed_kmh: f64,
+    /// Amplitude over its first window, mm.
+    pub first_amplitude_mm: f64,
+    /// Amplitude over its last window, mm.
+    pub last_amplitude_mm: f64,
+    /// Whether it kept oscillating.
+    pub oscillating: bool,
+    /// Its derailment event, as the dynamics crate writes it (SI), if it derailed.
+    pub derailment: Option<Value>,
+}

@@ -1,0 +1,159 @@
+//! The results table (`table.csv` / `table.parquet`, docs/results-format.md): one row per
+//! case × situation in design order, with each factor's level and, per analysis, the critical
+//! speed, outcome, method and status. The runner writes it at the end of a run and the report
+//! beside its page; both build it here, from the job records, so the two files are the same.
+
+use std::collections::BTreeMap;
+
+use polars::prelude::*;
+
+use crate::record::{Analysis, JobRecord, Response};
+
+/// The shape of the table: what the design says, in its order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableLayout {
+    /// Factor names, in factor order (one level column each).
+    pub factors: Vec<String>,
+    /// (case number, 1-based levels in factor order), in case order.
+    pub cases: Vec<(usize, Vec<usize>)>,
+    /// Situation names, in order.
+    pub situations: Vec<String>,
+    /// The analyses the design runs.
+    pub analyses: Vec<Analysis>,
+}
+
+/// Column name of the critical speed of an analysis (`linear` → `linear_critical_speed_kmh`).
+pub fn speed_column(analysis: Analysis) -> String {
+    format!("{}_critical_speed_kmh", analysis.as_str())
+}
+
+/// Builds the table from the records (the latest per (case, situation, analysis) counts;
+/// records not in the layout are left out; a job without a record is `missing`).
+pub fn results_table<'a>(
+    layout: &TableLayout,
+    records: impl IntoIterator<Item = &'a JobRecord>,
+) -> PolarsResult<DataFrame> {
+    let mut by_key: BTreeMap<(usize, &str, Analysis), &JobRecord> = BTreeMap::new();
+    for r in records {
+        by_key.insert((r.case, r.situation.as_str(), r.analysis), r);
+    }
+    let n_an = layout.analyses.len();
+    let mut case = Vec::new();
+    let mut situation = Vec::new();
+    let mut levels: Vec<Vec<u32>> = vec![Vec::new(); layout.factors.len()];
+    let mut speed: Vec<Vec<Option<f64>>> = vec![Vec::new(); n_an];
+    let mut outcome: Vec<Vec<Option<&str>>> = vec![Vec::new(); n_an];
+    let mut method: Vec<Vec<Option<&str>>> = vec![Vec::new(); n_an];
+    let mut status: Vec<Vec<&str>> = vec![Vec::new(); n_an];
+    for (c, case_levels) in &layout.cases {
+        for s in &layout.situations {
+            case.push(*c as u32);
+            situation.push(s.as_str());
+            for (f, &l) in case_levels.iter().enumerate().take(layout.factors.len()) {
+                levels[f].push(l as u32);
+            }
+            for (a, &analysis) in layout.analyses.iter().enumerate() {
+                let record = by_key.get(&(*c, s.as_str(), analysis)).copied();
+                let response = Response::of(record);
+                speed[a].push(response.speed_kmh());
+                outcome[a].push(response.outcome());
+                method[a].push(
+                    record
+                        .filter(|_| response.status() == "ok")
+                        .and_then(|r| r.result.as_ref())
+                        .and_then(|r| r.method()),
+                );
+                status[a].push(response.status());
+            }
+        }
+    }
+    let height = case.len();
+    let mut columns = vec![
+        Column::new("case".into(), case),
+        Column::new("situation".into(), situation),
+    ];
+    for (f, l) in layout.factors.iter().zip(levels) {
+        columns.push(Column::new(f.as_str().into(), l));
+    }
+    for (a, &analysis) in layout.analyses.iter().enumerate() {
+        let prefix = analysis.as_str();
+        columns.push(Column::new(
+            speed_column(analysis).into(),
+            std::mem::take(&mut speed[a]),
+        ));
+        columns.push(Column::new(
+            format!("{prefix}_outcome").into(),
+            std::mem::take(&mut outcome[a]),
+        ));
+        columns.push(Column::new(
+            format!("{prefix}_method").into(),
+            std::mem::take(&mut method[a]),
+        ));
+        columns.push(Column::new(
+            format!("{prefix}_status").into(),
+            std::mem::take(&mut status[a]),
+        ));
+    }
+    DataFrame::new(height, columns)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{JobResult, JobStatus, LinearRecord, NonlinearMethod, NonlinearRecord};
+
+    #[test]
+    fn the_latest_record_counts_and_a_job_without_one_is_missing() {
+        let layout = TableLayout {
+            factors: vec!["k".into()],
+            cases: vec![(1, vec![1]), (2, vec![2])],
+            situations: vec!["A".into()],
+            analyses: Analysis::ALL.to_vec(),
+        };
+        let old = JobRecord::ok(
+            "c1-A-linear",
+            1,
+            "A",
+            Analysis::Linear,
+            JobResult::Linear(LinearRecord::critical(300.0, 1600.0)),
+        );
+        let new = JobRecord::ok(
+            "c1-A-linear",
+            1,
+            "A",
+            Analysis::Linear,
+            JobResult::Linear(LinearRecord::critical(310.0, 1600.0)),
+        );
+        let nl = JobRecord::ok(
+            "c1-A-nonlinear",
+            1,
+            "A",
+            Analysis::Nonlinear,
+            JobResult::Nonlinear(NonlinearRecord::critical(250.0, NonlinearMethod::Shooting)),
+        );
+        let mut failed = JobRecord::ok(
+            "c2-A-linear",
+            2,
+            "A",
+            Analysis::Linear,
+            JobResult::Linear(LinearRecord::critical(1.0, 1600.0)),
+        );
+        failed.status = JobStatus::Failed;
+        failed.result = None;
+        let df = results_table(&layout, [&old, &new, &nl, &failed]).unwrap();
+        assert_eq!(df.height(), 2);
+        let speed = df
+            .column("linear_critical_speed_kmh")
+            .unwrap()
+            .f64()
+            .unwrap();
+        assert_eq!(speed.get(0), Some(310.0));
+        assert_eq!(speed.get(1), None);
+        let st = df.column("linear_status").unwrap().str().unwrap();
+        assert_eq!((st.get(0), st.get(1)), (Some("ok"), Some("failed")));
+        let nst = df.column("nonlinear_status").unwrap().str().unwrap();
+        assert_eq!(nst.get(1), Some("missing"));
+        let m = df.column("nonlinear_method").unwrap().str().unwrap();
+        assert_eq!(m.get(0), Some("shooting"));
+    }
+}
