@@ -33,6 +33,7 @@ use crate::contact::{
     TrackGeometry, WheelProfile,
 };
 use crate::error::DynamicsError;
+use crate::numerics::{NewtonSettings, finite_difference_jacobian, newton};
 use crate::vehicle::VehicleParams;
 use crate::wheelset::{
     WheelsetForces, WheelsetKinematics, WheelsetMotion, WheelsetSupport, wheelset_forces,
@@ -226,15 +227,56 @@ impl Car {
         })
     }
 
-    /// The 52×52 Jacobian ∂f/∂x at `x` by central differences (see `linear::jacobian`).
+    /// The 52×52 Jacobian ∂f/∂x at `x` by central differences
+    /// ([`finite_difference_jacobian`]).
     pub fn jacobian(&self, speed: f64, x: &[f64]) -> Result<DMatrix<f64>, DynamicsError> {
-        crate::linear::finite_difference_jacobian(Self::STATES, x, |x, dx| self.rhs(speed, x, dx))
+        finite_difference_jacobian(Self::STATES, x, |x, dx| self.rhs(speed, x, dx))
     }
 
     /// The equilibrium under the steady aerodynamic loads at `speed` (seed §5),
     /// by Newton iteration from the centred position.
     pub fn equilibrium(&self, speed: f64) -> Result<Vec<f64>, DynamicsError> {
-        Ok(crate::equilibrium::car_equilibrium(self, speed, None)?.0)
+        Ok(self.equilibrium_near(speed, None)?.0)
+    }
+
+    /// The equilibrium at `speed` from `guess` (a full state; the centred reference when
+    /// `None`); returns the full 52-state equilibrium and the Newton iterations.
+    ///
+    /// Newton ([`newton`]) on the static equations (seed §5: Ÿ = Ẏ = 0 in Eq. (3)): the
+    /// unknowns are the positions and the series-damper nodes, the velocities are zero, and
+    /// the residual is the right-hand side itself (accelerations, node rates), so an
+    /// equilibrium satisfies `rhs(x) = 0` to the tolerance.
+    pub fn equilibrium_near(
+        &self,
+        speed: f64,
+        guess: Option<&[f64]>,
+    ) -> Result<(Vec<f64>, usize), DynamicsError> {
+        use state::{NODES, POSITIONS, STATES};
+        let mut u = vec![0.0; POSITIONS + NODES];
+        if let Some(g) = guess {
+            if g.len() != STATES {
+                return Err(DynamicsError::StateLength {
+                    expected: STATES,
+                    found: g.len(),
+                });
+            }
+            u[..POSITIONS].copy_from_slice(&g[..POSITIONS]);
+            u[POSITIONS..].copy_from_slice(&g[2 * POSITIONS..]);
+        }
+        let mut x = [0.0; STATES];
+        let mut dx = [0.0; STATES];
+        let iterations = newton(speed, &mut u, &NewtonSettings::default(), |u, r| {
+            x[..POSITIONS].copy_from_slice(&u[..POSITIONS]);
+            x[2 * POSITIONS..].copy_from_slice(&u[POSITIONS..]);
+            self.rhs(speed, &x, &mut dx)?;
+            r[..POSITIONS].copy_from_slice(&dx[POSITIONS..2 * POSITIONS]);
+            r[POSITIONS..].copy_from_slice(&dx[2 * POSITIONS..]);
+            Ok(())
+        })?;
+        let mut full = vec![0.0; STATES];
+        full[..POSITIONS].copy_from_slice(&u[..POSITIONS]);
+        full[2 * POSITIONS..].copy_from_slice(&u[POSITIONS..]);
+        Ok((full, iterations))
     }
 
     fn evaluate(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<Extras, DynamicsError> {

@@ -8,6 +8,10 @@
 //! `VerticalSpring.cpp`, `LongitudinalDamper.cpp`, `VectorDamper.cpp`: the suspension
 //! elements; `GeneralModel.cpp`: static loads), read and rewritten; no code is copied.
 //!
+//! This module is the model (states, right-hand side, Jacobian, equilibrium); the analyses
+//! see it through `linear::models` (`StabilityModel`) and `nonlinear::CooperriderSystem`
+//! (`ParametrisedSystem`, `HuntingModel`), as they see the default car.
+//!
 //! ## The model
 //! - **Bodies and DOFs** (66 states): car body and two bogie frames with lateral y,
 //!   vertical z, roll φ, pitch χ and yaw ψ (10 states each); four wheelsets with y, z, φ,
@@ -75,10 +79,8 @@ pub use params::CooperriderParams;
 pub use rsgeo::{RsgeoPoint, RsgeoTable};
 pub use wheelset::{ContactConstants, Creepages, WheelsetContact, WheelsetState};
 
-use crate::equilibrium::{NewtonSettings, newton};
 use crate::error::DynamicsError;
-use crate::linear::{ModeBody, ModeKind, StabilityModel};
-use crate::nonlinear::{Observable, ParametrisedSystem, StartPattern};
+use crate::numerics::{NewtonSettings, finite_difference_jacobian, newton};
 
 /// State layout: body 0 (car body), 1 (leading bogie), 2 (trailing bogie): 10 states each
 /// from `10·b`: y, ẏ, z, ż, φ, φ̇, χ, χ̇, ψ, ψ̇. Wheelsets 0..4 (leading bogie's leading and
@@ -119,13 +121,13 @@ pub const FLANGE_CONTACT_ANGLE: f64 = 0.25;
 
 /// A rigid body of the car: nominal centre of mass, mass and inertias.
 #[derive(Debug, Clone, Copy)]
-struct Body {
+pub(crate) struct Body {
     centre: [f64; 3],
-    mass: f64,
-    roll_inertia: f64,
+    pub(crate) mass: f64,
+    pub(crate) roll_inertia: f64,
     /// Divisor of the pitch moment (DYTSI: the roll inertia, see the header).
-    pitch_divisor: f64,
-    yaw_inertia: f64,
+    pub(crate) pitch_divisor: f64,
+    pub(crate) yaw_inertia: f64,
 }
 
 /// How a suspension element acts.
@@ -632,6 +634,12 @@ impl CooperriderCar {
         Ok((x, iterations))
     }
 
+    /// The rigid bodies: car body, bogie frames 1 and 2, wheelsets 1 to 4 (for the mode
+    /// identification of the linear analysis, `linear::models`).
+    pub(crate) fn rigid_bodies(&self) -> &[Body; 7] {
+        &self.bodies
+    }
+
     /// True when a wheel's contact angle exceeds [`FLANGE_CONTACT_ANGLE`].
     pub fn flange_contact(&self, x: &[f64]) -> bool {
         (0..4).any(|w| {
@@ -646,7 +654,7 @@ impl CooperriderCar {
 
     /// The 66×66 Jacobian by central differences.
     pub fn jacobian(&self, speed: f64, x: &[f64]) -> Result<DMatrix<f64>, DynamicsError> {
-        crate::linear::finite_difference_jacobian(Self::STATES, x, |x, dx| self.rhs(speed, x, dx))
+        finite_difference_jacobian(Self::STATES, x, |x, dx| self.rhs(speed, x, dx))
     }
 
     /// The mirror image y → −y of a state: lateral displacements, rolls and yaws (and their
@@ -680,127 +688,5 @@ impl CooperriderCar {
             }
         }
         m
-    }
-}
-
-impl StabilityModel for CooperriderCar {
-    fn state_count(&self) -> usize {
-        Self::STATES
-    }
-    fn rhs(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<(), DynamicsError> {
-        CooperriderCar::rhs(self, speed, x, dx)
-    }
-    fn equilibrium_near(
-        &self,
-        speed: f64,
-        guess: Option<&[f64]>,
-    ) -> Result<(Vec<f64>, usize), DynamicsError> {
-        self.equilibrium_from(speed, guess)
-    }
-    fn bodies(&self) -> Vec<ModeBody> {
-        let names = [
-            "car body",
-            "bogie 1",
-            "bogie 2",
-            "wheelset 1",
-            "wheelset 2",
-            "wheelset 3",
-            "wheelset 4",
-        ];
-        (0..7)
-            .map(|k| {
-                let b = &self.bodies[k];
-                let (o, dofs) = if k < 3 {
-                    let o = state::body(k);
-                    (
-                        o,
-                        vec![
-                            (o + state::Y_DOT, b.mass),
-                            (o + state::Z_DOT, b.mass),
-                            (o + state::ROLL_DOT, b.roll_inertia),
-                            (o + state::PITCH_DOT, b.pitch_divisor),
-                            (o + state::YAW_DOT, b.yaw_inertia),
-                        ],
-                    )
-                } else {
-                    let o = state::wheelset(k - 3);
-                    (
-                        o,
-                        vec![
-                            (o + state::Y_DOT, b.mass),
-                            (o + state::Z_DOT, b.mass),
-                            (o + state::ROLL_DOT, b.roll_inertia),
-                            (o + state::WS_YAW_DOT, b.yaw_inertia),
-                        ],
-                    )
-                };
-                let _ = o;
-                ModeBody {
-                    name: names[k].to_string(),
-                    group: if k == 0 {
-                        ModeKind::CarBody
-                    } else {
-                        ModeKind::Bogie
-                    },
-                    dofs,
-                }
-            })
-            .collect()
-    }
-    fn jacobian(&self, speed: f64, x: &[f64]) -> Result<DMatrix<f64>, DynamicsError> {
-        CooperriderCar::jacobian(self, speed, x)
-    }
-}
-
-/// The Cooperrider car seen by the nonlinear analyses: speed (m/s) is the parameter; the
-/// observables are the wheelsets' lateral displacements (the leading one primary), the
-/// frames' and the body's, as for [`crate::nonlinear::CarSystem`].
-#[derive(Debug, Clone)]
-pub struct CooperriderSystem<'a> {
-    car: &'a CooperriderCar,
-    observables: Vec<Observable>,
-}
-
-impl<'a> CooperriderSystem<'a> {
-    pub fn new(car: &'a CooperriderCar) -> Self {
-        let mut observables: Vec<Observable> = (0..4)
-            .map(|w| Observable::new(format!("wheelset{}.y", w + 1), state::wheelset(w)))
-            .collect();
-        observables.extend(
-            (1..3).map(|b| Observable::new(format!("bogie{b}.y"), state::body(b) + state::Y)),
-        );
-        observables.push(Observable::new("body.y", state::body(0) + state::Y));
-        Self { car, observables }
-    }
-}
-
-impl ParametrisedSystem for CooperriderSystem<'_> {
-    fn dim(&self) -> usize {
-        CooperriderCar::STATES
-    }
-    fn rhs(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<(), DynamicsError> {
-        self.car.rhs(speed, x, dx)
-    }
-    fn equilibrium(&self, speed: f64) -> Result<Vec<f64>, DynamicsError> {
-        self.car.equilibrium_from(speed, None).map(|(x, _)| x)
-    }
-    fn observables(&self) -> &[Observable] {
-        &self.observables
-    }
-    fn flange_contact(&self, x: &[f64]) -> bool {
-        self.car.flange_contact(x)
-    }
-    /// Every wheelset `size` m toward the left rail (`size > 0`).
-    fn disturb(&self, x: &mut [f64], size: f64) {
-        for w in 0..4 {
-            x[state::wheelset(w) + state::Y] += size;
-        }
-    }
-    /// The same six shapes as the default car's (`StartPattern::four_wheelset_shapes`).
-    fn start_patterns(&self) -> Vec<StartPattern> {
-        StartPattern::four_wheelset_shapes(
-            CooperriderCar::STATES,
-            std::array::from_fn(|w| state::wheelset(w) + state::Y),
-        )
     }
 }

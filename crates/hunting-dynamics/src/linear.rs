@@ -3,11 +3,14 @@
 //! linear critical speed with root-locus data.
 //!
 //! The analysis works on any `StabilityModel`, so that the car and the
-//! single-wheelset oracle go through the same code.
+//! single-wheelset oracle go through the same code. The crate's models are
+//! `StabilityModel`s in `models.rs`: they give their right-hand sides, Jacobians and
+//! equilibria themselves and do not import this module.
 
 mod critical;
 mod crossing;
 mod mode;
+mod models;
 
 use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
@@ -19,8 +22,8 @@ pub use critical::{
 pub use crossing::{crossing_mode, with_crossing_mode};
 pub use mode::{BodyShare, ModeBody, ModeKind, ModeShape};
 
-use crate::car::Car;
 use crate::error::DynamicsError;
+use crate::numerics::finite_difference_jacobian;
 
 /// A dynamical system whose linear stability the analysis can judge.
 pub trait StabilityModel: Sync {
@@ -40,7 +43,7 @@ pub trait StabilityModel: Sync {
     fn kinematic_reference(&self, _speed: f64, _x: &[f64]) -> Option<KinematicCheck> {
         None
     }
-    /// ∂f/∂x at `x` (central differences by default).
+    /// ∂f/∂x at `x` (central differences by default, [`finite_difference_jacobian`]).
     fn jacobian(&self, speed: f64, x: &[f64]) -> Result<DMatrix<f64>, DynamicsError> {
         finite_difference_jacobian(self.state_count(), x, |x, dx| self.rhs(speed, x, dx))
     }
@@ -63,42 +66,6 @@ impl Eigenvalue {
         let m = self.re.hypot(self.im);
         if m == 0.0 { 1.0 } else { -self.re / m }
     }
-}
-
-/// Central-difference Jacobian of `f` (n states) at `x`.
-///
-/// Step h_j = 1e-7·(1 + |x_j|). Central differences have truncation error
-/// ~ (h/L)² with L ≥ 1e-4 m the scale of the contact functions, i.e. ≤ 1e-6
-/// relative, and rounding error ~ ε|f|/h ≈ 2e-16·50/1e-7 ≈ 1e-7 (in 1/s² for
-/// accelerations of ~50 m/s² per unit state), against entries of 1e2–1e5: the
-/// eigenvalues are accurate far beyond the 0.1 km/h asked of the critical speed.
-pub fn finite_difference_jacobian(
-    n: usize,
-    x: &[f64],
-    mut f: impl FnMut(&[f64], &mut [f64]) -> Result<(), DynamicsError>,
-) -> Result<DMatrix<f64>, DynamicsError> {
-    if x.len() != n {
-        return Err(DynamicsError::StateLength {
-            expected: n,
-            found: x.len(),
-        });
-    }
-    let mut jac = DMatrix::zeros(n, n);
-    let mut xp = x.to_vec();
-    let mut fp = vec![0.0; n];
-    let mut fm = vec![0.0; n];
-    for j in 0..n {
-        let h = 1e-7 * (1.0 + x[j].abs());
-        xp[j] = x[j] + h;
-        f(&xp, &mut fp)?;
-        xp[j] = x[j] - h;
-        f(&xp, &mut fm)?;
-        xp[j] = x[j];
-        for i in 0..n {
-            jac[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
-        }
-    }
-    Ok(jac)
 }
 
 fn to_faer(a: &DMatrix<f64>) -> faer::Mat<f64> {
@@ -179,51 +146,4 @@ pub fn eigen(
 /// Largest real part.
 pub fn max_real_part(values: &[Eigenvalue]) -> f64 {
     values.iter().fold(f64::NEG_INFINITY, |m, v| m.max(v.re))
-}
-
-impl StabilityModel for Car {
-    fn state_count(&self) -> usize {
-        Car::STATES
-    }
-    fn rhs(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<(), DynamicsError> {
-        Car::rhs(self, speed, x, dx)
-    }
-    fn equilibrium_near(
-        &self,
-        speed: f64,
-        guess: Option<&[f64]>,
-    ) -> Result<(Vec<f64>, usize), DynamicsError> {
-        crate::equilibrium::car_equilibrium(self, speed, guess)
-    }
-    fn bodies(&self) -> Vec<ModeBody> {
-        mode::car_bodies(self.params())
-    }
-    fn kinematic_reference(&self, speed: f64, x: &[f64]) -> Option<KinematicCheck> {
-        // Seed issue 4: V / (2π sqrt(r0 e / λ (1 + a²/e²))) with λ = ½ dΔr/dy at
-        // the equilibrium position of the leading wheelset (the linear conicity).
-        let g = self.geometry();
-        let y = x.first().copied()?;
-        let h = 1e-5;
-        let conicity = (g.at(y + h).rolling_radius_difference()
-            - g.at(y - h).rolling_radius_difference())
-            / (4.0 * h);
-        if conicity.is_nan() || conicity <= 0.0 {
-            return None;
-        }
-        let (r0, e, a) = (
-            g.nominal_radius(),
-            g.half_contact_distance(),
-            self.params().geometry.half_wheelbase,
-        );
-        let wavelength =
-            2.0 * std::f64::consts::PI * (r0 * e / conicity * (1.0 + a * a / (e * e))).sqrt();
-        Some(KinematicCheck {
-            equivalent_conicity: conicity,
-            kinematic_frequency_hz: speed / wavelength,
-            ratio: f64::NAN,
-        })
-    }
-    fn jacobian(&self, speed: f64, x: &[f64]) -> Result<DMatrix<f64>, DynamicsError> {
-        Car::jacobian(self, speed, x)
-    }
 }

@@ -1,47 +1,12 @@
-//! The seam between a car model and the analyses: [`HuntingModel`] (linear stability plus
-//! the model as a speed-parametrised system), implemented by the default car ([`Car`]) and
-//! DYTSI's Cooperrider car ([`CooperriderCar`]); and [`VehicleSpec`], a vehicle file of
-//! either kind.
-//!
-//! A third car implements [`StabilityModel`] and [`HuntingModel`] (and a
-//! [`ParametrisedSystem`] view of itself) and runs through `linear_critical_speed`,
-//! `search_critical`, `refine_by_shooting` and `cross_check` unchanged.
+//! [`VehicleSpec`]: a vehicle file of either model, the default car's parameters
+//! ([`VehicleParams`]) or DYTSI's Cooperrider car's ([`CooperriderParams`]). The seam the
+//! analyses see a built car through is `nonlinear::HuntingModel`.
 
 use std::path::Path;
 
-use crate::car::Car;
-use crate::cooperrider::{CooperriderCar, CooperriderParams, CooperriderSystem};
+use crate::cooperrider::CooperriderParams;
 use crate::error::DynamicsError;
-use crate::linear::StabilityModel;
-use crate::nonlinear::{CarSystem, ParametrisedSystem};
 use crate::vehicle::VehicleParams;
-
-/// A car the linear and nonlinear hunting analyses run on.
-pub trait HuntingModel: StabilityModel {
-    /// The model as a system parametrised by the running speed (m/s), for path following,
-    /// the multi-start search, shooting and the cross-check.
-    fn system(&self) -> Box<dyn ParametrisedSystem + '_>;
-    /// A short name for output, e.g. `crh2` or `cooperrider`.
-    fn model_name(&self) -> &'static str;
-}
-
-impl HuntingModel for Car {
-    fn system(&self) -> Box<dyn ParametrisedSystem + '_> {
-        Box::new(CarSystem::new(self))
-    }
-    fn model_name(&self) -> &'static str {
-        "crh2"
-    }
-}
-
-impl HuntingModel for CooperriderCar {
-    fn system(&self) -> Box<dyn ParametrisedSystem + '_> {
-        Box::new(CooperriderSystem::new(self))
-    }
-    fn model_name(&self) -> &'static str {
-        "cooperrider"
-    }
-}
 
 /// A vehicle file: the default car's parameters (no `model` field, the original form) or
 /// a tagged model (`"model": "cooperrider"`). Serialised as the file's own form.

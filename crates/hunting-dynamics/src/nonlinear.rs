@@ -47,7 +47,10 @@
 //!
 //! [`CarSystem`] wraps a [`Car`](crate::Car): the parameter is the speed in
 //! m/s, the observables are the lateral displacements of the four wheelsets
-//! (the leading one is primary), the two bogies and the body.
+//! (the leading one is primary), the two bogies and the body;
+//! [`CooperriderSystem`] wraps DYTSI's Cooperrider car the same way. Both cars are a
+//! [`HuntingModel`] (`model.rs`): a `linear::StabilityModel` that gives itself as a
+//! [`ParametrisedSystem`], the seam the analyses and the CLI take a car through.
 //! [`nonlinear_critical_speed`] starts 5 % above the linear critical speed
 //! with every wheelset displaced 8 mm. Above Vc the equilibrium is unstable,
 //! so the motion has to go to the cycle. Starting below Vc with a large
@@ -72,6 +75,8 @@ pub use car::{
 };
 pub use classify::MotionState;
 pub use continuation::{BranchEnd, Fold, ShootingResult, fold_by_shooting, fold_from_hopf};
+pub use cooperrider::CooperriderSystem;
+pub use model::HuntingModel;
 pub use path_following::follow_branch;
 pub use ramp::{RampResult, RampSample, ramp};
 pub use result::{BranchPoint, NonlinearResult, Outcome, RunStats};
@@ -88,8 +93,10 @@ pub use system::{Observable, ParametrisedSystem, StartPattern};
 mod car;
 mod classify;
 mod continuation;
+mod cooperrider;
 mod flow_map;
 mod integrator;
+mod model;
 mod path_following;
 mod ramp;
 mod result;

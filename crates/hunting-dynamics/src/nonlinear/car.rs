@@ -1,16 +1,15 @@
-//! The car as a `ParametrisedSystem` (the parameter is the running speed, m/s)
-//! and its nonlinear critical speed.
+//! The car as a `ParametrisedSystem` (the parameter is the running speed, m/s) and as a
+//! `HuntingModel`, and the nonlinear critical speed of any `HuntingModel`.
 
 use serde::{Deserialize, Serialize};
 
 use super::{
-    BranchEnd, BranchPoint, MotionState, NonlinearResult, NonlinearSettings, Observable,
-    ParametrisedSystem, ShootingResult, ShootingSettings, ShootingStart, fold_by_shooting,
-    fold_from_hopf, follow_branch,
+    BranchEnd, BranchPoint, HuntingModel, MotionState, NonlinearResult, NonlinearSettings,
+    Observable, ParametrisedSystem, ShootingResult, ShootingSettings, ShootingStart,
+    fold_by_shooting, fold_from_hopf, follow_branch,
 };
 use crate::DynamicsError;
 use crate::car::{Car, state};
-use crate::model::HuntingModel;
 
 /// The car seen by path following: speed (m/s) is the parameter; the
 /// observables are the lateral displacements (m) of the four wheelsets
@@ -79,6 +78,15 @@ impl ParametrisedSystem for CarSystem<'_> {
             Car::STATES,
             std::array::from_fn(state::wheelset_lateral),
         )
+    }
+}
+
+impl HuntingModel for Car {
+    fn system(&self) -> Box<dyn ParametrisedSystem + '_> {
+        Box::new(CarSystem::new(self))
+    }
+    fn model_name(&self) -> &'static str {
+        "crh2"
     }
 }
 

@@ -76,7 +76,8 @@ use super::shooting::{
 };
 use super::{ParametrisedSystem, RunStats};
 use crate::DynamicsError;
-use crate::linear::{eigen, finite_difference_jacobian};
+use crate::linear::eigen;
+use crate::numerics::finite_difference_jacobian;
 
 /// Where the continuation stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use crate::contact::{ContactGeometry, CreepLaw};
 use crate::error::DynamicsError;
-use crate::linear::{ModeBody, ModeKind, StabilityModel};
+use crate::numerics::newton;
 use crate::wheelset::{WheelsetKinematics, WheelsetMotion, WheelsetSupport, wheelset_forces};
 
 /// A wheelset on springs to the ground. States: [y, ψ, ẏ, ψ̇].
@@ -28,12 +28,12 @@ pub struct SingleWheelset {
     pub creep: Arc<dyn CreepLaw>,
 }
 
-impl StabilityModel for SingleWheelset {
-    fn state_count(&self) -> usize {
-        4
-    }
+impl SingleWheelset {
+    /// Number of first-order states: [y, ψ, ẏ, ψ̇].
+    pub const STATES: usize = 4;
 
-    fn rhs(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<(), DynamicsError> {
+    /// dx = f(x) at running speed `speed` (m/s).
+    pub fn rhs(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<(), DynamicsError> {
         if x.len() != 4 || dx.len() != 4 {
             return Err(DynamicsError::StateLength {
                 expected: 4,
@@ -76,7 +76,9 @@ impl StabilityModel for SingleWheelset {
         Ok(())
     }
 
-    fn equilibrium_near(
+    /// The equilibrium at `speed` by Newton on the accelerations, from the position of
+    /// `guess` (centred when `None`); returns it and the iterations.
+    pub fn equilibrium_near(
         &self,
         speed: f64,
         guess: Option<&[f64]>,
@@ -87,7 +89,7 @@ impl StabilityModel for SingleWheelset {
         }
         let mut x = [0.0; 4];
         let mut dx = [0.0; 4];
-        let it = crate::equilibrium::newton(speed, &mut u, &Default::default(), |u, r| {
+        let it = newton(speed, &mut u, &Default::default(), |u, r| {
             x[0] = u[0];
             x[1] = u[1];
             self.rhs(speed, &x, &mut dx)?;
@@ -95,13 +97,5 @@ impl StabilityModel for SingleWheelset {
             Ok(())
         })?;
         Ok((vec![u[0], u[1], 0.0, 0.0], it))
-    }
-
-    fn bodies(&self) -> Vec<ModeBody> {
-        vec![ModeBody {
-            name: "wheelset".to_string(),
-            group: ModeKind::Wheelset,
-            dofs: vec![(2, self.mass), (3, self.yaw_inertia)],
-        }]
     }
 }

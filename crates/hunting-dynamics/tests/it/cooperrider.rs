@@ -4,11 +4,9 @@
 
 use std::path::Path;
 
-use hunting_dynamics::cooperrider::{
-    CooperriderCar, CooperriderParams, CooperriderSystem, RsgeoTable, state,
-};
+use hunting_dynamics::cooperrider::{CooperriderCar, CooperriderParams, RsgeoTable, state};
 use hunting_dynamics::linear::{eigenvalues, max_real_part, with_crossing_mode};
-use hunting_dynamics::nonlinear::{InitialState, IntegratorSettings, simulate};
+use hunting_dynamics::nonlinear::{CooperriderSystem, InitialState, IntegratorSettings, simulate};
 use hunting_dynamics::{
     DynamicsError, LinearOutcome, LinearSettings, VehicleSpec, linear_critical_speed,
 };

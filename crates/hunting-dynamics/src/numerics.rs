@@ -1,18 +1,49 @@
-//! Equilibrium under steady loads by Newton iteration on the static equations
-//! (seed §5: Ÿ = Ẏ = 0 in Eq. (3)).
+//! The numerical kernels the models and the analyses share: the central-difference
+//! Jacobian of a right-hand side and damped Newton for its zeros.
 //!
-//! The unknowns are the positions and the series-damper nodes; velocities are
-//! zero. The residual is the right-hand side itself (accelerations, node rates),
-//! so an equilibrium satisfies `rhs(x) = 0` exactly to the tolerance.
-//!
-//! The Newton Jacobian is built by forward differences with step
-//! h = 1e-7·(1 + |u_j|) (m, rad): the residual is smooth on the scale of the
-//! contact functions (≥ 0.1 mm), so the truncation error (h / 0.1 mm ≈ 1e-3 relative)
-//! only slows quadratic convergence to fast linear convergence, and the residual
-//! itself decides convergence. A backtracking line search on ‖r‖₂ guards the steps.
+//! They work on closures and know no model, so the model layer (`car`, `cooperrider`,
+//! `wheelset`) builds its Jacobians and equilibria on them without importing the analysis
+//! layer (`linear`, `nonlinear`), which uses them too.
 
-use crate::car::{Car, state};
+use nalgebra::DMatrix;
+
 use crate::error::DynamicsError;
+
+/// Central-difference Jacobian of `f` (n states) at `x`.
+///
+/// Step h_j = 1e-7·(1 + |x_j|). Central differences have truncation error
+/// ~ (h/L)² with L ≥ 1e-4 m the scale of the contact functions, i.e. ≤ 1e-6
+/// relative, and rounding error ~ ε|f|/h ≈ 2e-16·50/1e-7 ≈ 1e-7 (in 1/s² for
+/// accelerations of ~50 m/s² per unit state), against entries of 1e2–1e5: the
+/// eigenvalues are accurate far beyond the 0.1 km/h asked of the critical speed.
+pub fn finite_difference_jacobian(
+    n: usize,
+    x: &[f64],
+    mut f: impl FnMut(&[f64], &mut [f64]) -> Result<(), DynamicsError>,
+) -> Result<DMatrix<f64>, DynamicsError> {
+    if x.len() != n {
+        return Err(DynamicsError::StateLength {
+            expected: n,
+            found: x.len(),
+        });
+    }
+    let mut jac = DMatrix::zeros(n, n);
+    let mut xp = x.to_vec();
+    let mut fp = vec![0.0; n];
+    let mut fm = vec![0.0; n];
+    for j in 0..n {
+        let h = 1e-7 * (1.0 + x[j].abs());
+        xp[j] = x[j] + h;
+        f(&xp, &mut fp)?;
+        xp[j] = x[j] - h;
+        f(&xp, &mut fm)?;
+        xp[j] = x[j];
+        for i in 0..n {
+            jac[(i, j)] = (fp[i] - fm[i]) / (2.0 * h);
+        }
+    }
+    Ok(jac)
+}
 
 /// Newton settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,7 +66,14 @@ impl Default for NewtonSettings {
 }
 
 /// Solves residual(u) = 0 from `u` (in place) by damped Newton; returns the
-/// iterations used. `speed` only labels the error.
+/// iterations used. `speed` only labels the error. The models use it for their
+/// equilibria under steady loads (seed §5: Ÿ = Ẏ = 0 in Eq. (3)).
+///
+/// The Newton Jacobian is built by forward differences with step
+/// h = 1e-7·(1 + |u_j|) (m, rad): the residual is smooth on the scale of the
+/// contact functions (≥ 0.1 mm), so the truncation error (h / 0.1 mm ≈ 1e-3 relative)
+/// only slows quadratic convergence to fast linear convergence, and the residual
+/// itself decides convergence. A backtracking line search on ‖r‖₂ guards the steps.
 pub fn newton(
     speed: f64,
     u: &mut [f64],
@@ -101,41 +139,6 @@ pub fn newton(
         iterations: settings.max_iterations,
         residual: max_abs(&r),
     })
-}
-
-/// Equilibrium of the car at `speed` from `guess` (a full state; the centred
-/// reference when `None`). Returns the full 52-state equilibrium and the iterations.
-pub fn car_equilibrium(
-    car: &Car,
-    speed: f64,
-    guess: Option<&[f64]>,
-) -> Result<(Vec<f64>, usize), DynamicsError> {
-    use state::{NODES, POSITIONS, STATES};
-    let mut u = vec![0.0; POSITIONS + NODES];
-    if let Some(g) = guess {
-        if g.len() != STATES {
-            return Err(DynamicsError::StateLength {
-                expected: STATES,
-                found: g.len(),
-            });
-        }
-        u[..POSITIONS].copy_from_slice(&g[..POSITIONS]);
-        u[POSITIONS..].copy_from_slice(&g[2 * POSITIONS..]);
-    }
-    let mut x = [0.0; STATES];
-    let mut dx = [0.0; STATES];
-    let iterations = newton(speed, &mut u, &NewtonSettings::default(), |u, r| {
-        x[..POSITIONS].copy_from_slice(&u[..POSITIONS]);
-        x[2 * POSITIONS..].copy_from_slice(&u[POSITIONS..]);
-        car.rhs(speed, &x, &mut dx)?;
-        r[..POSITIONS].copy_from_slice(&dx[POSITIONS..2 * POSITIONS]);
-        r[POSITIONS..].copy_from_slice(&dx[2 * POSITIONS..]);
-        Ok(())
-    })?;
-    let mut full = vec![0.0; STATES];
-    full[..POSITIONS].copy_from_slice(&u[..POSITIONS]);
-    full[2 * POSITIONS..].copy_from_slice(&u[POSITIONS..]);
-    Ok((full, iterations))
 }
 
 #[cfg(test)]
