@@ -12,7 +12,7 @@ use super::{
     CarShooting, CrossCheck, MotionState, NonlinearResult, NonlinearSettings, Outcome,
     SearchResult, ShootingSettings, cross_check, refine_by_shooting, search_critical,
 };
-use crate::HuntingModel;
+use super::HuntingModel;
 use crate::error::DynamicsError;
 
 /// When the path-following fold is refined by shooting.
