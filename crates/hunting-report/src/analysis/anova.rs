@@ -10,6 +10,14 @@
 //! [`POOL_BELOW_PERCENT`] % is pooled into the error; if that still leaves the error with no
 //! degrees of freedom, the factor with the smallest SS is pooled as well. Pooled factors get
 //! no F.
+//!
+//! p-values: under the null hypothesis of no effect, F_f follows Fisher–Snedecor's F
+//! distribution with (dof_f, dof_e) degrees of freedom (Montgomery §3.3.1), so
+//! p = P(F > F_f) = 1 − cdf(F_f; dof_f, dof_e), evaluated by `statrs` (its survival function,
+//! which keeps the precision of small p that 1 − cdf would lose). After pooling the p-values are
+//! optimistic: the pooled factors were chosen for being small (Ross 1988 §5.9).
+
+use statrs::distribution::{ContinuousCDF, FisherSnedecor};
 
 use super::FactorEffect;
 use crate::table::ResponseColumn;
@@ -27,6 +35,9 @@ pub struct AnovaRow {
     pub ms: f64,
     /// `None` when pooled or when the pooled error is zero.
     pub f: Option<f64>,
+    /// P(F(dof, dof_error) > f): `None` whenever `f` is `None` (pooled, no error degrees of
+    /// freedom, or zero error).
+    pub p: Option<f64>,
     /// SS_f / SS_T in percent.
     pub contribution_percent: f64,
     pub pooled: bool,
@@ -76,6 +87,13 @@ impl std::fmt::Display for AnovaUnavailable {
     }
 }
 
+/// p = P(F > `f`) for Fisher–Snedecor's F with (`dof_factor`, `dof_error`) degrees of
+/// freedom; `None` when either has no degrees of freedom (the distribution is not defined).
+pub fn p_value(f: f64, dof_factor: usize, dof_error: usize) -> Option<f64> {
+    let dist = FisherSnedecor::new(dof_factor as f64, dof_error as f64).ok()?;
+    Some(dist.sf(f))
+}
+
 /// ANOVA of a balanced response (every value present; the caller checks).
 pub(crate) fn anova(
     col: &ResponseColumn,
@@ -106,6 +124,7 @@ pub(crate) fn anova(
                 dof,
                 ms: if dof > 0 { ss / dof as f64 } else { 0.0 },
                 f: None,
+                p: None,
                 contribution_percent: 100.0 * ss / ss_total,
                 pooled: false,
             }
@@ -142,6 +161,7 @@ pub(crate) fn anova(
     for r in rows.iter_mut() {
         if !r.pooled {
             r.f = ms_error.filter(|&m| m > 0.0).map(|m| r.ms / m);
+            r.p = r.f.and_then(|f| p_value(f, r.dof, dof_error));
         }
     }
     Ok(Anova {
@@ -154,4 +174,44 @@ pub(crate) fn anova(
         dof_error,
         ms_error,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// For d1 = 2 the F distribution's survival function has the closed form
+    /// P(F > f) = (1 + 2 f / d2)^(−d2/2) (the regularised incomplete beta I_x(1, b) =
+    /// 1 − (1 − x)^b with x = d1 f / (d1 f + d2); Johnson, Kotz & Balakrishnan, *Continuous
+    /// Univariate Distributions* vol. 2, ch. 27). The tolerance 1e-12 is relative: statrs's
+    /// incomplete beta converges to ~1e-15, the closed form is exact to rounding.
+    #[test]
+    fn p_value_for_two_factor_dof_matches_the_closed_form() {
+        for (f, d2) in [(0.5, 3), (4.1, 10), (19.0, 6), (3.0, 42), (45.0, 40)] {
+            let want = (1.0 + 2.0 * f / d2 as f64).powf(-(d2 as f64) / 2.0);
+            let p = p_value(f, 2, d2).unwrap();
+            assert!(
+                (p - want).abs() <= 1e-12 * want,
+                "F={f} d2={d2}: {p} vs {want}"
+            );
+        }
+    }
+
+    /// Upper 5 % and 1 % points of F from a printed table (Montgomery, *Design and Analysis
+    /// of Experiments*, 8th ed., Appendix Table IV): F_0.05(6, 20) = 2.60, F_0.01(6, 20) = 3.87,
+    /// F_0.05(6, 12) = 3.00. The table gives three significant figures, so p at the rounded
+    /// point is within ±0.0015 (5 %) and ±0.0005 (1 %) of the nominal level (the slope of p
+    /// there times half a unit in the last digit, 0.005).
+    #[test]
+    fn p_value_at_tabulated_critical_points_is_the_level() {
+        assert!((p_value(2.60, 6, 20).unwrap() - 0.05).abs() < 0.0015);
+        assert!((p_value(3.87, 6, 20).unwrap() - 0.01).abs() < 0.0005);
+        assert!((p_value(3.00, 6, 12).unwrap() - 0.05).abs() < 0.0015);
+    }
+
+    #[test]
+    fn p_value_without_error_degrees_of_freedom_is_not_defined() {
+        assert_eq!(p_value(3.0, 6, 0), None);
+        assert_eq!(p_value(3.0, 0, 10), None);
+    }
 }
