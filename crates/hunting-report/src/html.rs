@@ -1,36 +1,43 @@
-//! The HTML report page: plain HTML with inline CSS, relative links only (works offline).
+//! The HTML report page, from maud templates (every interpolated value is HTML-escaped):
+//! the findings first, then what was run, the run table, the analyses and the charts, and at
+//! the end a folded appendix with the solver settings, the vehicle and the run metadata.
+//! Plain HTML with inline CSS and relative links only, so it works offline.
 
-use std::fmt::Write as _;
+mod analyses;
+mod anova;
+mod appendix;
+mod charts;
+mod design;
+mod findings;
+mod runs;
 
-use crate::analysis::anova::POOL_BELOW_PERCENT;
-use crate::analysis::{Analysis, ResponseAnalysis};
+pub use findings::confirmation;
+
+use maud::{DOCTYPE, Markup, PreEscaped, html};
+
+use crate::analysis::Analysis;
 use crate::figures::Figure;
-use crate::results::{JobStatus, Response, Results};
+use crate::findings::Findings;
+use crate::results::Results;
 
-/// Escapes text for HTML element content and attribute values.
-pub fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
-}
-
-const CSS: &str = "body{font-family:'DejaVu Sans',Verdana,sans-serif;max-width:1200px;margin:1em auto;padding:0 1em;color:#222;line-height:1.4}\
-h1{font-size:1.6em}h2{border-bottom:2px solid #ccc;padding-bottom:.2em;margin-top:2em}h3{margin-top:1.4em}\
-table{border-collapse:collapse;margin:.6em 0;font-size:.9em}th,td{border:1px solid #bbb;padding:.2em .5em;text-align:right}\
+const CSS: &str = "body{font-family:'DejaVu Sans',Verdana,sans-serif;max-width:1200px;margin:.6em auto;padding:0 1em;color:#222;line-height:1.35}\
+h1{font-size:1.45em;margin:.2em 0}h2{border-bottom:2px solid #ccc;padding-bottom:.15em;margin-top:1.6em}h3{margin-top:1.3em}\
+#findings h2{margin-top:.5em}\
+.sub{margin:.1em 0 .3em;color:#555;font-size:.9em}\
+table{border-collapse:collapse;margin:.5em 0;font-size:.88em}th,td{border:1px solid #bbb;padding:.15em .45em;text-align:right}\
 th{background:#eee}td.l,th.l{text-align:left}td.failed,td.missing{background:#fdd;color:#900}td.limit{background:#ffd}\
-.note{background:#fff6dd;border-left:4px solid #e0a000;padding:.4em .8em;margin:.6em 0}\
+caption{text-align:left;font-weight:bold;padding:.1em 0;font-size:.95em}\
+#findings table{font-size:.85em;margin:.3em 0}\
+#findings small{color:#555}#findings td{white-space:nowrap}th[colspan]{text-align:center}\
+.pair{display:flex;flex-wrap:wrap;gap:0 1.5em;align-items:flex-start}\
+.lead{margin:.3em 0}\
+.legend{font-size:.8em;color:#444;margin:.2em 0}\
+.note{background:#fff6dd;border-left:4px solid #e0a000;padding:.3em .8em;margin:.4em 0}\
+#findings .note{font-size:.85em}\
 figure{display:inline-block;margin:.5em;vertical-align:top}figure img{width:560px;border:1px solid #ddd}\
 figcaption{font-size:.85em;max-width:560px}pre{background:#f6f6f6;padding:.5em;overflow:auto;font-size:.85em}\
-nav a{margin-right:1em}";
+details{margin:.5em 0}summary{cursor:pointer;font-weight:bold}\
+nav{font-size:.9em}nav a{margin-right:.9em}";
 
 /// Records image load failures and script errors into the DOM, so that a headless browser
 /// dump (the integration test) or a reader can see them.
@@ -41,698 +48,90 @@ var s=document.getElementById('load-check');s.setAttribute('data-images-total',i
 s.setAttribute('data-images-failed',bad.length);s.setAttribute('data-errors',window.__errors.length);\
 s.textContent=bad.length||window.__errors.length?('Failed images: '+bad.join(', ')+'; errors: '+window.__errors.join('; ')):'';});";
 
+/// Renders the whole page.
+pub fn render(results: &Results, analysis: &Analysis, figures: &[Figure]) -> String {
+    let findings = Findings::new(results, analysis);
+    page(results, analysis, &findings, figures).into_string()
+}
+
+fn page(results: &Results, analysis: &Analysis, findings: &Findings, figures: &[Figure]) -> Markup {
+    let d = &results.design;
+    let title = if d.title.is_empty() {
+        &d.name
+    } else {
+        &d.title
+    };
+    let situations: Vec<&str> = d.situations.iter().map(|s| s.name.as_str()).collect();
+    html! {
+        (DOCTYPE)
+        html lang="en" {
+            head {
+                meta charset="utf-8";
+                title { "Hunting report: " (title) }
+                style { (PreEscaped(CSS)) }
+                script { (PreEscaped(CHECK_SCRIPT)) }
+            }
+            body {
+                h1 { "Hunting stability report: " (title) }
+                p.sub {
+                    "Design " code { (d.name) } ", " (d.array.name) ", " (d.cases.len()) " cases × "
+                    (d.situations.len()) " situations (" (situations.join(", ")) ") × "
+                    (d.analyses.join(" and ")) " critical speed."
+                }
+                div #load-check {}
+                nav {
+                    @for (id, name) in NAV { a href={ "#" (id) } { (name) } }
+                }
+                (findings::section(results, analysis, findings))
+                (design::section(results))
+                (runs::results_section(results))
+                (runs::methods_section(results))
+                (analyses::range_section(results, analysis, figures))
+                (analyses::level_means_section(results, analysis, figures))
+                (anova::section(results, analysis))
+                (analyses::signal_noise_section(results, analysis))
+                (analyses::ranking_section(results, analysis))
+                (charts::section(figures))
+                (charts::data_section())
+                (appendix::section(results))
+                p { small { "Generated by hunting-report " (env!("CARGO_PKG_VERSION")) " from " code { (d.name) } "." } }
+            }
+        }
+    }
+}
+
+const NAV: [(&str, &str); 12] = [
+    ("findings", "Findings"),
+    ("run", "What was run"),
+    ("results", "Results"),
+    ("methods", "Nonlinear methods"),
+    ("range", "Range analysis"),
+    ("level-means", "Level means"),
+    ("anova", "ANOVA"),
+    ("signal-noise", "S/N"),
+    ("ranking", "Ranking across situations"),
+    ("charts", "Detail charts"),
+    ("data", "Data"),
+    ("appendix", "Appendix"),
+];
+
+/// A number with `prec` decimals, or "—".
 fn fmt_opt(v: Option<f64>, prec: usize) -> String {
     v.map_or_else(|| "—".to_string(), |v| format!("{v:.prec$}"))
 }
 
-/// Renders the whole page.
-pub fn render(results: &Results, analysis: &Analysis, figures: &[Figure]) -> String {
-    let d = &results.design;
-    let mut h = String::new();
-    let title = if d.title.is_empty() {
-        d.name.clone()
+/// A signed number with a real minus sign, e.g. "−42.1" or "+3.0".
+fn signed(v: f64, prec: usize) -> String {
+    if v < 0.0 {
+        format!("−{:.prec$}", -v)
     } else {
-        d.title.clone()
-    };
-    let _ = write!(
-        h,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}</title>\n<style>{CSS}</style>\n<script>{CHECK_SCRIPT}</script>\n</head>\n<body>\n",
-        escape(&format!("Hunting report: {title}"))
-    );
-    let _ = writeln!(h, "<h1>Hunting stability report: {}</h1>", escape(&title));
-    h.push_str("<div id=\"load-check\"></div>\n");
-    h.push_str("<nav><a href=\"#run\">What was run</a><a href=\"#results\">Results</a><a href=\"#methods\">Nonlinear methods</a><a href=\"#range\">Range analysis</a><a href=\"#level-means\">Level means</a><a href=\"#anova\">ANOVA</a><a href=\"#signal-noise\">S/N</a><a href=\"#best\">Best levels</a><a href=\"#ranking\">Ranking across situations</a><a href=\"#charts\">Detail charts</a><a href=\"#data\">Data</a></nav>\n");
-
-    run_section(&mut h, results);
-    results_section(&mut h, results);
-    methods_section(&mut h, results);
-    range_section(&mut h, results, analysis, figures);
-    level_means_section(&mut h, results, analysis, figures);
-    anova_section(&mut h, results, analysis);
-    signal_noise_section(&mut h, results, analysis);
-    best_section(&mut h, results, analysis);
-    ranking_section(&mut h, results, analysis);
-    charts_section(&mut h, figures);
-    data_section(&mut h);
-    let _ = writeln!(
-        h,
-        "<p><small>Generated by hunting-report {} from <code>{}</code>.</small></p>\n</body>\n</html>",
-        env!("CARGO_PKG_VERSION"),
-        escape(&d.name)
-    );
-    h
-}
-
-fn run_section(h: &mut String, results: &Results) {
-    let d = &results.design;
-    h.push_str("<section id=\"run\">\n<h2>What was run</h2>\n");
-    let _ = writeln!(
-        h,
-        "<table><tr><th class=\"l\">Design</th><td class=\"l\">{}</td></tr><tr><th class=\"l\">Orthogonal array</th><td class=\"l\">{} ({} runs)</td></tr>",
-        escape(&d.name),
-        escape(&d.array.name),
-        d.array.runs
-    );
-    let threads = results
-        .manifest
-        .as_ref()
-        .and_then(|m| m.threads)
-        .or(d.threads);
-    let _ = writeln!(
-        h,
-        "<tr><th class=\"l\">Threads</th><td class=\"l\">{}</td></tr>",
-        threads.map_or("—".into(), |t| t.to_string())
-    );
-    match &results.manifest {
-        Some(m) => {
-            let row = |k: &str, v: String| format!("<tr><th class=\"l\">{k}</th><td class=\"l\">{}</td></tr>\n", escape(&v));
-            h.push_str(&row("Program version", m.program_version().unwrap_or("—".into())));
-            h.push_str(&row("Start", m.started_at.clone().unwrap_or("—".into())));
-            h.push_str(&row("End", m.finished_at.clone().unwrap_or("—".into())));
-            h.push_str(&row("Run time", run_time(m.started_at.as_deref(), m.finished_at.as_deref())));
-            let n = |v: Option<usize>| v.map_or("—".to_string(), |v| v.to_string());
-            h.push_str(&row(
-                "Jobs total / ok / failed / skipped",
-                format!("{} / {} / {} / {}", n(m.jobs.total), n(m.jobs.ok), n(m.jobs.failed), n(m.jobs.skipped)),
-            ));
-        }
-        None => h.push_str("<tr><th class=\"l\">Manifest</th><td class=\"l failed\">manifest.json absent: the run has not finished (or was interrupted)</td></tr>\n"),
-    }
-    h.push_str("</table>\n<h3>Situations</h3>\n<table><tr><th>Situation</th><th class=\"l\">Description</th><th>Crosswind (m/s)</th></tr>\n");
-    for s in &d.situations {
-        let wind = match s.crosswind_ms {
-            None => "no aerodynamic load".to_string(),
-            Some(w) => format!("{w:.1}"),
-        };
-        let _ = writeln!(
-            h,
-            "<tr><td>{}</td><td class=\"l\">{}</td><td>{}</td></tr>",
-            escape(&s.name),
-            escape(&s.label),
-            escape(&wind)
-        );
-    }
-    h.push_str("</table>\n<h3>Factors and levels</h3>\n<table><tr><th>Factor</th><th class=\"l\">Parameter</th><th>Unit</th>");
-    let max_levels = d.factors.iter().map(|f| f.levels.len()).max().unwrap_or(0);
-    for l in 1..=max_levels {
-        let _ = write!(h, "<th>Level {l}</th>");
-    }
-    h.push_str("</tr>\n");
-    for (i, f) in d.factors.iter().enumerate() {
-        let _ = write!(
-            h,
-            "<tr><td>{}</td><td class=\"l\">{}<br><small><code>{}</code></small></td><td>{}</td>",
-            i + 1,
-            escape(&f.label),
-            escape(&f.parameter),
-            escape(&f.unit)
-        );
-        for l in 0..max_levels {
-            let _ = write!(
-                h,
-                "<td>{}</td>",
-                f.levels.get(l).map_or(String::new(), |v| format!("{v}"))
-            );
-        }
-        h.push_str("</tr>\n");
-    }
-    h.push_str("</table>\n<h3>Solver settings</h3>\n");
-    let solver = serde_json::to_string_pretty(&d.solver).unwrap_or_default();
-    let _ = writeln!(h, "<pre>{}</pre>", escape(&solver));
-    h.push_str("<h3>Vehicle parameters</h3>\n");
-    match &results.vehicle {
-        Some(v) => {
-            h.push_str("<table><tr><th class=\"l\">Parameter</th><th>Value</th><th>Unit</th><th class=\"l\">Source</th></tr>\n");
-            for p in v {
-                let value = match &p.value {
-                    serde_json::Value::String(s) => s.clone(),
-                    other => other.to_string(),
-                };
-                let _ = writeln!(h, "<tr><td class=\"l\">{}</td><td>{}</td><td>{}</td><td class=\"l\">{}</td></tr>", escape(&p.name), escape(&value), escape(&p.unit), escape(&p.source));
-            }
-            h.push_str("</table>\n");
-        }
-        None => h.push_str("<p class=\"note\">The results directory has no <code>vehicle.json</code>; the vehicle parameters are not listed.</p>\n"),
-    }
-    h.push_str("</section>\n");
-}
-
-/// Run time from RFC 3339 start and end, e.g. "1 h 02 min 03 s".
-fn run_time(start: Option<&str>, end: Option<&str>) -> String {
-    let (Some(s), Some(e)) = (start, end) else {
-        return "—".into();
-    };
-    match (
-        chrono::DateTime::parse_from_rfc3339(s),
-        chrono::DateTime::parse_from_rfc3339(e),
-    ) {
-        (Ok(s), Ok(e)) => {
-            let secs = (e - s).num_milliseconds() as f64 / 1000.0;
-            let whole = secs.floor() as i64;
-            format!(
-                "{} h {:02} min {:02} s ({secs:.1} s)",
-                whole / 3600,
-                (whole / 60) % 60,
-                whole % 60
-            )
-        }
-        _ => "— (start or end time is not RFC 3339)".into(),
+        format!("+{v:.prec$}")
     }
 }
 
-fn cell_class(r: &Response) -> &'static str {
-    match r {
-        Response::Critical { .. } => "",
-        Response::StableToLimit { .. } => " class=\"limit\"",
-        Response::Failed { .. } => " class=\"failed\"",
-        Response::Missing => " class=\"missing\"",
-    }
-}
-
-fn results_section(h: &mut String, results: &Results) {
-    let d = &results.design;
-    h.push_str("<section id=\"results\">\n<h2>Results</h2>\n<p>Critical speeds in km/h, in the layout of the seed's Table 2. “&gt; N”: stable up to the search limit N km/h (no crossing found); such runs are excluded from every mean. “failed”/“missing”: no result (hover for the error).</p>\n");
-    h.push_str("<table><tr><th rowspan=\"2\">Case</th>");
-    let _ = write!(h, "<th colspan=\"{}\">Factor levels</th>", d.factors.len());
-    for a in &d.analyses {
-        let _ = write!(
-            h,
-            "<th colspan=\"{}\">{} critical speed (km/h)</th>",
-            d.situations.len(),
-            escape(a)
-        );
-    }
-    h.push_str("</tr>\n<tr>");
-    for i in 1..=d.factors.len() {
-        let _ = write!(h, "<th>{i}</th>");
-    }
-    for _ in &d.analyses {
-        for s in &d.situations {
-            let _ = write!(h, "<th>{}</th>", escape(&s.name));
-        }
-    }
-    h.push_str("</tr>\n");
-    if let Some(line) = results.partial_last_line {
-        let _ = writeln!(
-            h,
-            "<p class=\"note\">jobs.jsonl line {line} is an incomplete last record (the run was interrupted while writing it); it was skipped and its job counts as missing.</p>"
-        );
-    }
-    let mut problems = Vec::new();
-    for c in &d.cases {
-        let _ = write!(h, "<tr><td>{}</td>", c.case);
-        for l in &c.levels {
-            let _ = write!(h, "<td>{l}</td>");
-        }
-        for a in &d.analyses {
-            for s in &d.situations {
-                let r = results.response(c.case, &s.name, a);
-                let tip = match &r {
-                    Response::Failed { error } => {
-                        problems.push(format!(
-                            "case {} {} {}: failed: {}",
-                            c.case, s.name, a, error
-                        ));
-                        format!(" title=\"{}\"", escape(error))
-                    }
-                    Response::Missing => {
-                        problems.push(format!(
-                            "case {} {} {}: missing (no job record)",
-                            c.case, s.name, a
-                        ));
-                        String::new()
-                    }
-                    _ => String::new(),
-                };
-                let _ = write!(
-                    h,
-                    "<td{}{tip}>{}</td>",
-                    cell_class(&r),
-                    escape(&r.display())
-                );
-            }
-        }
-        h.push_str("</tr>\n");
-    }
-    h.push_str("</table>\n");
-    if problems.is_empty() {
-        h.push_str("<p>Every job finished.</p>\n");
-    } else {
-        let _ = writeln!(
-            h,
-            "<h3>Failed and missing runs ({})</h3>\n<ul>",
-            problems.len()
-        );
-        for p in &problems {
-            let _ = writeln!(h, "<li>{}</li>", escape(p));
-        }
-        h.push_str("</ul>\n");
-    }
-    h.push_str("</section>\n");
-}
-
-/// How each nonlinear critical speed was obtained: path following alone, or refined by
-/// shooting (and by how much), per situation; shooting failures listed.
-fn methods_section(h: &mut String, results: &Results) {
-    let d = &results.design;
-    if !d.analyses.iter().any(|a| a == "nonlinear") {
-        return;
-    }
-    h.push_str("<section id=\"methods\">\n<h2>Nonlinear methods</h2>\n<p>Each nonlinear critical speed comes from path following by time integration (the seed's §5). Where a run at the bracket ended undecided at the time limit and the amplitude trend decided it (“by trend”: the fold lies close to the Hopf point and transients outlast the simulation), the fold is refined by shooting and pseudo-arclength continuation of the periodic orbits, which does not depend on transients; the shooting fold is then the reported speed. Δ = shooting − path following.</p>\n<table><tr><th>Situation</th><th>Jobs with a speed</th><th>Path following</th><th>By trend</th><th>Refined by shooting</th><th>Shooting failed</th><th>Δ mean</th><th>Δ min</th><th>Δ max</th></tr>\n");
-    let mut failures = Vec::new();
-    for s in &d.situations {
-        let (mut with_speed, mut path, mut trend, mut shot, mut failed) = (0, 0, 0, 0, 0);
-        let mut deltas = Vec::new();
-        for c in &d.cases {
-            let Some(job) = results
-                .jobs
-                .get(&(c.case, s.name.clone(), "nonlinear".to_string()))
-            else {
-                continue;
-            };
-            let Some(r) = job.result.as_ref().filter(|_| job.status == JobStatus::Ok) else {
-                continue;
-            };
-            let Some(v) = r.critical_speed_kmh else {
-                continue;
-            };
-            with_speed += 1;
-            if r.decided_by_trend == Some(true) {
-                trend += 1;
-            }
-            match r.method.as_deref() {
-                Some("shooting") => {
-                    shot += 1;
-                    if let Some(p) = r.path_following_kmh {
-                        deltas.push(v - p);
-                    }
-                }
-                _ => path += 1,
-            }
-            if let Some(e) = &r.shooting_error {
-                failed += 1;
-                failures.push(format!("case {}, situation {}: {e}", c.case, s.name));
-            }
-        }
-        let stat = |f: fn(f64, f64) -> f64, init: f64| {
-            (!deltas.is_empty()).then(|| deltas.iter().copied().fold(init, f))
-        };
-        let mean = (!deltas.is_empty()).then(|| deltas.iter().sum::<f64>() / deltas.len() as f64);
-        let _ = writeln!(
-            h,
-            "<tr><td>{}</td><td>{with_speed}</td><td>{path}</td><td>{trend}</td><td>{shot}</td><td>{failed}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
-            escape(&s.name),
-            fmt_opt(mean, 2),
-            fmt_opt(stat(f64::min, f64::INFINITY), 2),
-            fmt_opt(stat(f64::max, f64::NEG_INFINITY), 2),
-        );
-    }
-    h.push_str("</table>\n");
-    if !failures.is_empty() {
-        let _ = writeln!(
-            h,
-            "<h3>Shooting failures ({}): path following stands</h3>\n<ul>",
-            failures.len()
-        );
-        for f in &failures {
-            let _ = writeln!(h, "<li>{}</li>", escape(f));
-        }
-        h.push_str("</ul>\n");
-    }
-    h.push_str("</section>\n");
-}
-
-fn balance_note(h: &mut String, r: &ResponseAnalysis) {
-    if !r.balanced {
-        let c = r.counts;
-        let _ = writeln!(
-            h,
-            "<p class=\"note\">{} {}: {} of {} runs have no critical speed ({} stable to the limit, {} failed, {} missing) and are excluded; the level means below are <strong>not balanced</strong> (each level's n is shown), so they mix in other factors' effects.</p>",
-            escape(&r.analysis),
-            escape(&r.situation),
-            c.excluded(),
-            c.planned,
-            c.stable_to_limit,
-            c.failed,
-            c.missing
-        );
-    }
-}
-
-fn figure(h: &mut String, f: &Figure) {
-    match (&f.png, &f.svg) {
-        (Some(png), Some(svg)) => {
-            let _ = writeln!(
-                h,
-                "<figure><a href=\"{svg}\"><img src=\"{png}\" alt=\"{t}\"></a><figcaption>{t} (<a href=\"{svg}\">SVG</a>)</figcaption></figure>",
-                svg = escape(svg),
-                png = escape(png),
-                t = escape(&f.title)
-            );
-        }
-        _ => {
-            let _ = writeln!(
-                h,
-                "<p class=\"note\">{}: {}</p>",
-                escape(&f.title),
-                escape(f.note.as_deref().unwrap_or("not drawn"))
-            );
-        }
-    }
-}
-
-fn range_section(h: &mut String, results: &Results, analysis: &Analysis, figures: &[Figure]) {
-    let d = &results.design;
-    h.push_str("<section id=\"range\">\n<h2>Range analysis</h2>\n<p>Range R = max − min of a factor's level means (the seed's Figs. 5 and 10); rank 1 = largest R. A range is “—” when a level has no run with a number.</p>\n");
-    if !analysis.orthogonal {
-        h.push_str("<p class=\"note\">The design is not an orthogonal array: level means mix the factors' effects.</p>\n");
-    }
-    for a in &d.analyses {
-        let _ = writeln!(h, "<h3>{} critical speed</h3>", escape(a));
-        h.push_str("<table><tr><th class=\"l\">Factor</th>");
-        for s in &d.situations {
-            let _ = write!(h, "<th>R {0} (km/h)</th><th>rank {0}</th>", escape(&s.name));
-        }
-        h.push_str("</tr>\n");
-        for (fi, f) in d.factors.iter().enumerate() {
-            let _ = write!(
-                h,
-                "<tr><td class=\"l\">{} {}</td>",
-                fi + 1,
-                escape(&f.label)
-            );
-            for s in &d.situations {
-                let r = analysis.response(a, &s.name).map(|r| &r.factors[fi]);
-                let _ = write!(
-                    h,
-                    "<td>{}</td><td>{}</td>",
-                    fmt_opt(r.and_then(|r| r.range), 1),
-                    r.and_then(|r| r.rank).map_or("—".into(), |k| k.to_string())
-                );
-            }
-            h.push_str("</tr>\n");
-        }
-        h.push_str("</table>\n");
-        for s in &d.situations {
-            if let Some(r) = analysis.response(a, &s.name) {
-                balance_note(h, r);
-            }
-        }
-        let group = format!("range-{a}");
-        for f in figures.iter().filter(|f| f.group == group) {
-            figure(h, f);
-        }
-    }
-    h.push_str("</section>\n");
-}
-
-fn level_means_section(h: &mut String, results: &Results, analysis: &Analysis, figures: &[Figure]) {
-    let d = &results.design;
-    h.push_str("<section id=\"level-means\">\n<h2>Level means</h2>\n<p>Average critical speed over the runs at each level of a factor (the seed's Figs. 6–8 and 11–13), km/h, with the number of runs n that have a number (of the planned runs).</p>\n");
-    for a in &d.analyses {
-        let _ = writeln!(h, "<h3>{} critical speed</h3>", escape(a));
-        h.push_str("<table><tr><th class=\"l\">Factor</th><th>Situation</th>");
-        let max_levels = d.factors.iter().map(|f| f.levels.len()).max().unwrap_or(0);
-        for l in 1..=max_levels {
-            let _ = write!(h, "<th>Level {l}</th>");
-        }
-        h.push_str("</tr>\n");
-        for (fi, f) in d.factors.iter().enumerate() {
-            for s in &d.situations {
-                let Some(r) = analysis.response(a, &s.name) else {
-                    continue;
-                };
-                let _ = write!(
-                    h,
-                    "<tr><td class=\"l\">{} {}</td><td>{}</td>",
-                    fi + 1,
-                    escape(&f.label),
-                    escape(&s.name)
-                );
-                for m in &r.factors[fi].means {
-                    let n = if m.n == m.n_planned {
-                        String::new()
-                    } else {
-                        format!(" <small>(n={}/{})</small>", m.n, m.n_planned)
-                    };
-                    let _ = write!(h, "<td>{}{n}</td>", fmt_opt(m.mean, 1));
-                }
-                h.push_str("</tr>\n");
-            }
-        }
-        h.push_str("</table>\n");
-        let group = format!("level-means-{a}");
-        for f in figures.iter().filter(|f| f.group == group) {
-            figure(h, f);
-        }
-    }
-    h.push_str("</section>\n");
-}
-
-fn anova_section(h: &mut String, results: &Results, analysis: &Analysis) {
-    let d = &results.design;
-    let _ = writeln!(
-        h,
-        "<section id=\"anova\">\n<h2>Analysis of variance</h2>\n<p>SS_f = Σ n_l (ȳ_l − ȳ)², dof = levels − 1, MS = SS/dof, F = MS/MS_error, contribution = SS_f/SS_T. An L49(7^8) array is saturated (8 × 6 = 48 = N − 1 degrees of freedom), so the error comes from pooling: <strong>every factor contributing less than {POOL_BELOW_PERCENT} % is pooled into the error; if that leaves no error degrees of freedom, the factor with the smallest SS is pooled too</strong> (after Ross 1988, §5.9). Pooled factors have no F. Only balanced responses (every run with a number) are analysed.</p>"
-    );
-    for r in &analysis.responses {
-        let _ = writeln!(
-            h,
-            "<h3>{} critical speed, situation {}</h3>",
-            escape(&r.analysis),
-            escape(&r.situation)
-        );
-        match &r.anova {
-            Err(why) => {
-                let _ = writeln!(
-                    h,
-                    "<p class=\"note\">ANOVA {}.</p>",
-                    escape(&why.to_string())
-                );
-            }
-            Ok(t) => {
-                h.push_str("<table><tr><th class=\"l\">Source</th><th>SS ((km/h)²)</th><th>dof</th><th>MS</th><th>F</th><th>contribution (%)</th></tr>\n");
-                for row in &t.rows {
-                    let f = &d.factors[row.factor];
-                    let fv = if row.pooled {
-                        "pooled".to_string()
-                    } else {
-                        fmt_opt(row.f, 2)
-                    };
-                    let _ = writeln!(
-                        h,
-                        "<tr><td class=\"l\">{} {}</td><td>{:.1}</td><td>{}</td><td>{:.1}</td><td>{}</td><td>{:.1}</td></tr>",
-                        row.factor + 1,
-                        escape(&f.label),
-                        row.ss,
-                        row.dof,
-                        row.ms,
-                        fv,
-                        row.contribution_percent
-                    );
-                }
-                let _ = writeln!(
-                    h,
-                    "<tr><td class=\"l\">Residual (before pooling)</td><td>{:.3}</td><td>{}</td><td></td><td></td><td></td></tr>",
-                    t.ss_residual, t.dof_residual
-                );
-                let _ = writeln!(
-                    h,
-                    "<tr><td class=\"l\">Error (pooled)</td><td>{:.1}</td><td>{}</td><td>{}</td><td></td><td></td></tr>",
-                    t.ss_error,
-                    t.dof_error,
-                    fmt_opt(t.ms_error, 1)
-                );
-                let _ = writeln!(
-                    h,
-                    "<tr><td class=\"l\">Total</td><td>{:.1}</td><td>{}</td><td></td><td></td><td>100</td></tr>\n</table>",
-                    t.ss_total, t.dof_total
-                );
-            }
-        }
-    }
-    h.push_str("</section>\n");
-}
-
-fn signal_noise_section(h: &mut String, results: &Results, analysis: &Analysis) {
-    let d = &results.design;
-    let names: Vec<&str> = d.situations.iter().map(|s| s.name.as_str()).collect();
-    let _ = writeln!(
-        h,
-        "<section id=\"signal-noise\">\n<h2>Signal-to-noise ratio</h2>\n<p>Larger-is-better S/N of each case over the situations {} (the wind as noise factor): η = −10 log10((1/k) Σ 1/y²) in dB (Phadke 1989). A case lacking a number in any situation has no η. The level with the largest mean η is the most robust to the wind.</p>",
-        escape(&names.join(", "))
-    );
-    for r in &analysis.signal_noise {
-        let _ = writeln!(h, "<h3>{} critical speed</h3>", escape(&r.analysis));
-        balance_note(h, r);
-        h.push_str("<table><tr><th class=\"l\">Factor</th>");
-        let max_levels = d.factors.iter().map(|f| f.levels.len()).max().unwrap_or(0);
-        for l in 1..=max_levels {
-            let _ = write!(h, "<th>Level {l} (dB)</th>");
-        }
-        h.push_str("<th>Range (dB)</th><th>rank</th><th>best level</th></tr>\n");
-        for (fi, fe) in r.factors.iter().enumerate() {
-            let _ = write!(
-                h,
-                "<tr><td class=\"l\">{} {}</td>",
-                fi + 1,
-                escape(&d.factors[fi].label)
-            );
-            for m in &fe.means {
-                let _ = write!(h, "<td>{}</td>", fmt_opt(m.mean, 2));
-            }
-            let _ = writeln!(
-                h,
-                "<td>{}</td><td>{}</td><td>{}</td></tr>",
-                fmt_opt(fe.range, 2),
-                fe.rank.map_or("—".into(), |k| k.to_string()),
-                fe.best_level.map_or("—".into(), |k| k.to_string())
-            );
-        }
-        h.push_str("</table>\n");
-    }
-    h.push_str("</section>\n");
-}
-
-fn best_section(h: &mut String, results: &Results, analysis: &Analysis) {
-    let d = &results.design;
-    h.push_str("<section id=\"best\">\n<h2>Best level combination</h2>\n<p>For each response, the level of every factor with the largest mean, and the critical speed predicted there by the additive main-effects model ŷ = ȳ + Σ (ȳ_best − ȳ) (Taguchi; a prediction, to be confirmed by a run). Only for balanced responses.</p>\n<table><tr><th class=\"l\">Response</th>");
-    for i in 1..=d.factors.len() {
-        let _ = write!(h, "<th>F{i}</th>");
-    }
-    h.push_str("<th>Grand mean</th><th>Predicted</th><th class=\"l\">Tested in</th></tr>\n");
-    for r in analysis.responses.iter().chain(&analysis.signal_noise) {
-        let _ = write!(
-            h,
-            "<tr><td class=\"l\">{} {} ({})</td>",
-            escape(&r.analysis),
-            escape(&r.situation),
-            r.unit
-        );
-        match &r.best {
-            Some(b) => {
-                for l in &b.levels {
-                    let _ = write!(h, "<td>{l}</td>");
-                }
-                let tested = b
-                    .tested_in_case
-                    .map_or("not in the design".into(), |c| format!("case {c}"));
-                let _ = writeln!(
-                    h,
-                    "<td>{}</td><td>{:.1}</td><td class=\"l\">{}</td></tr>",
-                    fmt_opt(r.grand_mean, 1),
-                    b.predicted,
-                    tested
-                );
-            }
-            None => {
-                let _ = writeln!(
-                    h,
-                    "<td colspan=\"{}\" class=\"l missing\">not computed: {} of {} runs have no number (not balanced)</td><td>{}</td><td></td><td></td></tr>",
-                    d.factors.len(),
-                    r.counts.excluded(),
-                    r.counts.planned,
-                    fmt_opt(r.grand_mean, 1)
-                );
-            }
-        }
-    }
-    h.push_str("</table>\n</section>\n");
-}
-
-fn ranking_section(h: &mut String, results: &Results, analysis: &Analysis) {
-    let d = &results.design;
-    h.push_str("<section id=\"ranking\">\n<h2>Ranking across situations</h2>\n<p>Rank of each factor by range in each situation (1 = most influential): how the wind changes which suspension parameter dominates. Spearman's ρ compares two situations' rankings (1: identical, −1: reversed).</p>\n");
-    for rc in &analysis.rankings {
-        let _ = writeln!(h, "<h3>{} critical speed</h3>", escape(&rc.analysis));
-        h.push_str("<table><tr><th class=\"l\">Factor</th>");
-        for s in &rc.situations {
-            let _ = write!(h, "<th>{}</th>", escape(s));
-        }
-        h.push_str("</tr>\n");
-        for (fi, ranks) in rc.ranks.iter().enumerate() {
-            let _ = write!(
-                h,
-                "<tr><td class=\"l\">{} {}</td>",
-                fi + 1,
-                escape(&d.factors[fi].label)
-            );
-            for r in ranks {
-                let _ = write!(h, "<td>{}</td>", r.map_or("—".into(), |k| k.to_string()));
-            }
-            h.push_str("</tr>\n");
-        }
-        h.push_str("</table>\n<ul>\n");
-        for (a, b, rho) in &rc.spearman {
-            let _ = writeln!(
-                h,
-                "<li>ρ({}, {}) = {}</li>",
-                escape(a),
-                escape(b),
-                fmt_opt(*rho, 3)
-            );
-        }
-        h.push_str("</ul>\n");
-        let tops: Vec<String> = rc
-            .situations
-            .iter()
-            .enumerate()
-            .map(|(si, s)| {
-                let top = rc.ranks.iter().position(|r| r[si] == Some(1));
-                format!(
-                    "{}: {}",
-                    s,
-                    top.map_or("—".into(), |f| format!(
-                        "factor {} ({})",
-                        f + 1,
-                        d.factors[f].label
-                    ))
-                )
-            })
-            .collect();
-        let _ = writeln!(
-            h,
-            "<p>Most influential factor — {}.</p>",
-            escape(&tops.join("; "))
-        );
-    }
-    h.push_str("</section>\n");
-}
-
-fn charts_section(h: &mut String, figures: &[Figure]) {
-    h.push_str("<section id=\"charts\">\n<h2>Detail charts</h2>\n");
-    let groups = [
-        (
-            "per-case",
-            "Critical speed of every case (the seed's Fig. 9)",
-        ),
-        (
-            "linear-detail",
-            "Root locus and largest real part (the seed's Figs. 4 and 2)",
-        ),
-        (
-            "bifurcation",
-            "Bifurcation diagrams (the seed's Fig. 3): limit-cycle amplitude against speed, one colour per situation, every branch of stable cycles found; unstable cycles dashed, decayed motion drawn at zero amplitude",
-        ),
-    ];
-    for (g, title) in groups {
-        let _ = writeln!(h, "<h3>{}</h3>", escape(title));
-        let mut any = false;
-        for f in figures.iter().filter(|f| f.group == g) {
-            figure(h, f);
-            any = true;
-        }
-        if !any {
-            h.push_str(
-                "<p class=\"note\">No detail data for these charts in the results directory.</p>\n",
-            );
-        }
-    }
-    h.push_str("</section>\n");
-}
-
-fn data_section(h: &mut String) {
-    h.push_str("<section id=\"data\">\n<h2>Data</h2>\n<ul>\n<li><a href=\"table.csv\">table.csv</a> and <a href=\"table.parquet\">table.parquet</a>: one row per case × situation (levels, critical speeds, outcomes, statuses)</li>\n<li><a href=\"level_means.csv\">level_means.csv</a> and <a href=\"level_means.parquet\">level_means.parquet</a>: every level mean with its n</li>\n</ul>\n</section>\n");
+/// "F4", the short name of a factor (1-based) used in the compact tables.
+fn factor_tag(factor: usize) -> String {
+    format!("F{}", factor + 1)
 }
 
 #[cfg(test)]
@@ -740,17 +139,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn escape_covers_markup_characters() {
-        assert_eq!(
-            escape("<a href=\"x\">&'"),
-            "&lt;a href=&quot;x&quot;&gt;&amp;&#39;"
-        );
-    }
-
-    #[test]
-    fn run_time_of_rfc3339_times() {
-        let t = run_time(Some("2026-01-01T10:00:00Z"), Some("2026-01-01T11:02:03Z"));
-        assert!(t.starts_with("1 h 02 min 03 s"), "{t}");
-        assert!(run_time(Some("yesterday"), Some("2026-01-01T11:02:03Z")).contains("not RFC 3339"));
+    fn signed_numbers_use_a_real_minus() {
+        assert_eq!(signed(-42.06, 1), "−42.1");
+        assert_eq!(signed(3.0, 1), "+3.0");
     }
 }

@@ -9,10 +9,12 @@
 //! ```
 //!
 //! The report directory holds `index.html`, `charts/*.png|svg`, `table.csv|parquet` (the run
-//! table) and `level_means.csv|parquet`.
+//! table) and `level_means.csv|parquet`. The page ([`html`], maud templates) opens with the
+//! [`Findings`] and ends with a folded appendix (solver settings, vehicle, run metadata).
 
 pub use analysis::{Analysis, analyse};
 pub use error::ReportError;
+pub use findings::Findings;
 pub use results::{Response, Results};
 
 pub mod analysis;
@@ -20,6 +22,7 @@ pub mod chart;
 pub mod detail;
 mod error;
 pub mod figures;
+pub mod findings;
 pub mod html;
 pub mod results;
 pub mod table;

@@ -86,6 +86,22 @@ pub fn model(analysis: usize, situation: usize, levels: &[usize; N_FACTORS]) -> 
             .sum::<f64>()
 }
 
+/// The critical speeds of one response as [`Fixture::with_failures`] writes them, from the
+/// model and the injected failures: `(case, speed)` of the runs with a number.
+pub fn speeds_with_failures(analysis: usize, situation: usize) -> Vec<(usize, f64)> {
+    let skipped = [
+        (0, 2, FAILED_LINEAR_C_CASE),
+        (1, 1, MISSING_NONLINEAR_B_CASE),
+        (1, 2, LIMIT_NONLINEAR_C_CASE),
+    ];
+    l49()
+        .iter()
+        .enumerate()
+        .map(|(i, r)| (i + 1, model(analysis, situation, r)))
+        .filter(|(case, _)| !skipped.contains(&(analysis, situation, *case)))
+        .collect()
+}
+
 /// What the fixture writes.
 #[derive(Debug, Clone, Copy)]
 pub struct Fixture {

@@ -4,6 +4,7 @@ mod analysis;
 mod bifurcation;
 mod browser;
 mod chart;
+mod findings;
 mod fixture;
 mod input;
 mod report;

@@ -169,20 +169,33 @@ fn run_table_has_the_results_format_columns_and_statuses() {
     assert_eq!(&pq[..4], b"PAR1", "parquet magic");
 }
 
-/// The page's outline: section ids and headings, in order (not the whole page).
+/// The page's outline: section ids, headings, table ids and folded `<details>` summaries,
+/// in order (not the whole page). The page is one line, so this scans tags, not lines.
 pub fn outline(html: &str) -> String {
+    fn id(tag: &str) -> Option<&str> {
+        let k = tag.find("id=\"")? + 4;
+        Some(&tag[k..k + tag[k..].find('"')?])
+    }
     let mut out = String::new();
-    for line in html.lines() {
-        let t = line.trim();
-        if let Some(rest) = t.strip_prefix("<section id=\"") {
-            out.push_str(&format!("section {}\n", &rest[..rest.find('"').unwrap()]));
+    let mut rest = html;
+    while let Some(i) = rest.find('<') {
+        rest = &rest[i + 1..];
+        let tag_end = rest.find('>').unwrap();
+        let tag = &rest[..tag_end];
+        if tag.starts_with("section ") {
+            out.push_str(&format!("section {}\n", id(tag).unwrap()));
+        } else if tag.starts_with("table") {
+            if let Some(id) = id(tag) {
+                out.push_str(&format!("    table #{id}\n"));
+            }
+        } else if tag.starts_with("details") {
+            out.push_str(&format!("  details #{}\n", id(tag).unwrap_or("")));
         }
-        for tag in ["h1", "h2", "h3"] {
-            let open = format!("<{tag}>");
-            if let Some(i) = t.find(&open) {
-                let rest = &t[i + open.len()..];
-                let end = rest.find(&format!("</{tag}>")).unwrap();
-                out.push_str(&format!("  {tag} {}\n", &rest[..end]));
+        for (name, indent) in [("h1", 2), ("h2", 2), ("h3", 2), ("summary", 4)] {
+            if tag == name {
+                let text = &rest[tag_end + 1..];
+                let end = text.find(&format!("</{name}>")).unwrap();
+                out.push_str(&format!("{:indent$}{name} {}\n", "", &text[..end]));
             }
         }
     }
@@ -194,4 +207,63 @@ fn html_outline_snapshot() {
     let (_t, dir) = generate(Fixture::with_failures());
     let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
     insta::assert_snapshot!(outline(&html));
+}
+
+#[test]
+fn markup_in_titles_and_labels_is_escaped() {
+    let tmp = tempfile::tempdir().unwrap();
+    let results = tmp.path().join("results").join("fixture");
+    Fixture::complete().write(&results);
+    let path = results.join("design.resolved.json");
+    let mut design: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    design["title"] = "<script>alert('title')</script>".into();
+    design["factors"][3]["label"] = "yaw <script>alert(\"label\")</script> & co".into();
+    std::fs::write(&path, design.to_string()).unwrap();
+    let dir = hunting_report::generate(&results, &tmp.path().join("reports")).unwrap();
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(
+        !html.contains("<script>alert"),
+        "unescaped markup in the page"
+    );
+    assert!(html.contains("&lt;script&gt;alert('title')&lt;/script&gt;"));
+    assert!(html.contains("yaw &lt;script&gt;alert(&quot;label&quot;)&lt;/script&gt; &amp; co"));
+    // The page's own script is the only one.
+    assert_eq!(html.matches("<script>").count(), 1);
+}
+
+#[test]
+fn findings_come_first_and_the_appendix_last() {
+    let (_t, dir) = generate(Fixture::with_failures());
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let at = |s: &str| {
+        html.find(s)
+            .unwrap_or_else(|| panic!("{s} not in the page"))
+    };
+    let findings = at("<section id=\"findings\"");
+    for later in [
+        "<section id=\"run\"",
+        "<section id=\"results\"",
+        "<details id=\"solver-settings\"",
+        "<details id=\"vehicle\"",
+        "<details id=\"run-metadata\"",
+    ] {
+        assert!(findings < at(later), "{later} before the findings");
+    }
+    let appendix = at("<section id=\"appendix\"");
+    for earlier in ["speed_step_kmh", "car body mass", "0 h 42 min 07 s"] {
+        assert!(at(earlier) > appendix, "{earlier} outside the appendix");
+    }
+    // The three jobs without a number are counted and named on the first screen.
+    let section = &html[findings..at("<section id=\"run\"")];
+    assert!(
+        section.contains("3 of 294 jobs have no critical speed"),
+        "{section}"
+    );
+    assert!(section.contains("linear C: 1 failed"), "{section}");
+    assert!(section.contains("nonlinear B: 1 missing"), "{section}");
+    assert!(
+        section.contains("nonlinear C: 1 stable to the search limit"),
+        "{section}"
+    );
 }

@@ -1,0 +1,297 @@
+//! The first screen: the findings (critical speeds per situation, the crosswind's effect,
+//! the dominant factors and the best level combination) in compact tables.
+
+use maud::{Markup, html};
+
+use super::{factor_tag, fmt_opt, signed};
+use crate::analysis::{Analysis, Counts, ResponseAnalysis};
+use crate::findings::{
+    CaseSpeed, Confirmation, DOMINANT_FACTORS, Dominant, Findings, SpeedSummary,
+};
+use crate::results::{Response, Results};
+
+pub(super) fn section(results: &Results, analysis: &Analysis, findings: &Findings) -> Markup {
+    let d = &results.design;
+    html! {
+        section #findings {
+            h2 { "Findings" }
+            (lead(results, findings))
+            (speed_table(results, findings))
+            (left_out(findings))
+            div.pair {
+                (dominant_table(findings))
+                (best_table(results, analysis, &findings.confirmations))
+            }
+            p.legend {
+                "R: range of the level means, km/h (dB for S/N); † not balanced: runs without a number are left out, so the level means mix in other factors' effects (no ANOVA, no prediction). Best level: the level of each factor with the highest mean; predicted: ŷ = ȳ + Σ (ȳ_best − ȳ), to be confirmed by a run."
+                br;
+                @for (i, f) in d.factors.iter().enumerate() {
+                    @if i > 0 { " · " }
+                    strong { (factor_tag(i)) } " " (f.label)
+                }
+            }
+        }
+    }
+}
+
+/// The one sentence a reader should take away: the lowest critical speed of each analysis,
+/// over all situations.
+fn lead(results: &Results, findings: &Findings) -> Markup {
+    let d = &results.design;
+    let lowest: Vec<(&str, &str, CaseSpeed)> = d
+        .analyses
+        .iter()
+        .filter_map(|a| {
+            findings
+                .speeds
+                .iter()
+                .filter(|s| s.analysis == *a)
+                .filter_map(|s| {
+                    s.lowest
+                        .map(|l| (s.analysis.as_str(), s.situation.as_str(), l))
+                })
+                .reduce(|x, y| if y.2.speed_kmh < x.2.speed_kmh { y } else { x })
+        })
+        .collect();
+    html! {
+        @if !lowest.is_empty() {
+            p.lead {
+                "Lowest critical speed over all cases and situations: "
+                @for (i, (a, s, l)) in lowest.iter().enumerate() {
+                    @if i > 0 { "; " }
+                    (a) " " strong { (format!("{:.1} km/h", l.speed_kmh)) }
+                    " (case " (l.case) ", situation " (s) ")"
+                }
+                "."
+            }
+        }
+    }
+}
+
+fn situation_label(results: &Results, name: &str) -> String {
+    match results.design.situations.iter().find(|s| s.name == name) {
+        Some(s) => format!("{} · {}", s.name, s.label),
+        None => name.to_string(),
+    }
+}
+
+fn case_speed(c: Option<CaseSpeed>) -> Markup {
+    html! {
+        @match c {
+            Some(c) => { (format!("{:.1}", c.speed_kmh)) " " small { "case " (c.case) } }
+            None => "—",
+        }
+    }
+}
+
+fn speed_table(results: &Results, findings: &Findings) -> Markup {
+    let d = &results.design;
+    let reference = findings.reference.as_deref();
+    html! {
+        table #speeds {
+            caption { "Critical speed per situation (km/h)" }
+            tr {
+                th.l rowspan="2" { "Situation" }
+                @for a in &d.analyses { th colspan="4" { (a) } }
+            }
+            tr {
+                @for _ in &d.analyses {
+                    th title="mean over the cases with a critical speed" { "mean" }
+                    th title="the lowest critical speed and its case" { "lowest (worst)" }
+                    th title="the highest critical speed and its case" { "highest (best)" }
+                    th title={ "change of the mean from the situation without wind, paired over the cases with a number in both" } {
+                        @match reference { Some(r) => { "Δ mean vs " (r) }, None => "Δ mean vs no wind" }
+                    }
+                }
+            }
+            @for s in &d.situations {
+                tr {
+                    th.l { (situation_label(results, &s.name)) }
+                    @for a in &d.analyses {
+                        @match findings.speed(a, &s.name) {
+                            Some(sp) => (speed_cells(sp, reference)),
+                            None => { td colspan="4" { "—" } }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+fn speed_cells(sp: &SpeedSummary, reference: Option<&str>) -> Markup {
+    let c = sp.counts;
+    html! {
+        td data-value=[sp.mean_kmh.map(|m| format!("{m:.1}"))] {
+            (fmt_opt(sp.mean_kmh, 1))
+            @if c.excluded() > 0 { " " small { "n=" (c.numeric) "/" (c.planned) } }
+        }
+        td { (case_speed(sp.lowest)) }
+        td { (case_speed(sp.highest)) }
+        td {
+            @match (sp.wind_effect, reference == Some(sp.situation.as_str())) {
+                (_, true) => small { "reference" },
+                (Some(e), false) => {
+                    (signed(e.delta_kmh, 1)) " " small { "(" (signed(e.percent, 1)) " %)" }
+                    @if e.pairs < c.planned { " " small { "n=" (e.pairs) } }
+                }
+                (None, false) => "—",
+            }
+        }
+    }
+}
+
+/// Which runs the statistics leave out, and why.
+fn left_out(findings: &Findings) -> Markup {
+    let parts: Vec<String> = findings
+        .speeds
+        .iter()
+        .filter(|s| s.counts.excluded() > 0)
+        .map(|s| format!("{} {}: {}", s.analysis, s.situation, why(s.counts)))
+        .collect();
+    let total: usize = findings.speeds.iter().map(|s| s.counts.excluded()).sum();
+    html! {
+        @if total > 0 {
+            p.note {
+                (total) " of " (findings.speeds.iter().map(|s| s.counts.planned).sum::<usize>())
+                " jobs have no critical speed and are left out of these statistics ("
+                (parts.join("; ")) "). Stable to the search limit means the critical speed lies above it."
+            }
+        }
+    }
+}
+
+fn why(c: Counts) -> String {
+    let mut w = Vec::new();
+    for (n, what) in [
+        (c.stable_to_limit, "stable to the search limit"),
+        (c.failed, "failed"),
+        (c.missing, "missing"),
+    ] {
+        if n > 0 {
+            w.push(format!("{n} {what}"));
+        }
+    }
+    w.join(", ")
+}
+
+fn response_name(analysis: &str, situation: &str) -> String {
+    format!("{analysis} {situation}")
+}
+
+fn dominant_table(findings: &Findings) -> Markup {
+    html! {
+        table #dominant {
+            caption { "Dominant factors: range R · ANOVA contribution" }
+            tr { th.l { "Response" } th { "1st" } th { "2nd" } th { "3rd" } }
+            @for dm in &findings.dominant {
+                tr {
+                    th.l {
+                        (response_name(&dm.analysis, &dm.situation))
+                        @if !dm.balanced { sup title="not balanced" { "†" } }
+                    }
+                    (dominant_cells(dm))
+                }
+            }
+        }
+    }
+}
+
+fn dominant_cells(dm: &Dominant) -> Markup {
+    html! {
+        @for f in &dm.factors {
+            td.l title=(format!("rank {}", f.rank)) {
+                strong { (factor_tag(f.factor)) } " " (format!("{:.1}", f.range))
+                @if let Some(c) = f.contribution_percent { " " small { "· " (format!("{c:.0}")) " %" } }
+            }
+        }
+        @for _ in dm.factors.len()..DOMINANT_FACTORS { td { "—" } }
+    }
+}
+
+fn best_table(results: &Results, analysis: &Analysis, confirmations: &[Confirmation]) -> Markup {
+    let d = &results.design;
+    let with_confirmation = !confirmations.is_empty();
+    html! {
+        table #best {
+            caption { "Best level combination and the additive model's prediction" }
+            tr {
+                th.l { "Response" }
+                @for i in 0..d.factors.len() { th { (factor_tag(i)) } }
+                th { "predicted" } th.l { "run as" }
+                @if with_confirmation { th.l { "confirmation" } }
+            }
+            @for r in analysis.responses.iter().chain(&analysis.signal_noise) {
+                tr { (best_row(results, r, confirmations, with_confirmation)) }
+            }
+        }
+    }
+}
+
+fn best_row(
+    results: &Results,
+    r: &ResponseAnalysis,
+    confirmations: &[Confirmation],
+    with_confirmation: bool,
+) -> Markup {
+    let n_factors = results.design.factors.len();
+    let confirmed = confirmations
+        .iter()
+        .find(|c| c.analysis == r.analysis && c.situation == r.situation);
+    html! {
+        th.l { (response_name(&r.analysis, &r.situation)) }
+        @match &r.best {
+            Some(b) => {
+                @for l in &b.levels { td { (l) } }
+                td { (format!("{:.1}", b.predicted)) " " small { (r.unit) } }
+                td.l { @match b.tested_in_case { Some(c) => { "case " (c) }, None => small { "not in the design" } } }
+            }
+            None => {
+                td.l.missing colspan=(n_factors + 2) {
+                    "not computed: " (r.counts.excluded()) " of " (r.counts.planned) " runs without a number"
+                }
+            }
+        }
+        @if with_confirmation {
+            td.l {
+                @match confirmed {
+                    Some(c) => (confirmation(c.predicted_kmh, &c.computed)),
+                    None => "—",
+                }
+            }
+        }
+    }
+}
+
+/// The confirmation of a predicted combination: the run's critical speed beside the additive
+/// model's prediction (both km/h) and the difference, or why the run has no number.
+pub fn confirmation(predicted_kmh: f64, computed: &Response) -> Markup {
+    html! {
+        @match computed.speed_kmh() {
+            Some(v) => {
+                (format!("{v:.1}")) " " small {
+                    "(" (signed(v - predicted_kmh, 1)) " km/h, "
+                    (signed(100.0 * (v - predicted_kmh) / predicted_kmh, 1)) " % from "
+                    (format!("{predicted_kmh:.1}")) ")"
+                }
+            }
+            None => { (computed.display()) " " small { "(predicted " (format!("{predicted_kmh:.1}")) ")" } }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn confirmation_shows_the_run_and_its_difference_from_the_prediction() {
+        let m = confirmation(400.0, &Response::Critical { speed_kmh: 390.0 }).into_string();
+        assert_eq!(
+            m, "390.0 <small>(−10.0 km/h, −2.5 % from 400.0)</small>",
+            "{m}"
+        );
+        let m = confirmation(400.0, &Response::Missing).into_string();
+        assert!(m.starts_with("missing"), "{m}");
+    }
+}
