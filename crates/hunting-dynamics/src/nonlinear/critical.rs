@@ -8,11 +8,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::HuntingModel;
 use super::{
     CarShooting, CrossCheck, MotionState, NonlinearResult, NonlinearSettings, Outcome,
     SearchResult, ShootingSettings, cross_check, refine_by_shooting, search_critical,
 };
-use super::HuntingModel;
 use crate::error::DynamicsError;
 
 /// When the path-following fold is refined by shooting.
