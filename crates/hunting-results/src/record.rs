@@ -89,6 +89,9 @@ impl std::fmt::Display for JobFailure {
 }
 
 /// The result of an ok job: the record of its analysis.
+// One value per job (a few hundred per run), built once and written: the 600-byte nonlinear
+// variant costs nothing worth a `Box` at every construction and match.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum JobResult {
     /// A linear critical speed.
