@@ -39,9 +39,9 @@ pub enum ReportError {
         #[source]
         source: polars::error::PolarsError,
     },
-    /// A results file (record, detail, manifest) could not be read, or is of a newer format.
+    /// A results file (record, detail, manifest) of a newer format, or a failed write.
     #[error(transparent)]
-    Results(#[from] hunting_results::ResultsError),
+    Results(hunting_results::ResultsError),
     /// Drawing a chart failed (the plotters backend reported an error).
     #[error("{path}: chart: {message}")]
     Chart { path: PathBuf, message: String },
@@ -51,6 +51,38 @@ pub enum ReportError {
     /// A chart was asked for with nothing in it to draw.
     #[error("{path}: chart `{title}` has no finite points to draw")]
     EmptyChart { path: PathBuf, title: String },
+}
+
+/// The contract's reading errors as the report's own kinds (a file that cannot be read is
+/// `Io`, one that does not parse `Json`, one that breaks a rule `Invalid`); the rest as they are.
+impl From<hunting_results::ResultsError> for ReportError {
+    fn from(e: hunting_results::ResultsError) -> Self {
+        use hunting_results::ResultsError as R;
+        match e {
+            R::Read { path, source } => ReportError::Io { path, source },
+            R::Json {
+                path,
+                line,
+                expected,
+                source,
+            } => ReportError::Json {
+                path,
+                line,
+                expected,
+                source,
+            },
+            R::Invalid {
+                path,
+                field,
+                problem,
+            } => ReportError::Invalid {
+                path,
+                field,
+                problem,
+            },
+            other => ReportError::Results(other),
+        }
+    }
 }
 
 impl ReportError {

@@ -129,12 +129,19 @@ impl Results {
         let journal = read_journal(&jobs_path)?;
         // A run killed mid-write leaves a partial last line without its newline: that job is
         // simply not finished. Anywhere else a line that is not a record is corrupt input.
-        if let Some((line, why)) = journal.unreadable.first() {
-            return Err(ReportError::Invalid {
-                path: jobs_path,
-                field: format!("line {line}"),
-                problem: format!("expected a job record (docs/results-format.md): {why}"),
-            });
+        if let Some(&(line, _)) = journal.unreadable.first() {
+            // Parse that line again for serde's own error, with its column.
+            let text =
+                std::fs::read_to_string(&jobs_path).map_err(|e| ReportError::io(&jobs_path, e))?;
+            let bad = text.lines().nth(line - 1).unwrap_or_default();
+            if let Err(source) = JobRecord::from_line(bad) {
+                return Err(ReportError::Json {
+                    path: jobs_path,
+                    line: Some(line),
+                    expected: "a job record (docs/results-format.md)",
+                    source,
+                });
+            }
         }
         if let Some(v) = journal.older_format {
             older_format = Some(older_format.map_or(v, |o: u32| o.min(v)));

@@ -134,11 +134,14 @@ fn run_table_has_the_results_format_columns_and_statuses() {
         .chain((1..=8).map(|f| format!("factor_{f}")))
         .chain(
             [
+                // The runner's columns, from the same builder (hunting_results::results_table).
                 "linear_critical_speed_kmh",
                 "linear_outcome",
+                "linear_method",
                 "linear_status",
                 "nonlinear_critical_speed_kmh",
                 "nonlinear_outcome",
+                "nonlinear_method",
                 "nonlinear_status",
             ]
             .iter()
