@@ -62,13 +62,19 @@ impl VehicleSpec {
             path: path.to_path_buf(),
             source,
         })?;
-        let model = serde_json::from_str::<serde_json::Value>(&text)
+        Self::from_json(&text, path)
+    }
+
+    /// Parses a vehicle of either kind as [`Self::from_json_file`]; `path` names the source
+    /// in errors and is the base of a relative `rsgeo_table`.
+    pub fn from_json(text: &str, path: &Path) -> Result<VehicleSpec, DynamicsError> {
+        let model = serde_json::from_str::<serde_json::Value>(text)
             .ok()
             .and_then(|v| v.get("model").cloned());
         match model {
-            None => VehicleParams::from_json_file(path).map(VehicleSpec::Crh2),
+            None => VehicleParams::from_json(text, path).map(VehicleSpec::Crh2),
             Some(serde_json::Value::String(s)) if s == "cooperrider" => {
-                CooperriderParams::from_json_file(path).map(VehicleSpec::Cooperrider)
+                CooperriderParams::from_json(text, path).map(VehicleSpec::Cooperrider)
             }
             Some(other) => Err(DynamicsError::InvalidVehicleModel {
                 path: path.to_path_buf(),

@@ -507,8 +507,13 @@ impl VehicleParams {
             path: path.to_path_buf(),
             source,
         })?;
+        Self::from_json(&text, path)
+    }
+
+    /// Parses and validates vehicle JSON as [`Self::from_json_file`]; `path` names the source in errors.
+    pub fn from_json(text: &str, path: &Path) -> Result<VehicleParams, DynamicsError> {
         let params: VehicleParams =
-            serde_json::from_str(&text).map_err(|source| DynamicsError::Json {
+            serde_json::from_str(text).map_err(|source| DynamicsError::Json {
                 path: path.to_path_buf(),
                 source,
             })?;

@@ -15,7 +15,7 @@
 use std::path::Path;
 
 use super::profile::{Piece, Profile, RailProfile, WheelProfile};
-use super::spline::natural_spline;
+use super::spline::{natural_spline, non_finite_interval};
 use crate::DynamicsError;
 
 /// Fewest points accepted for a profile: a spline needs a few, and any real profile has hundreds.
@@ -101,6 +101,15 @@ fn to_profile(
     for p in &mut points {
         p.u *= scale_to_mm;
         p.z *= scale_to_mm;
+        if !(p.u.is_finite() && p.z.is_finite()) {
+            return Err(DynamicsError::ProfileLine {
+                path: path.to_path_buf(),
+                line: p.line,
+                expected: format!(
+                    "a point that is finite in mm (scaled by {scale_to_mm} from units.len.f)"
+                ),
+            });
+        }
     }
     if points[points.len() - 1].u < points[0].u {
         points.reverse();
@@ -117,7 +126,22 @@ fn to_profile(
     }
     let u: Vec<f64> = points.iter().map(|p| p.u).collect();
     let z: Vec<f64> = points.iter().map(|p| p.z).collect();
-    let pieces = natural_spline(&u, &z)
+    let coefficients = natural_spline(&u, &z);
+    if let Some(i) = non_finite_interval(&u, &z, &coefficients) {
+        return Err(DynamicsError::ProfileLine {
+            path: path.to_path_buf(),
+            line: points[i + 1].line,
+            expected: format!(
+                "a profile whose spline is finite: from lateral {} to {} mm the height goes \
+                 from {} to {} mm, too large or too steep",
+                u[i],
+                u[i + 1],
+                z[i],
+                z[i + 1]
+            ),
+        });
+    }
+    let pieces = coefficients
         .into_iter()
         .enumerate()
         .map(|(i, coefficients)| Piece::Cubic {
@@ -177,7 +201,15 @@ impl WheelProfile {
     /// Loads a two-column text wheel profile (mm; convention in the module docs).
     /// `flange_back_offset` is the taping-line-to-flange-back distance, m.
     pub fn from_text_file(path: &Path, flange_back_offset: f64) -> Result<Self, DynamicsError> {
-        let text = read(path)?;
+        Self::parse_text(&read(path)?, path, flange_back_offset)
+    }
+
+    /// Parses two-column wheel profile text as [`Self::from_text_file`]; `path` names the source in errors.
+    pub fn parse_text(
+        text: &str,
+        path: &Path,
+        flange_back_offset: f64,
+    ) -> Result<Self, DynamicsError> {
         let points = parse_points(path, text.lines().enumerate().map(|(i, l)| (i + 1, l)), 2)?;
         Ok(Self {
             profile: to_profile(path, points, 1.0)?,
@@ -187,8 +219,16 @@ impl WheelProfile {
 
     /// Loads a SIMPACK `.prw` wheel profile (u = −y, z = z).
     pub fn from_simpack(path: &Path, flange_back_offset: f64) -> Result<Self, DynamicsError> {
-        let text = read(path)?;
-        let (mut points, scale) = simpack_points(path, &text)?;
+        Self::parse_simpack(&read(path)?, path, flange_back_offset)
+    }
+
+    /// Parses SIMPACK `.prw` text as [`Self::from_simpack`]; `path` names the source in errors.
+    pub fn parse_simpack(
+        text: &str,
+        path: &Path,
+        flange_back_offset: f64,
+    ) -> Result<Self, DynamicsError> {
+        let (mut points, scale) = simpack_points(path, text)?;
         for p in &mut points {
             p.u = -p.u;
         }
@@ -202,7 +242,11 @@ impl WheelProfile {
 impl RailProfile {
     /// Loads a two-column text rail profile (mm, height up); `built_in_cant` (rad) is the cant already in the coordinates.
     pub fn from_text_file(path: &Path, built_in_cant: f64) -> Result<Self, DynamicsError> {
-        let text = read(path)?;
+        Self::parse_text(&read(path)?, path, built_in_cant)
+    }
+
+    /// Parses two-column rail profile text as [`Self::from_text_file`]; `path` names the source in errors.
+    pub fn parse_text(text: &str, path: &Path, built_in_cant: f64) -> Result<Self, DynamicsError> {
         let points = parse_points(path, text.lines().enumerate().map(|(i, l)| (i + 1, l)), 2)?;
         Ok(Self {
             profile: to_profile(path, points, 1.0)?,
@@ -212,8 +256,16 @@ impl RailProfile {
 
     /// Loads a SIMPACK `.prr` rail profile (u = y, z = −z); `built_in_cant` as for text files.
     pub fn from_simpack(path: &Path, built_in_cant: f64) -> Result<Self, DynamicsError> {
-        let text = read(path)?;
-        let (mut points, scale) = simpack_points(path, &text)?;
+        Self::parse_simpack(&read(path)?, path, built_in_cant)
+    }
+
+    /// Parses SIMPACK `.prr` text as [`Self::from_simpack`]; `path` names the source in errors.
+    pub fn parse_simpack(
+        text: &str,
+        path: &Path,
+        built_in_cant: f64,
+    ) -> Result<Self, DynamicsError> {
+        let (mut points, scale) = simpack_points(path, text)?;
         for p in &mut points {
             p.z = -p.z;
         }
@@ -240,6 +292,28 @@ mod tests {
         let f = write("# u z\n3 0.3\n2, 0.2\n1\t0.1\n0 0\n");
         let w = WheelProfile::from_text_file(f.path(), 0.07).unwrap();
         assert!((w.profile.eval(0.0015).z - 0.15e-3).abs() < 1e-12);
+    }
+
+    /// Found by the fuzz tests (tests/it/fuzz.rs): a huge height loaded as a profile whose
+    /// spline is infinite or NaN; so did a length unit so small that a height overflows in mm.
+    #[test]
+    fn overflowing_points_are_refused_with_their_line() {
+        let f = write("0 0\n1 1e308\n2 0\n3 0\n");
+        let shown = RailProfile::from_text_file(f.path(), 0.0)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            shown.contains(":2:") && shown.contains("spline is finite"),
+            "{shown}"
+        );
+        let f = write("units.len.f = 1e-305\npoint.begin\n0 0\n0.1 2\n0.2 0\n0.3 0\npoint.end\n");
+        let shown = WheelProfile::from_simpack(f.path(), 0.07)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            shown.contains(":4:") && shown.contains("finite in mm"),
+            "{shown}"
+        );
     }
 
     #[test]

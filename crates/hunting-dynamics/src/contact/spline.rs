@@ -42,6 +42,33 @@ pub fn natural_spline(x: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
         .collect()
 }
 
+/// The interval (index into `x`'s gaps) where a spline fitted through (`x`, `y`) is not
+/// finite, or `None` when it is finite with its first two derivatives everywhere on its
+/// knots' range. On an interval of width h, |c0| + |c1| h + |c2| h² + |c3| h³ bounds the
+/// value (and the like sums its derivatives) at every point of it, so requiring these
+/// bounds to be finite with six orders of magnitude to spare (for unit conversions such as
+/// the profile's mm → m) keeps every evaluation finite. The interval named is the first
+/// whose divided difference is too large for the spline's sums (the cause: a huge value,
+/// or two knots too close for their change in value); failing that, the first that fails
+/// (the tridiagonal solve spreads an overflow to every interval).
+pub fn non_finite_interval(x: &[f64], y: &[f64], coefficients: &[[f64; 4]]) -> Option<usize> {
+    let bounded = |i: usize| {
+        let h = x[i + 1] - x[i];
+        let [c0, c1, c2, c3] = coefficients[i].map(f64::abs);
+        let sums = [
+            c0 + h * (c1 + h * (c2 + h * c3)),
+            c1 + h * (2.0 * c2 + 3.0 * h * c3),
+            2.0 * c2 + 6.0 * h * c3,
+        ];
+        sums.iter().all(|s| (s * 1e6).is_finite())
+    };
+    let bad = (0..coefficients.len()).find(|&i| !bounded(i))?;
+    // 12 |δ| bounds the sums natural_spline forms from one divided difference δ.
+    let cause = (0..coefficients.len())
+        .find(|&i| !(12.0 * (y[i + 1] - y[i]) / (x[i + 1] - x[i])).is_finite());
+    Some(cause.unwrap_or(bad))
+}
+
 /// Coefficients (as [`natural_spline`]) of the modified Akima ("makima") cubic Hermite
 /// interpolant (Akima, J. ACM 17 (1970) 589; weights with the |δ_{i+1} + δ_i|/2 terms of
 /// Moler's 2019 modification, which keep flat stretches flat).
@@ -96,6 +123,19 @@ pub fn akima_spline(x: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A smooth spline is finite; one value of 1e308 (its divided differences overflow in the
+    /// spline's sums) is named as the interval that ends there, though the overflow spreads.
+    #[test]
+    fn non_finite_interval_names_the_overflowing_knot() {
+        let x = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let y = [0.0, 1.0, 4.0, 9.0, 16.0];
+        assert_eq!(non_finite_interval(&x, &y, &natural_spline(&x, &y)), None);
+        let y = [0.0, 1.0, 4.0, 1e308, 16.0];
+        let c = natural_spline(&x, &y);
+        assert!(c[0].iter().any(|v| !v.is_finite()), "the overflow spreads");
+        assert_eq!(non_finite_interval(&x, &y, &c), Some(2));
+    }
 
     /// Akima interpolates its knots, reproduces lines, and does not ring past a kink.
     #[test]

@@ -413,8 +413,14 @@ impl CooperriderParams {
             path: path.to_path_buf(),
             source,
         })?;
+        Self::from_json(&text, path)
+    }
+
+    /// Parses vehicle JSON as [`Self::from_json_file`]; `path` names the source in errors and
+    /// is the base of a relative `rsgeo_table` (the table itself is not read here).
+    pub fn from_json(text: &str, path: &Path) -> Result<CooperriderParams, DynamicsError> {
         let mut params: CooperriderParams =
-            serde_json::from_str(&text).map_err(|source| DynamicsError::Json {
+            serde_json::from_str(text).map_err(|source| DynamicsError::Json {
                 path: path.to_path_buf(),
                 source,
             })?;

@@ -18,7 +18,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::contact::spline::natural_spline;
+use crate::contact::spline::{natural_spline, non_finite_interval};
 use crate::error::DynamicsError;
 
 /// Column names, in file order, as errors name them.
@@ -79,7 +79,8 @@ pub struct RsgeoTable {
 impl RsgeoTable {
     /// Reads and checks the table at `path`: 13 finite numbers a row, y strictly
     /// increasing, at least four rows, positive semi-axes, radius and penetration, a
-    /// non-negative normal force, and y = 0 inside the range.
+    /// non-negative normal force, y = 0 inside the range, and a finite spline through every
+    /// column (no value or step so large that it overflows).
     pub fn from_file(path: &Path) -> Result<RsgeoTable, DynamicsError> {
         let text = std::fs::read_to_string(path).map_err(|source| DynamicsError::Io {
             path: path.to_path_buf(),
@@ -97,6 +98,8 @@ impl RsgeoTable {
             expected,
         };
         let mut rows: Vec<[f64; 13]> = Vec::new();
+        // The file line of each row.
+        let mut row_lines: Vec<usize> = Vec::new();
         let mut tables = 0;
         let mut header_pending = false;
         for (index, line) in text.lines().enumerate() {
@@ -199,6 +202,7 @@ impl RsgeoTable {
                 ));
             }
             rows.push(row);
+            row_lines.push(number);
         }
         if tables == 0 {
             return Err(DynamicsError::RsgeoFormat {
@@ -224,13 +228,26 @@ impl RsgeoTable {
         // DYTSI: MAX_DISPL = |first displacement|; beyond it the wheelset has derailed.
         let max_displacement = first.abs().min(last);
         let y: Vec<f64> = rows.iter().map(|r| r[0]).collect();
-        let splines = USED
-            .iter()
-            .map(|&j| {
-                let column: Vec<f64> = rows.iter().map(|r| r[j]).collect();
-                natural_spline(&y, &column)
-            })
-            .collect();
+        let mut splines = Vec::with_capacity(USED.len());
+        for &j in &USED {
+            let column: Vec<f64> = rows.iter().map(|r| r[j]).collect();
+            let spline = natural_spline(&y, &column);
+            if let Some(i) = non_finite_interval(&y, &column, &spline) {
+                return Err(line_error(
+                    row_lines[i + 1],
+                    COLUMNS[j],
+                    format!(
+                        "values whose spline is finite: from y = {} to {} m it goes from {} to \
+                         {}, too large or too steep",
+                        y[i],
+                        y[i + 1],
+                        column[i],
+                        column[i + 1]
+                    ),
+                ));
+            }
+            splines.push(spline);
+        }
         Ok(RsgeoTable {
             path: path.to_path_buf(),
             y,
@@ -315,5 +332,23 @@ mod tests {
         assert!((p.rolling_radius - 0.425).abs() < 1e-15);
         assert!(t.at(6e-3).is_none());
         assert_eq!(t.max_displacement(), 5e-3);
+    }
+
+    /// Found by the fuzz tests (tests/it/fuzz.rs): a normal force of 1e308 in one row was
+    /// accepted, and its spline gave NaN at the table's ends.
+    #[test]
+    fn an_overflowing_column_is_refused_with_its_row() {
+        let mut rows: Vec<String> = (-3..=3).map(|i| row(f64::from(i) * 1e-3)).collect();
+        rows[2] = rows[2].replace("66000", "1e308");
+        let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
+        let shown = RsgeoTable::parse(&table(&refs), Path::new("t.dat"))
+            .unwrap_err()
+            .to_string();
+        // Header on lines 1-2, the edited row on line 5: the first interval that overflows
+        // ends there.
+        assert!(
+            shown.contains("t.dat:5: field `normal_force`") && shown.contains("finite"),
+            "{shown}"
+        );
     }
 }
