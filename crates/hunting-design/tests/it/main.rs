@@ -1,8 +1,9 @@
-//! Integration tests of `hunting-design`: the seed's L49, design validation, the pipeline and
-//! job arrays.
+//! Integration tests of `hunting-design`: the seed's L49, design validation, the pipeline,
+//! job arrays, and the design parser fuzzed.
 
 mod array;
 mod common;
+mod fuzz;
 mod pipeline;
 mod seed_table2;
 mod validation;

@@ -1,5 +1,6 @@
 //! Integration tests of hunting-dynamics (one binary): contact against published
-//! reference data (files in `tests/data/`), the car's invariants and the analytic oracle.
+//! reference data (files in `tests/data/`), the car's invariants, the analytic oracle, and
+//! the file parsers fuzzed.
 
 mod car_invariants;
 mod common;
@@ -9,6 +10,7 @@ mod creepage;
 mod default_car;
 mod equivalence;
 mod flange;
+mod fuzz;
 mod manchester;
 mod nonlinear;
 mod oracle;
