@@ -109,6 +109,12 @@ pub struct RunArgs {
     /// directory is refused.
     #[arg(long, conflicts_with_all = ["resume", "slurm"])]
     pub fresh: bool,
+    /// After the array, run the Taguchi confirmation: the level combinations the additive
+    /// model predicts best and worst for every analysis and situation, into confirm.json and
+    /// confirm.jsonl (also on when the design says `"confirm": true`). After a Slurm array,
+    /// `hunting collect` and then `hunting run --resume --confirm` run it here.
+    #[arg(long, conflicts_with = "slurm")]
+    pub confirm: bool,
     /// Results root; the run writes DIR/<design>/.
     #[arg(long, value_name = "DIR", default_value = "results")]
     pub results: PathBuf,

@@ -37,13 +37,15 @@ impl Reporter {
 }
 
 impl Progress for Reporter {
+    /// Called once per set of jobs (the array, then its confirmation run): each adds its jobs
+    /// to the bar.
     fn start(&self, total: usize, skipped: usize) {
         let to_run = total - skipped;
-        self.total.store(to_run, Ordering::SeqCst);
+        let all = self.total.fetch_add(to_run, Ordering::SeqCst) + to_run;
         match &self.bar {
             Some(bar) => {
-                bar.set_length(to_run as u64);
-                bar.set_message("failed 0");
+                bar.set_length(all as u64);
+                bar.set_message(format!("failed {}", self.failed.load(Ordering::SeqCst)));
             }
             None => eprintln!("{to_run} jobs to run ({skipped} of {total} already done)"),
         }

@@ -81,6 +81,7 @@ fn benches(c: &mut Criterion) {
                 mode: hunting_design::RunMode::New,
                 program: "bench".into(),
                 version: "0".into(),
+                confirm: false,
             };
             let summary = run(&design, &Instant, dir.path(), &options, &NoProgress).unwrap();
             let _: BTreeMap<_, _> = summary.records;

@@ -199,6 +199,9 @@ pub fn collect(design: &Design, dir: &Path, plan: &ArrayPlan) -> Result<Collecte
             finished_at,
             threads: plan.threads,
             jobs: counts,
+            // A job array runs no confirmation; `hunting run --resume --confirm` after
+            // collecting does, locally.
+            confirm: None,
         },
     )?;
     Ok(Collected {

@@ -83,6 +83,8 @@ pub struct Design {
     pub threads: usize,
     /// Results directory name.
     pub output: String,
+    /// Whether a local run also runs the Taguchi confirmation (`RunOptions::confirm`).
+    pub confirm: bool,
 }
 
 impl Design {
@@ -294,14 +296,25 @@ impl Design {
             solver: spec.solver,
             threads,
             output,
+            confirm: spec.confirm,
         })
     }
 
     /// The resolved parameters of a case (1-based): the fixed ones and the factor levels.
     pub fn parameters(&self, case: &Case) -> BTreeMap<String, f64> {
+        self.parameters_at(&case.levels)
+    }
+
+    /// The resolved parameters of any level combination (1-based, in factor order), a row of
+    /// the array or not (a confirmation run's). A level out of range is left at its value of
+    /// level 1 rather than panicking; callers pass combinations they took from this design.
+    pub fn parameters_at(&self, levels: &[usize]) -> BTreeMap<String, f64> {
         let mut p = self.fixed.clone();
-        for (f, &level) in self.factors.iter().zip(&case.levels) {
-            p.insert(f.parameter.clone(), f.levels[level - 1]);
+        for (f, &level) in self.factors.iter().zip(levels) {
+            let value = f.levels.get(level.wrapping_sub(1)).or(f.levels.first());
+            if let Some(&v) = value {
+                p.insert(f.parameter.clone(), v);
+            }
         }
         p
     }

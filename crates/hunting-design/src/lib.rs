@@ -29,17 +29,18 @@ pub use array::{
 };
 pub use catalog::{ParameterCatalog, ParameterMeta, nearest_names};
 pub use collect::{Collected, Refusal, ShardReport, Unfinished, collect, finished_jobs};
+pub use confirm::{confirmation_chains, plan_confirmation};
 pub use design::{Case, DEFAULT_THREADS, Design, Factor, Situation};
 pub use error::DesignError;
 pub use galois::GaloisField;
 pub use hunting_results::{
-    Analysis, JobCounts, JobFailure, JobOutput, JobRecord, JobStatus, Manifest,
+    Analysis, ConfirmPlan, Goal, JobCounts, JobFailure, JobOutput, JobRecord, JobStatus, Manifest,
 };
 pub use job::{Chain, JobInput, JobSolver, PlannedJob, canonical_hash, input_hash, plan};
 pub use orthogonal_array::{OrthogonalArray, STANDARD_ARRAYS};
 pub use scheduler::{
-    LocalPool, NoProgress, Progress, RunOptions, RunSummary, Scheduler, TaskOptions, TaskSummary,
-    WORKER_THREAD_PREFIX, Work, run, run_task,
+    ConfirmSummary, LocalPool, NoProgress, Progress, RunOptions, RunSummary, Scheduler,
+    TaskOptions, TaskSummary, WORKER_THREAD_PREFIX, Work, run, run_task,
 };
 pub use shard::{
     SHARDS_DIR, ShardContents, ShardHeader, ShardRecord, read_shard, shard_path, shard_tasks,
@@ -53,6 +54,7 @@ pub use store::{
 mod array;
 mod catalog;
 mod collect;
+mod confirm;
 mod design;
 mod error;
 pub mod galois;

@@ -13,14 +13,15 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::array::ArrayPlan;
+use crate::confirm::{confirmation_chains, plan_confirmation};
 use crate::design::Design;
 use crate::error::DesignError;
 use crate::job::{Chain, JobSolver, PlannedJob, plan};
 use crate::shard::{ShardHeader, read_shard, shard_path};
 use crate::store::{ResultsStore, RunMode, now, prepare_results_dir};
 use hunting_results::{
-    Analysis, FORMAT_VERSION, FailureKind, JobCounts, JobFailure, JobMeta, JobOutput, JobRecord,
-    JobResult, JobStatus, LinearRecord, Manifest,
+    Analysis, CONFIRM_JOURNAL, ConfirmPlan, FORMAT_VERSION, FailureKind, JobCounts, JobFailure,
+    JobMeta, JobOutput, JobRecord, JobResult, JobStatus, LinearRecord, Manifest,
 };
 
 /// Worker threads are named with this prefix, so that a caller's panic hook can stay quiet for
@@ -29,7 +30,8 @@ pub const WORKER_THREAD_PREFIX: &str = "hunting-worker-";
 
 /// Receives progress; the CLI draws a bar with it. Called from worker threads.
 pub trait Progress: Sync {
-    /// Before the first job: jobs in the design and how many are skipped (already done).
+    /// Before the first job of a set: its jobs and how many are skipped (already done). Called
+    /// once for the array and, when asked for, once more for its confirmation run.
     fn start(&self, total: usize, skipped: usize);
     /// After each job is stored.
     fn job_done(&self, record: &JobRecord);
@@ -59,6 +61,10 @@ pub struct RunOptions {
     pub program: String,
     /// Program version for the manifest.
     pub version: String,
+    /// After the array, run the Taguchi confirmation ([`crate::plan_confirmation`]): the
+    /// predicted best and worst combination of every analysis × situation, into
+    /// `confirm.json` and `confirm.jsonl`.
+    pub confirm: bool,
 }
 
 /// The outcome of a run.
@@ -70,6 +76,19 @@ pub struct RunSummary {
     pub records: BTreeMap<String, JobRecord>,
     /// Unreadable lines found in an existing `jobs.jsonl` (left in place, ignored).
     pub unreadable_lines: Vec<usize>,
+    /// The confirmation run, when asked for.
+    pub confirm: Option<ConfirmSummary>,
+}
+
+/// The outcome of a confirmation run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfirmSummary {
+    /// What was planned (as written to `confirm.json`).
+    pub plan: ConfirmPlan,
+    /// Its jobs' counts, as in the manifest's `confirm`.
+    pub counts: JobCounts,
+    /// The latest record of every confirmation job, by job id.
+    pub records: BTreeMap<String, JobRecord>,
 }
 
 /// A design's planned jobs and the results directory they belong to: what every
@@ -158,18 +177,13 @@ impl Scheduler for LocalPool<'_> {
         let skipped = count_kept(&chains, &kept);
         self.progress.start(total, skipped);
         let (records, store) = execute(&chains, self.solver, store, threads, self.progress, &kept)?;
-        let failed = records
-            .values()
-            .filter(|r| r.status == JobStatus::Failed)
-            .count();
-        let counts = JobCounts {
-            total,
-            ok: total - failed,
-            failed,
-            skipped,
-            missing: 0,
-        };
+        let counts = job_counts(&records, total, skipped);
         store.write_table(design, &records)?;
+        let confirm = if options.confirm {
+            Some(self.confirm(design, results_dir, &records)?)
+        } else {
+            None
+        };
         store.write_manifest(&Manifest {
             format_version: FORMAT_VERSION,
             program: options.program.clone(),
@@ -179,13 +193,69 @@ impl Scheduler for LocalPool<'_> {
             finished_at: now(),
             threads,
             jobs: counts,
+            confirm: confirm.as_ref().map(|c| c.counts),
         })?;
-        self.progress.finish(&counts);
+        self.progress
+            .finish(&confirm.as_ref().map_or(counts, |c| counts.plus(&c.counts)));
         Ok(RunSummary {
             counts,
             records,
             unreadable_lines: existing.unreadable_lines,
+            confirm,
         })
+    }
+}
+
+impl LocalPool<'_> {
+    /// The confirmation run after the array: plans it from the array's `records`, writes
+    /// `confirm.json`, and solves its chains into `confirm.jsonl` (resumed as the array is:
+    /// an ok record with the same input hash is kept under [`RunMode::Resume`]).
+    fn confirm(
+        &self,
+        design: &Design,
+        dir: &Path,
+        records: &BTreeMap<String, JobRecord>,
+    ) -> Result<ConfirmSummary, DesignError> {
+        let plan = plan_confirmation(design, records);
+        plan.write(dir)?;
+        let existing = ResultsStore::read_journal_records(dir, CONFIRM_JOURNAL)?;
+        let store = ResultsStore::open_journal(dir, CONFIRM_JOURNAL)?;
+        let resume = self.options.mode == RunMode::Resume;
+        let kept = |job: &PlannedJob| {
+            existing
+                .latest
+                .get(&job.input.job_id)
+                .filter(|r| resume && r.status == JobStatus::Ok && r.input_hash == job.input_hash)
+                .cloned()
+        };
+        let all = confirmation_chains(design, &plan);
+        let chains: Vec<&Chain> = all.iter().collect();
+        let total = chains.iter().map(|c| c.jobs.len()).sum();
+        let skipped = count_kept(&chains, &kept);
+        self.progress.start(total, skipped);
+        let threads = self.options.threads.max(1);
+        let (records, _store) =
+            execute(&chains, self.solver, store, threads, self.progress, &kept)?;
+        Ok(ConfirmSummary {
+            counts: job_counts(&records, total, skipped),
+            plan,
+            records,
+        })
+    }
+}
+
+/// The counts of a finished set of jobs: `records` holds the latest record of each.
+fn job_counts(records: &BTreeMap<String, JobRecord>, total: usize, skipped: usize) -> JobCounts {
+    let failed = records
+        .values()
+        .filter(|r| r.status == JobStatus::Failed)
+        .count();
+    JobCounts {
+        total,
+        ok: total - failed,
+        failed,
+        skipped,
+        missing: 0,
     }
 }
 
@@ -329,17 +399,7 @@ pub fn run_task(
         progress,
         &kept,
     )?;
-    let failed = records
-        .values()
-        .filter(|r| r.status == JobStatus::Failed)
-        .count();
-    let counts = JobCounts {
-        total,
-        ok: total - failed,
-        failed,
-        skipped,
-        missing: 0,
-    };
+    let counts = job_counts(&records, total, skipped);
     progress.finish(&counts);
     Ok(TaskSummary {
         counts,

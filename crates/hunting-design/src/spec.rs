@@ -38,6 +38,11 @@ pub struct DesignSpec {
     /// Results directory name under the results root; default `name`.
     #[serde(default)]
     pub output: Option<String>,
+    /// After the array, run the Taguchi confirmation: the combinations the additive model
+    /// predicts best and worst for every analysis × situation (`hunting run --confirm` does
+    /// the same for one run). Default `false`.
+    #[serde(default)]
+    pub confirm: bool,
 }
 
 /// One factor as written.

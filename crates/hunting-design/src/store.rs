@@ -34,8 +34,10 @@ pub enum RunMode {
 pub const PREVIOUS_DIR: &str = "previous";
 
 /// The files of a run that `RunMode::Fresh` moves aside (the CLI's `vehicle.json` included).
-const RUN_FILES: [&str; 7] = [
+const RUN_FILES: [&str; 9] = [
     "jobs.jsonl",
+    hunting_results::CONFIRM_PLAN,
+    hunting_results::CONFIRM_JOURNAL,
     "detail",
     "table.csv",
     "table.parquet",
@@ -162,10 +164,33 @@ impl ResultsStore {
         &self.dir
     }
 
+    /// Opens (creating it if needed) the journal `dir/<name>` for appending, as
+    /// [`ResultsStore::open`] does `jobs.jsonl`, without writing anything else: the
+    /// confirmation run's `confirm.jsonl`. Detail files go to `dir/detail/`.
+    pub fn open_journal(dir: &Path, name: &str) -> Result<Self, DesignError> {
+        let detail = dir.join("detail");
+        std::fs::create_dir_all(&detail).map_err(|source| DesignError::Write {
+            path: detail,
+            source,
+        })?;
+        let jobs_path = dir.join(name);
+        let jobs = open_jsonl_for_append(&jobs_path)?;
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            jobs_path,
+            jobs,
+        })
+    }
+
     /// Reads `dir/jobs.jsonl` if it exists; later records of a job id supersede earlier ones.
     /// A record of a newer results format is an error (this build does not know its fields).
     pub fn read_records(dir: &Path) -> Result<ExistingRecords, DesignError> {
-        let journal = read_journal(&dir.join("jobs.jsonl"))?;
+        Self::read_journal_records(dir, "jobs.jsonl")
+    }
+
+    /// Reads the journal `dir/<name>` as [`ResultsStore::read_records`] does `jobs.jsonl`.
+    pub fn read_journal_records(dir: &Path, name: &str) -> Result<ExistingRecords, DesignError> {
+        let journal = read_journal(&dir.join(name))?;
         let mut unreadable_lines: Vec<usize> = journal.unreadable.iter().map(|u| u.0).collect();
         unreadable_lines.extend(journal.torn_last_line);
         unreadable_lines.sort_unstable();

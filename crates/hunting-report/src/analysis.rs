@@ -18,6 +18,7 @@ use crate::ReportError;
 use crate::results::{Design, Response, Results};
 use crate::table::{ResponseColumn, response_column};
 pub use anova::{Anova, AnovaRow, AnovaUnavailable};
+use hunting_results::{Goal, Prediction, additive_prediction};
 pub use ranking::RankingComparison;
 
 /// The mean response at one level of one factor.
@@ -335,14 +336,12 @@ fn analyse_response(
 
     let best = if balanced {
         grand_mean.and_then(|gm| {
-            let levels: Option<Vec<usize>> = factors.iter().map(|f| f.best_level).collect();
-            let levels = levels?;
-            let predicted = gm
-                + factors
-                    .iter()
-                    .zip(&levels)
-                    .map(|(f, &l)| f.means[l - 1].mean.unwrap_or(gm) - gm)
-                    .sum::<f64>();
+            // The runner's confirmation plans with the same function (hunting_results::confirm).
+            let means: Option<Vec<Vec<f64>>> = factors
+                .iter()
+                .map(|f| f.means.iter().map(|m| m.mean).collect())
+                .collect();
+            let Prediction { levels, predicted } = additive_prediction(&means?, gm, Goal::Best);
             let tested_in_case = col
                 .levels
                 .iter()

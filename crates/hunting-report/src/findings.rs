@@ -7,7 +7,7 @@
 //! limit, failed, missing) are counted and reported beside them, never guessed.
 
 use crate::analysis::{Analysis, Counts, ResponseAnalysis};
-use crate::results::{Response, Results, Situation};
+use crate::results::{Goal, Response, Results, Situation};
 
 /// How many dominant factors the findings list per response.
 pub const DOMINANT_FACTORS: usize = 3;
@@ -84,12 +84,31 @@ pub struct Dominant {
 pub struct Confirmation {
     pub analysis: String,
     pub situation: String,
+    /// Predicted best or worst.
+    pub goal: Goal,
     /// 1-based level of each factor.
     pub levels: Vec<usize>,
     /// The additive model's prediction, km/h.
     pub predicted_kmh: f64,
+    /// The case of the array with this combination, if any.
+    pub tested_in_case: Option<usize>,
     /// What the run gave.
     pub computed: Response,
+}
+
+impl Confirmation {
+    /// The additive model's error, computed − predicted, km/h (when the run has a number).
+    pub fn error_kmh(&self) -> Option<f64> {
+        self.computed.speed_kmh().map(|v| v - self.predicted_kmh)
+    }
+}
+
+/// A response the runner made no prediction for, and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Unconfirmed {
+    pub analysis: String,
+    pub situation: String,
+    pub reason: String,
 }
 
 /// Everything the first screen of the report shows.
@@ -103,9 +122,11 @@ pub struct Findings {
     pub speeds: Vec<SpeedSummary>,
     /// One per analysis × situation, then the S/N of each analysis.
     pub dominant: Vec<Dominant>,
-    /// Confirmation runs of predicted combinations. Empty until the results directory records
-    /// them (the runner side of issue 14 adds those records; read them here).
+    /// Confirmation runs of predicted combinations (`hunting run --confirm`), in the plan's
+    /// order; empty when the run had none.
     pub confirmations: Vec<Confirmation>,
+    /// Responses the confirmation run could not predict, with the runner's reason.
+    pub unconfirmed: Vec<Unconfirmed>,
 }
 
 impl Findings {
@@ -167,11 +188,39 @@ impl Findings {
             .chain(&analysis.signal_noise)
             .map(dominant)
             .collect();
+        let (confirmations, unconfirmed) = match &results.confirm {
+            None => (Vec::new(), Vec::new()),
+            Some(run) => (
+                run.plan
+                    .targets
+                    .iter()
+                    .map(|t| Confirmation {
+                        analysis: t.analysis.as_str().to_string(),
+                        situation: t.situation.clone(),
+                        goal: t.goal,
+                        levels: t.levels.clone(),
+                        predicted_kmh: t.predicted_kmh,
+                        tested_in_case: t.tested_in_case,
+                        computed: run.response(t),
+                    })
+                    .collect(),
+                run.plan
+                    .skipped
+                    .iter()
+                    .map(|s| Unconfirmed {
+                        analysis: s.analysis.as_str().to_string(),
+                        situation: s.situation.clone(),
+                        reason: s.reason.clone(),
+                    })
+                    .collect(),
+            ),
+        };
         Findings {
             reference,
             speeds,
             dominant,
-            confirmations: Vec::new(),
+            confirmations,
+            unconfirmed,
         }
     }
 

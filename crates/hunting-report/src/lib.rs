@@ -15,7 +15,7 @@
 pub use analysis::{Analysis, analyse};
 pub use error::ReportError;
 pub use findings::Findings;
-pub use results::{Response, Results};
+pub use results::{ConfirmRun, Goal, Response, Results};
 
 pub mod analysis;
 pub mod chart;

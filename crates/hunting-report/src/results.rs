@@ -9,8 +9,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use hunting_results::read_journal;
-pub use hunting_results::{JobRecord, JobStatus, Manifest, Response};
+use hunting_results::{CONFIRM_JOURNAL, CONFIRM_PLAN, read_journal};
+pub use hunting_results::{
+    ConfirmPlan, ConfirmTarget, Goal, JobRecord, JobStatus, Manifest, Response,
+};
 use serde::Deserialize;
 
 use crate::ReportError;
@@ -95,6 +97,23 @@ pub struct Results {
     /// The oldest results format among the records and the manifest, when older than this
     /// build's (read all the same: the fields kept their names).
     pub older_format: Option<u32>,
+    /// The Taguchi confirmation run, when the run had one (`confirm.json`, `confirm.jsonl`).
+    pub confirm: Option<ConfirmRun>,
+}
+
+/// A confirmation run as the runner wrote it: the plan and the latest record of each job.
+#[derive(Debug, Clone)]
+pub struct ConfirmRun {
+    pub plan: ConfirmPlan,
+    /// By job id.
+    pub records: BTreeMap<String, JobRecord>,
+}
+
+impl ConfirmRun {
+    /// What the confirmation job of `target` gave (`Missing` while it has not run).
+    pub fn response(&self, target: &ConfirmTarget) -> Response {
+        Response::of(self.records.get(&target.job_id))
+    }
 }
 
 impl Results {
@@ -159,6 +178,7 @@ impl Results {
                 record,
             );
         }
+        let confirm = read_confirm(dir, &design)?;
         Ok(Results {
             dir: dir.to_path_buf(),
             design,
@@ -167,6 +187,7 @@ impl Results {
             jobs,
             partial_last_line: journal.torn_last_line,
             older_format,
+            confirm,
         })
     }
 
@@ -252,6 +273,84 @@ fn validate_design(design: &Design, path: &Path) -> Result<(), ReportError> {
         }
     }
     Ok(())
+}
+
+/// Reads and checks the confirmation run: the plan must be this design's, each target's
+/// response must exist in it and its levels be the design's; a record in `confirm.jsonl` must
+/// be one of the plan's jobs' (a torn last line is a job not finished).
+fn read_confirm(dir: &Path, design: &Design) -> Result<Option<ConfirmRun>, ReportError> {
+    let Some(plan) = ConfirmPlan::read(dir)? else {
+        return Ok(None);
+    };
+    let plan_path = dir.join(CONFIRM_PLAN);
+    if plan.design != design.name {
+        return Err(invalid(
+            &plan_path,
+            "design",
+            format!(
+                "the plan is design `{}`'s, not `{}`'s",
+                plan.design, design.name
+            ),
+        ));
+    }
+    for (i, t) in plan.targets.iter().enumerate() {
+        let at = |field: &str| format!("targets[{i}].{field}");
+        if !design.situations.iter().any(|s| s.name == t.situation)
+            || !design.analyses.iter().any(|a| a == t.analysis.as_str())
+        {
+            return Err(invalid(
+                &plan_path,
+                at("situation"),
+                format!(
+                    "{} {} is not a response of design.resolved.json",
+                    t.analysis.as_str(),
+                    t.situation
+                ),
+            ));
+        }
+        let fits = t.levels.len() == design.factors.len()
+            && t.levels
+                .iter()
+                .zip(&design.factors)
+                .all(|(&l, f)| (1..=f.levels.len()).contains(&l));
+        if !fits {
+            return Err(invalid(
+                &plan_path,
+                at("levels"),
+                format!(
+                    "{:?} is not a level of each of the design's {} factors",
+                    t.levels,
+                    design.factors.len()
+                ),
+            ));
+        }
+    }
+    let journal_path = dir.join(CONFIRM_JOURNAL);
+    let journal = read_journal(&journal_path)?;
+    if let Some(&(line, ref why)) = journal.unreadable.first() {
+        return Err(invalid(
+            &journal_path,
+            format!("line {line}"),
+            format!("not a job record: {why}"),
+        ));
+    }
+    let mut records = BTreeMap::new();
+    for (line, record) in journal.records {
+        if !design.situations.iter().any(|s| s.name == record.situation)
+            || record.levels.len() != design.factors.len()
+        {
+            return Err(invalid(
+                &journal_path,
+                format!("line {line}"),
+                format!(
+                    "job {} is not a combination of this design's factors in one of its situations",
+                    record.job_id
+                ),
+            ));
+        }
+        records.insert(record.job_id.clone(), record);
+    }
+    Ok(Some(ConfirmRun { plan, records }))
 }
 
 fn validate_job(

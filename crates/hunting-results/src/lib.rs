@@ -21,6 +21,10 @@
 //! a newer one refuses it with [`ResultsError::NewerFormat`], one meeting an older one reads it
 //! (the fields kept their names) and says so ([`Journal::older_format`]).
 
+pub use confirm::{
+    CONFIRM_CASE, CONFIRM_JOURNAL, CONFIRM_PLAN, ConfirmPlan, ConfirmSkipped, ConfirmTarget, Goal,
+    Prediction, additive_prediction, confirm_job_id, level_means,
+};
 pub use detail::{
     Attractor, AttractorKind, BifurcationPoint, BranchState, CycleBranch, Detail, LinearDetail,
     MaxRealPart, NonlinearDetail, RootLocus, ShootingOrbit,
@@ -40,6 +44,7 @@ pub use record::{
 pub use table::{TableLayout, results_table, speed_column};
 pub use write::{write_frame_atomic, write_json_atomic, write_table_atomic, write_text_atomic};
 
+pub mod confirm;
 pub mod detail;
 mod error;
 mod journal;

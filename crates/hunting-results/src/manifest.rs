@@ -27,8 +27,11 @@ pub struct Manifest {
     pub finished_at: String,
     /// Worker threads.
     pub threads: usize,
-    /// Job counts.
+    /// Job counts of the array.
     pub jobs: JobCounts,
+    /// Job counts of the confirmation run (`confirm.json`), when there was one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub confirm: Option<JobCounts>,
 }
 
 /// Job counts of a run.
@@ -46,6 +49,19 @@ pub struct JobCounts {
     /// (`hunting collect`). Left out of the manifest when zero, as in every local run.
     #[serde(default, skip_serializing_if = "is_zero")]
     pub missing: usize,
+}
+
+impl JobCounts {
+    /// Two sets of jobs counted together (the array and its confirmation, for a run's total).
+    pub fn plus(&self, other: &JobCounts) -> JobCounts {
+        JobCounts {
+            total: self.total + other.total,
+            ok: self.ok + other.ok,
+            failed: self.failed + other.failed,
+            skipped: self.skipped + other.skipped,
+            missing: self.missing + other.missing,
+        }
+    }
 }
 
 fn is_zero(n: &usize) -> bool {
@@ -72,6 +88,7 @@ impl Manifest {
             finished_at,
             threads,
             jobs,
+            confirm: None,
         }
     }
 

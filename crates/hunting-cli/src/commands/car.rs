@@ -80,19 +80,29 @@ impl CarArgs {
         Ok(spec)
     }
 
+    /// The `--set NAME=VALUE` overrides, SI, in the order given (a later one of a name wins).
+    fn overrides(&self) -> anyhow::Result<Vec<(String, f64)>> {
+        self.set
+            .iter()
+            .map(|item| {
+                let Some((name, value)) = item.split_once('=') else {
+                    bail!("--set {item}: expected NAME=VALUE");
+                };
+                let value: f64 = value
+                    .trim()
+                    .parse()
+                    .with_context(|| format!("--set {item}: the value is not a number"))?;
+                Ok((name.trim().to_string(), value))
+            })
+            .collect()
+    }
+
     fn params(&self, spec: &SolverSpec) -> anyhow::Result<VehicleSpec> {
         let mut params = spec.base_vehicle()?;
-        for item in &self.set {
-            let Some((name, value)) = item.split_once('=') else {
-                bail!("--set {item}: expected NAME=VALUE");
-            };
-            let value: f64 = value
-                .trim()
-                .parse()
-                .with_context(|| format!("--set {item}: the value is not a number"))?;
+        for (name, value) in self.overrides()? {
             params
-                .set(name.trim(), value)
-                .with_context(|| format!("--set {item}"))?;
+                .set(&name, value)
+                .with_context(|| format!("--set {name}={value}"))?;
         }
         params.validate().context("invalid vehicle")?;
         Ok(params)
@@ -302,14 +312,8 @@ fn print_record(
     outcome: Result<hunting_results::JobOutput, hunting_results::JobFailure>,
     clock: std::time::Instant,
 ) -> anyhow::Result<ExitCode> {
-    let mut values = std::collections::BTreeMap::new();
-    for item in &args.set {
-        if let Some((name, value)) = item.split_once('=')
-            && let Ok(v) = value.trim().parse::<f64>()
-        {
-            values.insert(name.trim().to_string(), v);
-        }
-    }
+    // The same overrides the car was built with (parsed there first, so they are valid here).
+    let values = args.overrides()?.into_iter().collect();
     let situation = match args.crosswind {
         None => "no_wind".to_string(),
         Some(u) => format!("crosswind_{u}"),

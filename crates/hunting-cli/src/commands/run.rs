@@ -32,6 +32,11 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
                 "--report with --slurm needs --wait (or run `hunting report` after `hunting collect`)"
             );
         }
+        if design.confirm {
+            eprintln!(
+                "note: the design asks for a confirmation run; a job array runs none. After `hunting collect`, `hunting run --resume --confirm` runs it here."
+            );
+        }
         // The same work, planned the same way, handed to the other scheduler.
         let array = SlurmArray::new(&args.slurm, &file, threads)?;
         crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
@@ -58,6 +63,7 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         mode,
         program: env!("CARGO_BIN_NAME").to_string(),
         version: env!("CARGO_PKG_VERSION").to_string(),
+        confirm: args.confirm || design.confirm,
     };
     crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
     quiet_worker_panics();
@@ -82,7 +88,18 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         // The report is written even when some jobs failed: it shows them as failed.
         super::report::report(out, &dir, reports)?;
     }
-    Ok(if summary.counts.failed > 0 {
+    if let Some(c) = &summary.confirm {
+        for skipped in &c.plan.skipped {
+            eprintln!(
+                "confirmation: no prediction for {} {}: {}",
+                skipped.analysis.as_str(),
+                skipped.situation,
+                skipped.reason
+            );
+        }
+    }
+    let failed = summary.counts.failed + summary.confirm.as_ref().map_or(0, |c| c.counts.failed);
+    Ok(if failed > 0 {
         ExitCode::FAILURE
     } else {
         ExitCode::SUCCESS

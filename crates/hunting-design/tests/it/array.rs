@@ -97,6 +97,7 @@ fn tasks_and_collect_give_the_local_table_and_name_failed_jobs_by_task() {
         mode: hunting_design::RunMode::New,
         program: "test".into(),
         version: "0".into(),
+        confirm: false,
     };
     run(&design, &Analytic::new(), &local, &opts, &NoProgress).unwrap();
     for file in ["table.csv", "table.parquet"] {

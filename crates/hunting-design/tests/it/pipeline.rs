@@ -97,6 +97,7 @@ fn options(threads: usize, resume: bool) -> RunOptions {
         },
         program: "test".into(),
         version: "0".into(),
+        confirm: false,
     }
 }
 
@@ -261,19 +262,12 @@ fn a_fresh_run_moves_the_earlier_one_aside_whole_and_never_mixes_them() {
     let tmp = tempfile::tempdir().unwrap();
     go(&design, &Analytic::new(), tmp.path(), 2, false);
     let first = std::fs::read(tmp.path().join("jobs.jsonl")).unwrap();
-    let fresh = |_: &Path| RunOptions {
+    let fresh = || RunOptions {
         mode: RunMode::Fresh,
         ..options(2, false)
     };
     let solver = Analytic::new();
-    run(
-        &design,
-        &solver,
-        tmp.path(),
-        &fresh(tmp.path()),
-        &NoProgress,
-    )
-    .unwrap();
+    run(&design, &solver, tmp.path(), &fresh(), &NoProgress).unwrap();
     assert_eq!(
         solver.calls.load(Ordering::SeqCst),
         36,
@@ -287,14 +281,7 @@ fn a_fresh_run_moves_the_earlier_one_aside_whole_and_never_mixes_them() {
     }
     assert!(kept.join("detail/c01-A-linear.json").is_file());
     // A second fresh run keeps the first one's archive and adds another.
-    run(
-        &design,
-        &Analytic::new(),
-        tmp.path(),
-        &fresh(tmp.path()),
-        &NoProgress,
-    )
-    .unwrap();
+    run(&design, &Analytic::new(), tmp.path(), &fresh(), &NoProgress).unwrap();
     assert_eq!(std::fs::read(kept.join("jobs.jsonl")).unwrap(), first);
     assert!(tmp.path().join("previous/2/jobs.jsonl").is_file());
 }

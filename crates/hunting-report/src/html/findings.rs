@@ -8,7 +8,7 @@ use crate::analysis::{Analysis, Counts, ResponseAnalysis};
 use crate::findings::{
     CaseSpeed, Confirmation, DOMINANT_FACTORS, Dominant, Findings, SpeedSummary,
 };
-use crate::results::{Response, Results};
+use crate::results::{Goal, Response, Results};
 
 pub(super) fn section(results: &Results, analysis: &Analysis, findings: &Findings) -> Markup {
     let d = &results.design;
@@ -30,6 +30,56 @@ pub(super) fn section(results: &Results, analysis: &Analysis, findings: &Finding
                     strong { (factor_tag(i)) } " " (f.label)
                 }
             }
+            @if !findings.confirmations.is_empty() || !findings.unconfirmed.is_empty() {
+                (confirmation_table(results, findings))
+            }
+        }
+    }
+}
+
+/// The Taguchi confirmation run: for every response, the combinations predicted best and
+/// worst, the prediction, what the run gave and the additive model's error.
+fn confirmation_table(results: &Results, findings: &Findings) -> Markup {
+    let d = &results.design;
+    html! {
+        table #confirmation {
+            caption { "Confirmation runs: the additive model's predicted best and worst combinations, run" }
+            tr {
+                th.l { "Response" } th.l { "goal" }
+                @for i in 0..d.factors.len() { th { (factor_tag(i)) } }
+                th { "predicted" } th { "run" } th { "error" } th.l { "in the array" }
+            }
+            @for c in &findings.confirmations {
+                tr {
+                    th.l { (response_name(&c.analysis, &c.situation)) }
+                    td.l { (c.goal.as_str()) }
+                    @for l in &c.levels { td { (l) } }
+                    td { (format!("{:.1}", c.predicted_kmh)) }
+                    td { (c.computed.display()) }
+                    td {
+                        @match c.error_kmh() {
+                            Some(e) => {
+                                (signed(e, 1)) " " small {
+                                    "km/h (" (signed(100.0 * e / c.predicted_kmh, 1)) " %)"
+                                }
+                            }
+                            None => "—",
+                        }
+                    }
+                    td.l {
+                        @match c.tested_in_case { Some(k) => { "case " (k) }, None => small { "no" } }
+                    }
+                }
+            }
+            @for u in &findings.unconfirmed {
+                tr {
+                    th.l { (response_name(&u.analysis, &u.situation)) }
+                    td.l.missing colspan=(d.factors.len() + 5) { "not predicted: " (u.reason) }
+                }
+            }
+        }
+        p.legend {
+            "Error = run − prediction, km/h. The additive main-effects model ŷ = ȳ + Σ (ȳ_level − ȳ) is exact when the factors act independently; the error is the interactions and curvature the array cannot separate (Ross 1988, §5.4). A run in the array repeats that case and gives its number again."
         }
     }
 }
@@ -237,7 +287,7 @@ fn best_row(
     let n_factors = results.design.factors.len();
     let confirmed = confirmations
         .iter()
-        .find(|c| c.analysis == r.analysis && c.situation == r.situation);
+        .find(|c| c.goal == Goal::Best && c.analysis == r.analysis && c.situation == r.situation);
     html! {
         th.l { (response_name(&r.analysis, &r.situation)) }
         @match &r.best {

@@ -4,6 +4,7 @@ mod analysis;
 mod bifurcation;
 mod browser;
 mod chart;
+mod confirm;
 mod findings;
 mod fixture;
 mod input;

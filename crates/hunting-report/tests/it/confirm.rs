@@ -1,0 +1,157 @@
+//! The report reads the confirmation run the runner wrote (`confirm.json`, `confirm.jsonl`)
+//! and shows prediction against run. On the fixture's additive model the runner's prediction
+//! is exact, so a run that gives `model(levels)` has zero error; one written `DELTA` km/h away
+//! shows that error; a job not yet run is missing. Bad files are errors naming them.
+
+use hunting_report::html::render;
+use hunting_report::{Findings, Goal, Results, analyse};
+use hunting_results::{
+    Analysis, CONFIRM_CASE, CONFIRM_JOURNAL, ConfirmPlan, ConfirmSkipped, ConfirmTarget, JobRecord,
+    JobResult, LinearRecord, additive_prediction, confirm_job_id, level_means,
+};
+
+use crate::fixture::{self, Fixture, N_FACTORS, N_LEVELS};
+
+/// The error written into the worst linear A run, km/h.
+const DELTA: f64 = 7.5;
+
+/// The fixture's linear response in situation `si` as the runner would predict it, with the
+/// contract's own additive model on the fixture's L49 (the report's best combination uses the
+/// same function; the fixture's model gives the expected values independently).
+fn target(si: usize, goal: Goal) -> ConfirmTarget {
+    let runs = fixture::l49();
+    let levels: Vec<Vec<usize>> = runs.iter().map(|r| r.to_vec()).collect();
+    let ys: Vec<f64> = runs.iter().map(|r| fixture::model(0, si, r)).collect();
+    let means = level_means(&levels, &ys, &[N_LEVELS; N_FACTORS]).unwrap();
+    let grand = ys.iter().sum::<f64>() / ys.len() as f64;
+    let p = additive_prediction(&means, grand, goal);
+    let situation = fixture::SITUATIONS[si];
+    ConfirmTarget {
+        analysis: Analysis::Linear,
+        situation: situation.into(),
+        goal,
+        job_id: confirm_job_id(&p.levels, situation, Analysis::Linear),
+        tested_in_case: runs
+            .iter()
+            .position(|r| r[..] == p.levels[..])
+            .map(|i| i + 1),
+        levels: p.levels,
+        predicted_kmh: p.predicted,
+        grand_mean_kmh: grand,
+    }
+}
+
+fn record(t: &ConfirmTarget, speed_kmh: f64) -> String {
+    let mut r = JobRecord::ok(
+        &t.job_id,
+        CONFIRM_CASE,
+        &t.situation,
+        Analysis::Linear,
+        JobResult::Linear(LinearRecord::critical(speed_kmh, fixture::SEARCH_LIMIT_KMH)),
+    );
+    r.levels = t.levels.clone();
+    r.to_line().unwrap()
+}
+
+/// Writes the fixture with a confirmation of linear A (best: exact run, worst: run `DELTA`
+/// away) and linear B best planned but not run; nonlinear skipped with a reason.
+fn write(dir: &std::path::Path) -> (ConfirmTarget, ConfirmTarget, ConfirmTarget) {
+    Fixture::complete().write(dir);
+    let best = target(0, Goal::Best);
+    let worst = target(0, Goal::Worst);
+    let pending = target(1, Goal::Best);
+    let plan = ConfirmPlan::new(
+        "fixture",
+        vec![best.clone(), worst.clone(), pending.clone()],
+        vec![ConfirmSkipped {
+            analysis: Analysis::Nonlinear,
+            situation: "C".into(),
+            reason: "1 of 49 runs have no critical speed".into(),
+        }],
+    );
+    plan.write(dir).unwrap();
+    let lines = [
+        record(&best, model_at(0, &best)),
+        record(&worst, model_at(0, &worst) + DELTA),
+    ];
+    std::fs::write(dir.join(CONFIRM_JOURNAL), lines.join("\n") + "\n").unwrap();
+    (best, worst, pending)
+}
+
+fn model_at(si: usize, t: &ConfirmTarget) -> f64 {
+    let levels: [usize; N_FACTORS] = t.levels.clone().try_into().unwrap();
+    fixture::model(0, si, &levels)
+}
+
+#[test]
+fn prediction_against_run_with_the_additive_models_error() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("fixture");
+    let (best, worst, pending) = write(&dir);
+    // The fixture's model is additive: the contract's prediction is its value (1e-9 km/h:
+    // sums of means of 49 numbers near 500 round at ~1e-13 relative).
+    assert!((best.predicted_kmh - model_at(0, &best)).abs() < 1e-9);
+    assert!((worst.predicted_kmh - model_at(0, &worst)).abs() < 1e-9);
+    let results = Results::read(&dir).unwrap();
+    let analysis = analyse(&results).unwrap();
+    // The report's own best combination is the plan's.
+    let own = analysis
+        .response("linear", "A")
+        .unwrap()
+        .best
+        .as_ref()
+        .unwrap();
+    assert_eq!(own.levels, best.levels);
+    assert!((own.predicted - best.predicted_kmh).abs() < 1e-9);
+    let findings = Findings::new(&results, &analysis);
+    assert_eq!(findings.confirmations.len(), 3);
+    let [b, w, p] = &findings.confirmations[..] else {
+        unreachable!()
+    };
+    assert_eq!((b.goal, w.goal), (Goal::Best, Goal::Worst));
+    assert!(b.error_kmh().unwrap().abs() < 1e-9);
+    assert!((w.error_kmh().unwrap() - DELTA).abs() < 1e-9);
+    assert_eq!(p.error_kmh(), None, "not run yet");
+    assert_eq!(p.levels, pending.levels);
+    assert_eq!(findings.unconfirmed.len(), 1);
+    let html = render(&results, &analysis, &[]);
+    assert!(html.contains(r#"id="confirmation""#));
+    // The worst run's error, signed, in km/h and relative to its prediction.
+    let percent = 100.0 * DELTA / worst.predicted_kmh;
+    assert!(html.contains(&format!("+{DELTA:.1}")), "worst's error");
+    assert!(
+        html.contains(&format!("+{percent:.1} %")),
+        "worst's relative error"
+    );
+    assert!(html.contains("not predicted: 1 of 49 runs have no critical speed"));
+}
+
+#[test]
+fn a_plan_of_another_design_or_a_stray_record_is_an_error_naming_the_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("fixture");
+    let (best, _, _) = write(&dir);
+    let mut plan = ConfirmPlan::read(&dir).unwrap().unwrap();
+    plan.design = "other".into();
+    plan.write(&dir).unwrap();
+    let e = Results::read(&dir).unwrap_err().to_string();
+    assert!(e.contains("confirm.json") && e.contains("`other`"), "{e}");
+
+    let (best2, _, _) = write(&dir);
+    assert_eq!(best2, best);
+    let mut plan = ConfirmPlan::read(&dir).unwrap().unwrap();
+    plan.targets[0].levels.push(1);
+    plan.write(&dir).unwrap();
+    let e = Results::read(&dir).unwrap_err().to_string();
+    assert!(
+        e.contains("confirm.json") && e.contains("targets[0].levels"),
+        "{e}"
+    );
+
+    write(&dir);
+    let mut t = best.clone();
+    t.situation = "Z".into();
+    std::fs::write(dir.join(CONFIRM_JOURNAL), record(&t, 400.0) + "\n").unwrap();
+    let e = Results::read(&dir).unwrap_err().to_string();
+    assert!(e.contains("confirm.jsonl") && e.contains("line 1"), "{e}");
+}
