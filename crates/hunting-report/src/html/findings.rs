@@ -113,9 +113,36 @@ fn lead(results: &Results, findings: &Findings) -> Markup {
                     " (case " (l.case) ", situation " (s) ")"
                 }
                 "."
+                @for (a, s, c) in below_the_array(&lowest, findings) {
+                    " The confirmation run's predicted worst combination ("
+                    @for (i, l) in c.levels.iter().enumerate() { @if i > 0 { " " } (l) }
+                    ") is lower still: " (a) " " strong { (c.computed.display()) " km/h" }
+                    " in situation " (s) "."
+                }
             }
         }
     }
+}
+
+/// Per analysis, the lowest confirmation run when it lies below the array's lowest case:
+/// a combination no row of the array ran that hunts earlier than every one that did.
+fn below_the_array<'a>(
+    lowest: &[(&'a str, &'a str, CaseSpeed)],
+    findings: &'a Findings,
+) -> Vec<(&'a str, &'a str, &'a Confirmation)> {
+    lowest
+        .iter()
+        .filter_map(|&(a, _, l)| {
+            findings
+                .confirmations
+                .iter()
+                .filter(|c| c.analysis == a && c.goal == Goal::Worst)
+                .filter_map(|c| Some((c, c.computed.speed_kmh()?)))
+                .filter(|&(_, v)| v < l.speed_kmh)
+                .reduce(|x, y| if y.1 < x.1 { y } else { x })
+                .map(|(c, _)| (a, c.situation.as_str(), c))
+        })
+        .collect()
 }
 
 fn situation_label(results: &Results, name: &str) -> String {

@@ -124,6 +124,31 @@ fn prediction_against_run_with_the_additive_models_error() {
         "worst's relative error"
     );
     assert!(html.contains("not predicted: 1 of 49 runs have no critical speed"));
+    // The lead names a confirmation run below every linear case of the array. The worst of C
+    // run exactly: on an additive model it is the minimum over all combinations, so below
+    // every row unless a row is that combination.
+    let array_lowest = fixture::l49()
+        .iter()
+        .flat_map(|r| (0..3).map(|si| fixture::model(0, si, r)))
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        !html.contains("is lower still"),
+        "A's worst + DELTA is above {array_lowest}"
+    );
+    let worst_c = target(2, Goal::Worst);
+    assert_eq!(worst_c.tested_in_case, None);
+    let mut plan = ConfirmPlan::read(&dir).unwrap().unwrap();
+    plan.targets.push(worst_c.clone());
+    plan.write(&dir).unwrap();
+    let run_c = model_at(2, &worst_c);
+    assert!(run_c < array_lowest);
+    let mut journal = std::fs::read_to_string(dir.join(CONFIRM_JOURNAL)).unwrap();
+    journal += &(record(&worst_c, run_c) + "\n");
+    std::fs::write(dir.join(CONFIRM_JOURNAL), journal).unwrap();
+    let results = Results::read(&dir).unwrap();
+    let html = render(&results, &analyse(&results).unwrap(), &[]);
+    assert!(html.contains("is lower still"));
+    assert!(html.contains(&format!("{run_c:.1} km/h")), "{run_c}");
 }
 
 #[test]
