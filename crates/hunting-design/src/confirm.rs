@@ -7,12 +7,12 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use hunting_results::{
-    Analysis, CONFIRM_CASE, ConfirmPlan, ConfirmSkipped, ConfirmTarget, Goal, JobRecord,
-    additive_prediction, confirm_job_id, level_means,
+    CONFIRM_CASE, ConfirmPlan, ConfirmSkipped, ConfirmTarget, Goal, JobRecord, additive_prediction,
+    confirm_job_id, level_means,
 };
 
 use crate::design::Design;
-use crate::job::{Chain, JobInput, PlannedJob, input_hash, plan};
+use crate::job::{Chain, plan};
 
 /// One run of a response: its levels and its critical speed, if it has one.
 type Run = (Vec<usize>, Option<f64>);
@@ -112,25 +112,14 @@ pub fn confirmation_chains(design: &Design, confirm: &ConfirmPlan) -> Vec<Chain>
         .into_iter()
         .map(|(s, levels)| {
             let situation = &design.situations[s];
-            let parameters = design.parameters_at(&levels);
-            let jobs = design
-                .analyses
-                .iter()
-                .map(|&analysis: &Analysis| {
-                    let input = JobInput {
-                        job_id: confirm_job_id(&levels, &situation.name, analysis),
-                        case: CONFIRM_CASE,
-                        levels: levels.clone(),
-                        situation: situation.clone(),
-                        analysis,
-                        parameters: parameters.clone(),
-                        solver: design.solver.clone(),
-                    };
-                    let input_hash = input_hash(&input);
-                    PlannedJob { input, input_hash }
-                })
-                .collect();
-            Chain { jobs }
+            Chain::new(
+                design,
+                CONFIRM_CASE,
+                &levels,
+                situation,
+                &design.parameters_at(&levels),
+                |analysis| confirm_job_id(&levels, &situation.name, analysis),
+            )
         })
         .collect()
 }

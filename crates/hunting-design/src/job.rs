@@ -59,32 +59,56 @@ pub fn plan(design: &Design) -> Vec<Chain> {
     for case in &design.cases {
         let parameters = design.parameters(case);
         for situation in &design.situations {
-            let jobs = design
-                .analyses
-                .iter()
-                .map(|&analysis| {
-                    let input = JobInput {
-                        job_id: format!(
-                            "c{:0width$}-{}-{}",
-                            case.case,
-                            situation.name,
-                            analysis.as_str()
-                        ),
-                        case: case.case,
-                        levels: case.levels.clone(),
-                        situation: situation.clone(),
-                        analysis,
-                        parameters: parameters.clone(),
-                        solver: design.solver.clone(),
-                    };
-                    let input_hash = input_hash(&input);
-                    PlannedJob { input, input_hash }
-                })
-                .collect();
-            chains.push(Chain { jobs });
+            chains.push(Chain::new(
+                design,
+                case.case,
+                &case.levels,
+                situation,
+                &parameters,
+                |analysis| {
+                    format!(
+                        "c{:0width$}-{}-{}",
+                        case.case,
+                        situation.name,
+                        analysis.as_str()
+                    )
+                },
+            ));
         }
     }
     chains
+}
+
+impl Chain {
+    /// The chain of one level combination in one situation: a job per analysis of the design,
+    /// in order, each with its input hash; `job_id` names each.
+    pub(crate) fn new(
+        design: &Design,
+        case: usize,
+        levels: &[usize],
+        situation: &Situation,
+        parameters: &BTreeMap<String, f64>,
+        job_id: impl Fn(Analysis) -> String,
+    ) -> Chain {
+        let jobs = design
+            .analyses
+            .iter()
+            .map(|&analysis| {
+                let input = JobInput {
+                    job_id: job_id(analysis),
+                    case,
+                    levels: levels.to_vec(),
+                    situation: situation.clone(),
+                    analysis,
+                    parameters: parameters.clone(),
+                    solver: design.solver.clone(),
+                };
+                let input_hash = input_hash(&input);
+                PlannedJob { input, input_hash }
+            })
+            .collect();
+        Chain { jobs }
+    }
 }
 
 /// blake3 of the canonical JSON (keys sorted, shortest round-trip floats) of the resolved

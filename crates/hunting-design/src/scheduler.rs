@@ -18,7 +18,7 @@ use crate::design::Design;
 use crate::error::DesignError;
 use crate::job::{Chain, JobSolver, PlannedJob, plan};
 use crate::shard::{ShardHeader, read_shard, shard_path};
-use crate::store::{ResultsStore, RunMode, now, prepare_results_dir};
+use crate::store::{ExistingRecords, ResultsStore, RunMode, now, prepare_results_dir};
 use hunting_results::{
     Analysis, CONFIRM_JOURNAL, ConfirmPlan, FORMAT_VERSION, FailureKind, JobCounts, JobFailure,
     JobMeta, JobOutput, JobRecord, JobResult, JobStatus, LinearRecord, Manifest,
@@ -164,15 +164,8 @@ impl Scheduler for LocalPool<'_> {
         prepare_results_dir(results_dir, options.mode)?;
         let existing = ResultsStore::read_records(results_dir)?;
         let store = ResultsStore::open(results_dir, design)?;
-        let resume = options.mode == RunMode::Resume;
         let total = work.total_jobs();
-        let kept = |job: &PlannedJob| {
-            existing
-                .latest
-                .get(&job.input.job_id)
-                .filter(|r| resume && r.status == JobStatus::Ok && r.input_hash == job.input_hash)
-                .cloned()
-        };
+        let kept = |job: &PlannedJob| resumed(&existing, options.mode, job);
         let chains: Vec<&Chain> = work.chains.iter().collect();
         let skipped = count_kept(&chains, &kept);
         self.progress.start(total, skipped);
@@ -220,14 +213,7 @@ impl LocalPool<'_> {
         plan.write(dir)?;
         let existing = ResultsStore::read_journal_records(dir, CONFIRM_JOURNAL)?;
         let store = ResultsStore::open_journal(dir, CONFIRM_JOURNAL)?;
-        let resume = self.options.mode == RunMode::Resume;
-        let kept = |job: &PlannedJob| {
-            existing
-                .latest
-                .get(&job.input.job_id)
-                .filter(|r| resume && r.status == JobStatus::Ok && r.input_hash == job.input_hash)
-                .cloned()
-        };
+        let kept = |job: &PlannedJob| resumed(&existing, self.options.mode, job);
         let all = confirmation_chains(design, &plan);
         let chains: Vec<&Chain> = all.iter().collect();
         let total = chains.iter().map(|c| c.jobs.len()).sum();
@@ -242,6 +228,18 @@ impl LocalPool<'_> {
             records,
         })
     }
+}
+
+/// The record a local run keeps for `job` instead of solving it: under [`RunMode::Resume`],
+/// an ok one with the same input hash.
+fn resumed(existing: &ExistingRecords, mode: RunMode, job: &PlannedJob) -> Option<JobRecord> {
+    existing
+        .latest
+        .get(&job.input.job_id)
+        .filter(|r| {
+            mode == RunMode::Resume && r.status == JobStatus::Ok && r.input_hash == job.input_hash
+        })
+        .cloned()
 }
 
 /// The counts of a finished set of jobs: `records` holds the latest record of each.
