@@ -8,7 +8,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hunting_design::{
     Analysis, ConfirmPlan, Design, Goal, JobFailure, JobInput, JobOutput, JobSolver, JobStatus,
-    NoProgress, ResultsStore, RunMode, RunOptions, run,
+    NoProgress, ResultsStore, RunMode, RunOptions, RunSummary, run,
 };
 use hunting_results::{
     CONFIRM_CASE, CONFIRM_JOURNAL, JobResult, LinearRecord, Manifest, NonlinearMethod,
@@ -76,6 +76,11 @@ fn options(mode: RunMode) -> RunOptions {
     }
 }
 
+/// Runs `design` into `dir` with the confirmation.
+fn go(design: &Design, solver: &dyn JobSolver, dir: &std::path::Path, mode: RunMode) -> RunSummary {
+    run(design, solver, dir, &options(mode), &NoProgress).unwrap()
+}
+
 fn design() -> Design {
     parse(&small_design()).unwrap()
 }
@@ -90,14 +95,7 @@ fn an_additive_response_is_confirmed_exactly_on_and_off_the_array() {
     let design = design();
     let tmp = tempfile::tempdir().unwrap();
     let solver = Closed::new(0.0);
-    let summary = run(
-        &design,
-        &solver,
-        tmp.path(),
-        &options(RunMode::New),
-        &NoProgress,
-    )
-    .unwrap();
+    let summary = go(&design, &solver, tmp.path(), RunMode::New);
     let confirm = summary.confirm.expect("a confirmation run");
     // 2 analyses × 2 situations × best and worst; none skipped.
     assert_eq!(confirm.plan.targets.len(), 8);
@@ -179,14 +177,7 @@ fn an_interaction_shows_as_the_additive_models_error() {
     assert_eq!(rows, l9.map(|r| r.to_vec()).to_vec());
     let tmp = tempfile::tempdir().unwrap();
     let solver = Closed::new(1.0);
-    let summary = run(
-        &design,
-        &solver,
-        tmp.path(),
-        &options(RunMode::New),
-        &NoProgress,
-    )
-    .unwrap();
+    let summary = go(&design, &solver, tmp.path(), RunMode::New);
     let confirm = summary.confirm.unwrap();
     let t = confirm
         .plan
@@ -213,14 +204,7 @@ fn responses_with_runs_without_a_number_are_not_predicted_and_say_why() {
     // nonlinear job: no response is complete.
     let design = design();
     let tmp = tempfile::tempdir().unwrap();
-    let summary = run(
-        &design,
-        &Analytic::new(),
-        tmp.path(),
-        &options(RunMode::New),
-        &NoProgress,
-    )
-    .unwrap();
+    let summary = go(&design, &Analytic::new(), tmp.path(), RunMode::New);
     let confirm = summary.confirm.unwrap();
     assert!(confirm.plan.targets.is_empty());
     assert_eq!(confirm.plan.skipped.len(), 4);
@@ -244,24 +228,10 @@ fn a_resumed_run_keeps_the_confirmation_jobs_and_a_fresh_one_moves_them_aside() 
     let design = design();
     let tmp = tempfile::tempdir().unwrap();
     let solver = Closed::new(0.0);
-    run(
-        &design,
-        &solver,
-        tmp.path(),
-        &options(RunMode::New),
-        &NoProgress,
-    )
-    .unwrap();
+    go(&design, &solver, tmp.path(), RunMode::New);
     let first = solver.calls.load(Ordering::SeqCst);
     assert_eq!(first, 36 + 8);
-    let again = run(
-        &design,
-        &solver,
-        tmp.path(),
-        &options(RunMode::Resume),
-        &NoProgress,
-    )
-    .unwrap();
+    let again = go(&design, &solver, tmp.path(), RunMode::Resume);
     assert_eq!(
         solver.calls.load(Ordering::SeqCst),
         first,
@@ -270,14 +240,7 @@ fn a_resumed_run_keeps_the_confirmation_jobs_and_a_fresh_one_moves_them_aside() 
     let confirm = again.confirm.unwrap();
     assert_eq!(confirm.counts.skipped, 8);
     assert!(confirm.records.values().all(|r| r.status == JobStatus::Ok));
-    run(
-        &design,
-        &solver,
-        tmp.path(),
-        &options(RunMode::Fresh),
-        &NoProgress,
-    )
-    .unwrap();
+    go(&design, &solver, tmp.path(), RunMode::Fresh);
     let previous = tmp.path().join("previous/1");
     assert!(previous.join("confirm.json").is_file());
     assert!(previous.join(CONFIRM_JOURNAL).is_file());
