@@ -113,11 +113,16 @@ fn lead(results: &Results, findings: &Findings) -> Markup {
                     " (case " (l.case) ", situation " (s) ")"
                 }
                 "."
-                @for (a, s, c) in below_the_array(&lowest, findings) {
-                    " The confirmation run's predicted worst combination ("
-                    @for (i, l) in c.levels.iter().enumerate() { @if i > 0 { " " } (l) }
-                    ") is lower still: " (a) " " strong { (c.computed.display()) " km/h" }
-                    " in situation " (s) "."
+                @let below = below_the_array(&lowest, findings);
+                @if !below.is_empty() {
+                    " Lower still, the confirmation run of the predicted worst combination: "
+                    @for (i, (a, s, c)) in below.iter().enumerate() {
+                        @if i > 0 { "; " }
+                        (a) " " strong { (c.computed.display()) " km/h" } " (levels "
+                        @for (k, l) in c.levels.iter().enumerate() { @if k > 0 { " " } (l) }
+                        ", situation " (s) ")"
+                    }
+                    "."
                 }
             }
         }

@@ -132,7 +132,7 @@ fn prediction_against_run_with_the_additive_models_error() {
         .flat_map(|r| (0..3).map(|si| fixture::model(0, si, r)))
         .fold(f64::INFINITY, f64::min);
     assert!(
-        !html.contains("is lower still"),
+        !html.contains("Lower still, the confirmation run"),
         "A's worst + DELTA is above {array_lowest}"
     );
     let worst_c = target(2, Goal::Worst);
@@ -147,7 +147,7 @@ fn prediction_against_run_with_the_additive_models_error() {
     std::fs::write(dir.join(CONFIRM_JOURNAL), journal).unwrap();
     let results = Results::read(&dir).unwrap();
     let html = render(&results, &analyse(&results).unwrap(), &[]);
-    assert!(html.contains("is lower still"));
+    assert!(html.contains("Lower still, the confirmation run"));
     assert!(html.contains(&format!("{run_c:.1} km/h")), "{run_c}");
 }
 
