@@ -240,7 +240,11 @@ pub struct JobRecord {
     pub finished_at: String,
 }
 
-/// The record as it is on disk, before its result is typed by its analysis.
+/// The record as it is on disk, before its result is typed by its analysis. Its fields mirror
+/// [`JobRecord`]'s on purpose: serde cannot choose `result`'s type from the value of another
+/// field (`analysis`; an untagged `JobResult` would guess from the fields present, and both
+/// results have optional fields), so the record is read with `result` as JSON and typed in
+/// [`TryFrom`]. A generic `Record<R>` would still need one field-by-field conversion.
 #[derive(Deserialize)]
 struct RawRecord {
     #[serde(default = "unversioned")]
