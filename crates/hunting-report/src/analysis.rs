@@ -176,23 +176,8 @@ pub fn analyse(results: &Results) -> Result<Analysis, ReportError> {
     })
 }
 
-/// Larger-is-better signal-to-noise ratio of one case over the situations (the noise factor):
-/// η = −10 log10((1/k) Σ 1/y_i²) in dB (Taguchi; Phadke 1989, eq. 5.9). `None` when any
-/// situation lacks a critical speed.
-pub fn larger_is_better(ys: &[Option<f64>]) -> Option<f64> {
-    let mut sum = 0.0;
-    for y in ys {
-        let y = (*y)?;
-        if y <= 0.0 {
-            return None;
-        }
-        sum += 1.0 / (y * y);
-    }
-    if ys.is_empty() {
-        return None;
-    }
-    Some(-10.0 * (sum / ys.len() as f64).log10())
-}
+/// The larger-is-better S/N ratio (the contract's, shared with the runner's confirmation).
+pub use hunting_results::larger_is_better;
 
 fn signal_noise_column(per_situation: &[ResponseColumn]) -> ResponseColumn {
     let first = &per_situation[0];

@@ -8,6 +8,7 @@
 
 use crate::analysis::{Analysis, Counts, ResponseAnalysis};
 use crate::results::{Goal, Response, Results, Situation};
+use hunting_results::larger_is_better;
 
 /// How many dominant factors the findings list per response.
 pub const DOMINANT_FACTORS: usize = 3;
@@ -103,6 +104,35 @@ impl Confirmation {
     }
 }
 
+/// A confirmation of an analysis's S/N over the situations: the predicted combination run in
+/// every situation, η computed from those runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignalNoiseConfirmation {
+    pub analysis: String,
+    pub goal: Goal,
+    /// 1-based level of each factor.
+    pub levels: Vec<usize>,
+    /// The additive model's prediction of η, dB.
+    pub predicted_db: f64,
+    /// The case of the array with this combination, if any.
+    pub tested_in_case: Option<usize>,
+    /// What the run gave in each situation, in design order.
+    pub computed: Vec<Response>,
+}
+
+impl SignalNoiseConfirmation {
+    /// η of the runs, dB, when every situation has a critical speed.
+    pub fn computed_db(&self) -> Option<f64> {
+        let ys: Vec<Option<f64>> = self.computed.iter().map(Response::speed_kmh).collect();
+        larger_is_better(&ys)
+    }
+
+    /// The additive model's error, η_run − η_predicted, dB.
+    pub fn error_db(&self) -> Option<f64> {
+        self.computed_db().map(|v| v - self.predicted_db)
+    }
+}
+
 /// A response the runner made no prediction for, and why.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Unconfirmed {
@@ -125,6 +155,8 @@ pub struct Findings {
     /// Confirmation runs of predicted combinations (`hunting run --confirm`), in the plan's
     /// order; empty when the run had none.
     pub confirmations: Vec<Confirmation>,
+    /// Confirmation runs of the S/N's predicted combinations.
+    pub signal_noise_confirmations: Vec<SignalNoiseConfirmation>,
     /// Responses the confirmation run could not predict, with the runner's reason.
     pub unconfirmed: Vec<Unconfirmed>,
 }
@@ -188,6 +220,24 @@ impl Findings {
             .chain(&analysis.signal_noise)
             .map(dominant)
             .collect();
+        let signal_noise_confirmations = results.confirm.as_ref().map_or_else(Vec::new, |run| {
+            run.plan
+                .signal_noise
+                .iter()
+                .map(|t| SignalNoiseConfirmation {
+                    analysis: t.analysis.as_str().to_string(),
+                    goal: t.goal,
+                    levels: t.levels.clone(),
+                    predicted_db: t.predicted_db,
+                    tested_in_case: t.tested_in_case,
+                    computed: t
+                        .job_ids
+                        .iter()
+                        .map(|id| Response::of(run.records.get(id)))
+                        .collect(),
+                })
+                .collect()
+        });
         let (confirmations, unconfirmed) = match &results.confirm {
             None => (Vec::new(), Vec::new()),
             Some(run) => (
@@ -220,6 +270,7 @@ impl Findings {
             speeds,
             dominant,
             confirmations,
+            signal_noise_confirmations,
             unconfirmed,
         }
     }

@@ -308,12 +308,7 @@ fn read_confirm(dir: &Path, design: &Design) -> Result<Option<ConfirmRun>, Repor
                 ),
             ));
         }
-        let fits = t.levels.len() == design.factors.len()
-            && t.levels
-                .iter()
-                .zip(&design.factors)
-                .all(|(&l, f)| (1..=f.levels.len()).contains(&l));
-        if !fits {
+        if !fits_levels(&t.levels, design) {
             return Err(invalid(
                 &plan_path,
                 at("levels"),
@@ -321,6 +316,32 @@ fn read_confirm(dir: &Path, design: &Design) -> Result<Option<ConfirmRun>, Repor
                     "{:?} is not a level of each of the design's {} factors",
                     t.levels,
                     design.factors.len()
+                ),
+            ));
+        }
+    }
+    for (i, t) in plan.signal_noise.iter().enumerate() {
+        let at = |field: &str| format!("signal_noise[{i}].{field}");
+        if !design.analyses.iter().any(|a| a == t.analysis.as_str()) {
+            return Err(invalid(
+                &plan_path,
+                at("analysis"),
+                format!(
+                    "`{}` is not an analysis of design.resolved.json",
+                    t.analysis.as_str()
+                ),
+            ));
+        }
+        if !fits_levels(&t.levels, design) || t.job_ids.len() != design.situations.len() {
+            return Err(invalid(
+                &plan_path,
+                at("levels"),
+                format!(
+                    "{:?} with {} jobs is not a level of each of the design's {} factors run in its {} situations",
+                    t.levels,
+                    t.job_ids.len(),
+                    design.factors.len(),
+                    design.situations.len()
                 ),
             ));
         }
@@ -351,6 +372,15 @@ fn read_confirm(dir: &Path, design: &Design) -> Result<Option<ConfirmRun>, Repor
         records.insert(record.job_id.clone(), record);
     }
     Ok(Some(ConfirmRun { plan, records }))
+}
+
+/// Whether `levels` names a level of each of the design's factors.
+fn fits_levels(levels: &[usize], design: &Design) -> bool {
+    levels.len() == design.factors.len()
+        && levels
+            .iter()
+            .zip(&design.factors)
+            .all(|(&l, f)| (1..=f.levels.len()).contains(&l))
 }
 
 fn validate_job(

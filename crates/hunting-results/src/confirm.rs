@@ -26,6 +26,26 @@ pub const CONFIRM_PLAN: &str = "confirm.json";
 pub const CONFIRM_JOURNAL: &str = "confirm.jsonl";
 /// The `case` of a confirmation job's record: it is no row of the array.
 pub const CONFIRM_CASE: usize = 0;
+/// The name of the signal-to-noise response (over all situations) in plans and reports.
+pub const SIGNAL_NOISE: &str = "S/N";
+
+/// Larger-is-better signal-to-noise ratio of one combination over the situations (the noise
+/// factor): η = −10 log10((1/k) Σ 1/y_i²) in dB (Taguchi; Phadke 1989, Eq. 5.9). `None` when
+/// any situation lacks a (positive) critical speed, or there is none.
+pub fn larger_is_better(ys: &[Option<f64>]) -> Option<f64> {
+    let mut sum = 0.0;
+    for y in ys {
+        let y = (*y)?;
+        if y <= 0.0 {
+            return None;
+        }
+        sum += 1.0 / (y * y);
+    }
+    if ys.is_empty() {
+        return None;
+    }
+    Some(-10.0 * (sum / ys.len() as f64).log10())
+}
 
 /// Which end of the response the combination is predicted to give.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -142,6 +162,27 @@ pub struct ConfirmTarget {
     pub job_id: String,
 }
 
+/// One predicted combination of the signal-to-noise response of an analysis: it is run in
+/// every situation, and the run's S/N comes from those runs' critical speeds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SignalNoiseTarget {
+    /// The analysis whose critical speeds make the S/N.
+    pub analysis: Analysis,
+    /// Best (most robust to the situations) or worst.
+    pub goal: Goal,
+    /// 1-based level of each factor, in design order.
+    pub levels: Vec<usize>,
+    /// The additive model's prediction of η, dB.
+    pub predicted_db: f64,
+    /// The grand mean of η over the array, dB.
+    pub grand_mean_db: f64,
+    /// The case of the array that runs exactly this combination, if any.
+    pub tested_in_case: Option<usize>,
+    /// The confirmation jobs that give η, one per situation in design order
+    /// ([`confirm_job_id`]).
+    pub job_ids: Vec<String>,
+}
+
 /// A response with no confirmation, and why.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ConfirmSkipped {
@@ -163,8 +204,12 @@ pub struct ConfirmPlan {
     pub design: String,
     /// The predicted combinations, analysis × situation × goal in design order.
     pub targets: Vec<ConfirmTarget>,
-    /// The responses without a prediction (the additive model needs every run's number).
+    /// The responses without a prediction (the additive model needs every run's number);
+    /// an S/N response is named by the situation [`SIGNAL_NOISE`].
     pub skipped: Vec<ConfirmSkipped>,
+    /// The predicted combinations of each analysis's S/N over the situations.
+    #[serde(default)]
+    pub signal_noise: Vec<SignalNoiseTarget>,
 }
 
 impl ConfirmPlan {
@@ -175,6 +220,7 @@ impl ConfirmPlan {
             design: design.into(),
             targets,
             skipped,
+            signal_noise: Vec::new(),
         }
     }
 
@@ -266,6 +312,14 @@ mod tests {
         assert_eq!(level_means(&[vec![3]], &[1.0], &[2]), None);
         // Level 2 never run.
         assert_eq!(level_means(&[vec![1]], &[1.0], &[2]), None);
+    }
+
+    #[test]
+    fn larger_is_better_of_equal_speeds_is_twenty_log_y_and_needs_every_one() {
+        let eta = larger_is_better(&[Some(400.0), Some(400.0), Some(400.0)]).unwrap();
+        assert!((eta - 20.0 * 400f64.log10()).abs() < 1e-12);
+        assert_eq!(larger_is_better(&[Some(400.0), None]), None);
+        assert_eq!(larger_is_better(&[]), None);
     }
 
     #[test]

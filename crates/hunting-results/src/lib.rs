@@ -23,7 +23,8 @@
 
 pub use confirm::{
     CONFIRM_CASE, CONFIRM_JOURNAL, CONFIRM_PLAN, ConfirmPlan, ConfirmSkipped, ConfirmTarget, Goal,
-    Prediction, additive_prediction, confirm_job_id, level_means,
+    Prediction, SIGNAL_NOISE, SignalNoiseTarget, additive_prediction, confirm_job_id,
+    larger_is_better, level_means,
 };
 pub use detail::{
     Attractor, AttractorKind, BifurcationPoint, BranchState, CycleBranch, Detail, LinearDetail,

@@ -12,7 +12,7 @@ use hunting_design::{
 };
 use hunting_results::{
     CONFIRM_CASE, CONFIRM_JOURNAL, JobResult, LinearRecord, Manifest, NonlinearMethod,
-    NonlinearRecord,
+    NonlinearRecord, SIGNAL_NOISE, larger_is_better,
 };
 use serde_json::json;
 
@@ -51,6 +51,35 @@ impl JobSolver for Closed {
     fn solve(&self, job: &JobInput, _: Option<&LinearRecord>) -> Result<JobOutput, JobFailure> {
         self.calls.fetch_add(1, Ordering::SeqCst);
         let v = self.linear(&job.parameters, job.situation.crosswind_ms);
+        let result = match job.analysis {
+            Analysis::Linear => JobResult::Linear(LinearRecord::critical(v, 1500.0)),
+            Analysis::Nonlinear => JobResult::Nonlinear(NonlinearRecord::critical(
+                0.8 * v,
+                NonlinearMethod::PathFollowing,
+            )),
+        };
+        Ok(JobOutput {
+            result,
+            detail: None,
+            stats: json!({}),
+        })
+    }
+}
+
+/// y = 300 (k1/1e7)^0.5 (c4/2e5)^0.3 (c6/1e5)^0.2 (1 + w/100) km/h (w the crosswind in m/s),
+/// nonlinear 0.8 y: a product of one factor per parameter and one per situation, so that the
+/// larger-is-better S/N, η = 20 log10 of the parameters' part + a constant of the situations,
+/// is a sum of one term per factor and the additive model predicts it exactly.
+struct Product;
+
+impl JobSolver for Product {
+    fn solve(&self, job: &JobInput, _: Option<&LinearRecord>) -> Result<JobOutput, JobFailure> {
+        let p = &job.parameters;
+        let v = 300.0
+            * (p["primary.longitudinal_stiffness"] / 1e7).powf(0.5)
+            * (p["yaw_damper.damping"] / 2e5).powf(0.3)
+            * (p["lateral_damper.damping"] / 1e5).powf(0.2)
+            * (1.0 + job.situation.crosswind_ms.unwrap_or(0.0) / 100.0);
         let result = match job.analysis {
             Analysis::Linear => JobResult::Linear(LinearRecord::critical(v, 1500.0)),
             Analysis::Nonlinear => JobResult::Nonlinear(NonlinearRecord::critical(
@@ -199,6 +228,35 @@ fn an_interaction_shows_as_the_additive_models_error() {
 }
 
 #[test]
+fn a_product_response_has_its_signal_to_noise_ratio_confirmed_exactly() {
+    let design = design();
+    let tmp = tempfile::tempdir().unwrap();
+    let summary = go(&design, &Product, tmp.path(), RunMode::New);
+    let confirm = summary.confirm.unwrap();
+    assert_eq!(confirm.plan.signal_noise.len(), 4);
+    for t in &confirm.plan.signal_noise {
+        assert_eq!(t.job_ids.len(), design.situations.len());
+        // Every exponent is positive: best at level 3 of each factor, worst at level 1.
+        let expected = match t.goal {
+            Goal::Best => vec![3, 3, 3],
+            Goal::Worst => vec![1, 1, 1],
+        };
+        assert_eq!(t.levels, expected);
+        // η of the confirmation runs, from their speeds in every situation.
+        let ys: Vec<Option<f64>> = t
+            .job_ids
+            .iter()
+            .map(|id| confirm.records[id].response().speed_kmh())
+            .collect();
+        let eta = larger_is_better(&ys).unwrap();
+        // Sums of means of nine numbers near 50 dB: round-off ≈ 1e-14; 1e-9 dB allowed.
+        assert!((eta - t.predicted_db).abs() < 1e-9, "{t:?}: ran {eta} dB");
+    }
+    // The S/N combinations are those of the speeds here: no chain is added for them.
+    assert_eq!(confirm.counts.total, 8);
+}
+
+#[test]
 fn responses_with_runs_without_a_number_are_not_predicted_and_say_why() {
     // The pipeline tests' solver fails case 3 in every analysis and panics in case 5's
     // nonlinear job: no response is complete.
@@ -207,7 +265,15 @@ fn responses_with_runs_without_a_number_are_not_predicted_and_say_why() {
     let summary = go(&design, &Analytic::new(), tmp.path(), RunMode::New);
     let confirm = summary.confirm.unwrap();
     assert!(confirm.plan.targets.is_empty());
-    assert_eq!(confirm.plan.skipped.len(), 4);
+    assert!(confirm.plan.signal_noise.is_empty());
+    // 2 analyses × 2 situations, then each analysis's S/N.
+    assert_eq!(confirm.plan.skipped.len(), 6);
+    let sn = &confirm.plan.skipped[4];
+    assert_eq!(sn.situation, SIGNAL_NOISE);
+    assert_eq!(
+        sn.reason,
+        "1 of 9 cases lack a critical speed in some situation; the additive model needs every run's"
+    );
     let linear = &confirm.plan.skipped[0];
     assert_eq!(
         linear.reason,

@@ -20,7 +20,7 @@ pub(super) fn section(results: &Results, analysis: &Analysis, findings: &Finding
             (left_out(findings))
             div.pair {
                 (dominant_table(findings))
-                (best_table(results, analysis, &findings.confirmations))
+                (best_table(results, analysis, findings))
             }
             p.legend {
                 "R: range of the level means, km/h (dB for S/N); † not balanced: runs without a number are left out, so the level means mix in other factors' effects (no ANOVA, no prediction). Best level: the level of each factor with the highest mean; predicted: ŷ = ȳ + Σ (ȳ_best − ȳ), to be confirmed by a run."
@@ -30,7 +30,10 @@ pub(super) fn section(results: &Results, analysis: &Analysis, findings: &Finding
                     strong { (factor_tag(i)) } " " (f.label)
                 }
             }
-            @if !findings.confirmations.is_empty() || !findings.unconfirmed.is_empty() {
+            @if !findings.confirmations.is_empty()
+                || !findings.signal_noise_confirmations.is_empty()
+                || !findings.unconfirmed.is_empty()
+            {
                 (confirmation_table(results, findings))
             }
         }
@@ -71,6 +74,31 @@ fn confirmation_table(results: &Results, findings: &Findings) -> Markup {
                     }
                 }
             }
+            @for c in &findings.signal_noise_confirmations {
+                tr {
+                    th.l { (response_name(&c.analysis, "S/N")) }
+                    td.l { (c.goal.as_str()) }
+                    @for l in &c.levels { td { (l) } }
+                    td { (format!("{:.2}", c.predicted_db)) " " small { "dB" } }
+                    td {
+                        @match c.computed_db() {
+                            Some(v) => { (format!("{v:.2}")) " " small { "dB" } }
+                            None => {
+                                small { @for (i, r) in c.computed.iter().enumerate() { @if i > 0 { " / " } (r.display()) } }
+                            }
+                        }
+                    }
+                    td {
+                        @match c.error_db() {
+                            Some(e) => { (signed(e, 2)) " " small { "dB" } }
+                            None => "—",
+                        }
+                    }
+                    td.l {
+                        @match c.tested_in_case { Some(k) => { "case " (k) }, None => small { "no" } }
+                    }
+                }
+            }
             @for u in &findings.unconfirmed {
                 tr {
                     th.l { (response_name(&u.analysis, &u.situation)) }
@@ -79,7 +107,7 @@ fn confirmation_table(results: &Results, findings: &Findings) -> Markup {
             }
         }
         p.legend {
-            "Error = run − prediction, km/h. The additive main-effects model ŷ = ȳ + Σ (ȳ_level − ȳ) is exact when the factors act independently; the error is the interactions and curvature the array cannot separate (Ross 1988, §5.4). A run in the array repeats that case and gives its number again."
+            "Error = run − prediction, km/h (dB for S/N: the run's η = −10 log10((1/k) Σ 1/y²) over its k situations). The additive main-effects model ŷ = ȳ + Σ (ȳ_level − ȳ) is exact when the factors act independently; the error is the interactions and curvature the array cannot separate (Ross 1988, §5.4). A run in the array repeats that case and gives its number again."
         }
     }
 }
@@ -291,9 +319,10 @@ fn dominant_cells(dm: &Dominant) -> Markup {
     }
 }
 
-fn best_table(results: &Results, analysis: &Analysis, confirmations: &[Confirmation]) -> Markup {
+fn best_table(results: &Results, analysis: &Analysis, findings: &Findings) -> Markup {
     let d = &results.design;
-    let with_confirmation = !confirmations.is_empty();
+    let with_confirmation =
+        !findings.confirmations.is_empty() || !findings.signal_noise_confirmations.is_empty();
     html! {
         table #best {
             caption { "Best level combination and the additive model's prediction" }
@@ -304,7 +333,7 @@ fn best_table(results: &Results, analysis: &Analysis, confirmations: &[Confirmat
                 @if with_confirmation { th.l { "confirmation" } }
             }
             @for r in analysis.responses.iter().chain(&analysis.signal_noise) {
-                tr { (best_row(results, r, confirmations, with_confirmation)) }
+                tr { (best_row(results, r, findings, with_confirmation)) }
             }
         }
     }
@@ -313,13 +342,18 @@ fn best_table(results: &Results, analysis: &Analysis, confirmations: &[Confirmat
 fn best_row(
     results: &Results,
     r: &ResponseAnalysis,
-    confirmations: &[Confirmation],
+    findings: &Findings,
     with_confirmation: bool,
 ) -> Markup {
     let n_factors = results.design.factors.len();
-    let confirmed = confirmations
+    let confirmed = findings
+        .confirmations
         .iter()
         .find(|c| c.goal == Goal::Best && c.analysis == r.analysis && c.situation == r.situation);
+    let confirmed_sn = findings
+        .signal_noise_confirmations
+        .iter()
+        .find(|c| c.goal == Goal::Best && c.analysis == r.analysis && r.situation == "S/N");
     html! {
         th.l { (response_name(&r.analysis, &r.situation)) }
         @match &r.best {
@@ -336,9 +370,19 @@ fn best_row(
         }
         @if with_confirmation {
             td.l {
-                @match confirmed {
-                    Some(c) => (confirmation(c.predicted_kmh, &c.computed)),
-                    None => "—",
+                @match (confirmed, confirmed_sn) {
+                    (Some(c), _) => (confirmation(c.predicted_kmh, &c.computed)),
+                    (None, Some(c)) => {
+                        @match (c.computed_db(), c.error_db()) {
+                            (Some(v), Some(e)) => {
+                                (format!("{v:.2}")) " " small {
+                                    "dB (" (signed(e, 2)) " dB from " (format!("{:.2}", c.predicted_db)) ")"
+                                }
+                            }
+                            _ => small { "no S/N: not every situation has a number" },
+                        }
+                    }
+                    (None, None) => "—",
                 }
             }
         }

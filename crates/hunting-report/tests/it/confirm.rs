@@ -7,7 +7,7 @@ use hunting_report::html::render;
 use hunting_report::{Findings, Goal, Results, analyse};
 use hunting_results::{
     Analysis, CONFIRM_CASE, CONFIRM_JOURNAL, ConfirmPlan, ConfirmSkipped, ConfirmTarget, JobRecord,
-    JobResult, LinearRecord, additive_prediction, confirm_job_id, level_means,
+    JobResult, LinearRecord, SignalNoiseTarget, additive_prediction, confirm_job_id, level_means,
 };
 
 use crate::fixture::{self, Fixture, N_FACTORS, N_LEVELS};
@@ -179,4 +179,65 @@ fn a_plan_of_another_design_or_a_stray_record_is_an_error_naming_the_file() {
     std::fs::write(dir.join(CONFIRM_JOURNAL), record(&t, 400.0) + "\n").unwrap();
     let e = Results::read(&dir).unwrap_err().to_string();
     assert!(e.contains("confirm.jsonl") && e.contains("line 1"), "{e}");
+}
+
+#[test]
+fn the_signal_to_noise_confirmation_is_the_eta_of_the_runs_in_every_situation() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("fixture");
+    write(&dir);
+    // The report's own S/N best combination of the linear analysis, run in A, B and C with
+    // the fixture's model, one confirmation job per situation.
+    let results = Results::read(&dir).unwrap();
+    let analysis = analyse(&results).unwrap();
+    let sn = analysis
+        .signal_noise
+        .iter()
+        .find(|r| r.analysis == "linear")
+        .unwrap();
+    let best = sn.best.as_ref().unwrap();
+    let job_ids: Vec<String> = fixture::SITUATIONS
+        .iter()
+        .map(|s| confirm_job_id(&best.levels, s, Analysis::Linear))
+        .collect();
+    let mut plan = ConfirmPlan::read(&dir).unwrap().unwrap();
+    plan.signal_noise.push(SignalNoiseTarget {
+        analysis: Analysis::Linear,
+        goal: Goal::Best,
+        levels: best.levels.clone(),
+        predicted_db: best.predicted,
+        grand_mean_db: sn.grand_mean.unwrap(),
+        tested_in_case: best.tested_in_case,
+        job_ids: job_ids.clone(),
+    });
+    plan.write(&dir).unwrap();
+    let levels: [usize; N_FACTORS] = best.levels.clone().try_into().unwrap();
+    let speeds: Vec<f64> = (0..3).map(|si| fixture::model(0, si, &levels)).collect();
+    let mut journal = std::fs::read_to_string(dir.join(CONFIRM_JOURNAL)).unwrap();
+    for (si, id) in job_ids.iter().enumerate() {
+        let mut t = target(si, Goal::Best);
+        t.job_id = id.clone();
+        t.levels = best.levels.clone();
+        journal += &(record(&t, speeds[si]) + "\n");
+    }
+    std::fs::write(dir.join(CONFIRM_JOURNAL), journal).unwrap();
+    let results = Results::read(&dir).unwrap();
+    let analysis = analyse(&results).unwrap();
+    let findings = Findings::new(&results, &analysis);
+    let c = &findings.signal_noise_confirmations[0];
+    // η by hand: −10 log10 of the mean of 1/y² over the three situations.
+    let eta = -10.0 * (speeds.iter().map(|y| 1.0 / (y * y)).sum::<f64>() / 3.0).log10();
+    assert!((c.computed_db().unwrap() - eta).abs() < 1e-12);
+    assert!((c.error_db().unwrap() - (eta - best.predicted)).abs() < 1e-12);
+    let html = render(&results, &analysis, &[]);
+    assert!(
+        html.contains(&format!("{eta:.2}")),
+        "the run's η in the tables"
+    );
+    // A plan whose S/N target lacks a situation's job is an error naming the field.
+    let mut plan = ConfirmPlan::read(&dir).unwrap().unwrap();
+    plan.signal_noise[0].job_ids.pop();
+    plan.write(&dir).unwrap();
+    let e = Results::read(&dir).unwrap_err().to_string();
+    assert!(e.contains("signal_noise[0].levels"), "{e}");
 }
