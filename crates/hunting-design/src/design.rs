@@ -4,26 +4,15 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use hunting_results::Analysis;
-use serde::{Deserialize, Serialize};
-use serde_json::json;
+use hunting_results::{Analysis, ArraySpec, ResolvedDesign};
 
 use crate::catalog::{ParameterCatalog, nearest_names};
 use crate::error::DesignError;
 use crate::orthogonal_array::{self, OrthogonalArray};
 use crate::spec::DesignSpec;
 
-/// An aerodynamic situation.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Situation {
-    /// Short name, e.g. `A`.
-    pub name: String,
-    /// Label for reports.
-    pub label: String,
-    /// Crosswind speed, m/s; `None` = no aerodynamic load at all, `Some(0.0)` = loads from the
-    /// running speed only.
-    pub crosswind_ms: Option<f64>,
-}
+/// An aerodynamic situation: the results contract's (`design.resolved.json`).
+pub use hunting_results::Situation;
 
 /// Default worker threads when neither the design nor the command line sets them: two, the
 /// size of the project's CI machines (estimate; any value gives the same results).
@@ -329,29 +318,49 @@ impl Design {
             .collect()
     }
 
-    /// The resolved design as written to `design.resolved.json` (docs/results-format.md).
-    pub fn resolved_json(&self) -> serde_json::Value {
-        json!({
-            "name": self.name,
-            "title": self.title,
-            "array": {
-                "name": self.array.name(),
-                "runs": self.array.runs(),
-                "columns": self.array.column_levels(),
-                "unused_columns": self.unused_columns(),
+    /// The design as a run records it, `design.resolved.json` (the results contract's
+    /// [`ResolvedDesign`]).
+    pub fn resolved(&self) -> ResolvedDesign {
+        ResolvedDesign {
+            name: self.name.clone(),
+            title: self.title.clone(),
+            array: ArraySpec {
+                name: self.array.name().to_string(),
+                runs: self.array.runs(),
+                columns: self.array.column_levels().to_vec(),
+                unused_columns: self.unused_columns(),
             },
-            "factors": self.factors.iter().map(|f| json!({
-                "name": f.name, "label": f.label, "parameter": f.parameter,
-                "unit": f.unit, "column": f.column, "levels": f.levels,
-            })).collect::<Vec<_>>(),
-            "cases": self.cases.iter().map(|c| json!({ "case": c.case, "levels": c.levels }))
-                .collect::<Vec<_>>(),
-            "fixed": self.fixed,
-            "situations": self.situations,
-            "analyses": self.analyses,
-            "solver": self.solver,
-            "threads": self.threads,
-        })
+            factors: self
+                .factors
+                .iter()
+                .map(|f| hunting_results::Factor {
+                    name: f.name.clone(),
+                    label: f.label.clone(),
+                    parameter: f.parameter.clone(),
+                    unit: f.unit.clone(),
+                    column: f.column,
+                    levels: f.levels.clone(),
+                })
+                .collect(),
+            cases: self
+                .cases
+                .iter()
+                .map(|c| hunting_results::Case {
+                    case: c.case,
+                    levels: c.levels.clone(),
+                })
+                .collect(),
+            fixed: self.fixed.clone(),
+            situations: self.situations.clone(),
+            analyses: self.analyses.clone(),
+            solver: self.solver.clone(),
+            threads: Some(self.threads),
+        }
+    }
+
+    /// [`Design::resolved`] as JSON (what the design hash of a job array is made of).
+    pub fn resolved_json(&self) -> serde_json::Value {
+        serde_json::to_value(self.resolved()).unwrap_or_default()
     }
 }
 

@@ -124,7 +124,10 @@ impl ResultsStore {
             move |source| DesignError::Write { path, source }
         };
         std::fs::create_dir_all(dir.join("detail")).map_err(write_err(dir))?;
-        write_json_atomic(&dir.join("design.resolved.json"), &design.resolved_json())?;
+        write_json_atomic(
+            &dir.join(hunting_results::RESOLVED_DESIGN),
+            &design.resolved(),
+        )?;
         let jobs_path = dir.join("jobs.jsonl");
         let jobs = open_jsonl_for_append(&jobs_path)?;
         Ok(Self {

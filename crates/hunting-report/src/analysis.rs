@@ -131,25 +131,34 @@ pub fn analyse(results: &Results) -> Result<Analysis, ReportError> {
     for analysis in &design.analyses {
         let mut per_situation = Vec::new();
         for s in &design.situations {
-            let col = response_column(&df, &names, &s.name, analysis).map_err(|source| {
-                ReportError::Table {
-                    path: results.dir.join("jobs.jsonl"),
-                    source,
-                }
-            })?;
+            let col =
+                response_column(&df, &names, &s.name, analysis.as_str()).map_err(|source| {
+                    ReportError::Table {
+                        path: results.dir.join("jobs.jsonl"),
+                        source,
+                    }
+                })?;
             let mut counts = Counts {
                 planned: col.cases.len(),
                 ..Counts::default()
             };
             for &c in &col.cases {
-                match results.response(c, &s.name, analysis) {
+                match results.response(c, &s.name, analysis.as_str()) {
                     Response::Critical { .. } => counts.numeric += 1,
                     Response::StableToLimit { .. } => counts.stable_to_limit += 1,
                     Response::Failed { .. } => counts.failed += 1,
                     Response::Missing => counts.missing += 1,
                 }
             }
-            let r = analyse_response(design, &col, orthogonal, analysis, &s.name, "km/h", counts);
+            let r = analyse_response(
+                design,
+                &col,
+                orthogonal,
+                analysis.as_str(),
+                &s.name,
+                "km/h",
+                counts,
+            );
             per_situation.push(col);
             responses.push(r);
         }
@@ -160,13 +169,19 @@ pub fn analyse(results: &Results) -> Result<Analysis, ReportError> {
             ..Counts::default()
         };
         signal_noise.push(analyse_response(
-            design, &sn, orthogonal, analysis, "S/N", "dB", counts,
+            design,
+            &sn,
+            orthogonal,
+            analysis.as_str(),
+            "S/N",
+            "dB",
+            counts,
         ));
         let this: Vec<&ResponseAnalysis> = responses
             .iter()
             .filter(|r| r.analysis == *analysis)
             .collect();
-        rankings.push(RankingComparison::new(analysis, &this));
+        rankings.push(RankingComparison::new(analysis.as_str(), &this));
     }
     Ok(Analysis {
         orthogonal,

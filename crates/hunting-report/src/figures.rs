@@ -97,12 +97,12 @@ pub fn draw_all(
     let categories: Vec<String> = (1..=d.factors.len()).map(|i| format!("{i}")).collect();
 
     for a in &d.analyses {
-        let word = analysis_word(a);
+        let word = analysis_word(a.as_str());
         // Figs. 5 and 10: range per factor, situations side by side.
         let groups = d
             .situations
             .iter()
-            .filter_map(|s| analysis.response(a, &s.name))
+            .filter_map(|s| analysis.response(a.as_str(), &s.name))
             .map(|r| {
                 (
                     format!("{} ({})", r.situation, short_label(d, &r.situation)),
@@ -131,7 +131,7 @@ pub fn draw_all(
             let series = d
                 .situations
                 .iter()
-                .filter_map(|s| analysis.response(a, &s.name))
+                .filter_map(|s| analysis.response(a.as_str(), &s.name))
                 .map(|r| Series {
                     label: format!("{} ({})", r.situation, short_label(d, &r.situation)),
                     points: r.factors[fi]
@@ -177,7 +177,7 @@ pub fn draw_all(
                     .filter_map(|c| {
                         Some((
                             c.case as f64,
-                            results.response(c.case, &s.name, a).speed_kmh()?,
+                            results.response(c.case, &s.name, a.as_str()).speed_kmh()?,
                         ))
                     })
                     .collect(),

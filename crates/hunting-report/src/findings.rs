@@ -175,7 +175,7 @@ impl Findings {
             let numbers = |s: &str| -> Vec<(usize, Option<f64>)> {
                 d.cases
                     .iter()
-                    .map(|c| (c.case, results.response(c.case, s, a).speed_kmh()))
+                    .map(|c| (c.case, results.response(c.case, s, a.as_str()).speed_kmh()))
                     .collect()
             };
             let reference_numbers = reference.as_deref().map(numbers);
@@ -201,10 +201,10 @@ impl Findings {
                     _ => None,
                 };
                 let counts = analysis
-                    .response(a, &s.name)
-                    .map_or_else(|| count(results, a, &s.name), |r| r.counts);
+                    .response(a.as_str(), &s.name)
+                    .map_or_else(|| count(results, a.as_str(), &s.name), |r| r.counts);
                 speeds.push(SpeedSummary {
-                    analysis: a.clone(),
+                    analysis: a.as_str().to_string(),
                     situation: s.name.clone(),
                     counts,
                     mean_kmh,

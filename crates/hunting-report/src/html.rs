@@ -76,7 +76,7 @@ fn page(results: &Results, analysis: &Analysis, findings: &Findings, figures: &[
                 p.sub {
                     "Design " code { (d.name) } ", " (d.array.name) ", " (d.cases.len()) " cases × "
                     (d.situations.len()) " situations (" (situations.join(", ")) ") × "
-                    (d.analyses.join(" and ")) " critical speed."
+                    (d.analyses.iter().map(|a| a.as_str()).collect::<Vec<_>>().join(" and ")) " critical speed."
                 }
                 div #load-check {}
                 nav {

@@ -17,59 +17,9 @@ use serde::Deserialize;
 
 use crate::ReportError;
 
-/// One factor of the design: its name, label, unit and level values (in the design's units).
-#[derive(Debug, Clone, Deserialize)]
-pub struct Factor {
-    pub name: String,
-    pub label: String,
-    #[serde(default)]
-    pub parameter: String,
-    pub unit: String,
-    #[serde(default)]
-    pub column: usize,
-    pub levels: Vec<f64>,
-}
-
-/// One run of the orthogonal array: its 1-based case number and 1-based level of every factor.
-#[derive(Debug, Clone, Deserialize)]
-pub struct Case {
-    pub case: usize,
-    pub levels: Vec<usize>,
-}
-
-/// An aerodynamic situation (the seed's A, B, C).
-#[derive(Debug, Clone, Deserialize)]
-pub struct Situation {
-    pub name: String,
-    pub label: String,
-    /// Crosswind speed in m/s; `None` means no aerodynamic load at all.
-    pub crosswind_ms: Option<f64>,
-}
-
-/// The orthogonal array the design uses.
-#[derive(Debug, Clone, Deserialize)]
-pub struct ArraySpec {
-    pub name: String,
-    pub runs: usize,
-    pub columns: Vec<usize>,
-}
-
-/// `design.resolved.json`.
-#[derive(Debug, Clone, Deserialize)]
-pub struct Design {
-    pub name: String,
-    #[serde(default)]
-    pub title: String,
-    pub array: ArraySpec,
-    pub factors: Vec<Factor>,
-    pub cases: Vec<Case>,
-    pub situations: Vec<Situation>,
-    pub analyses: Vec<String>,
-    #[serde(default)]
-    pub solver: serde_json::Value,
-    #[serde(default)]
-    pub threads: Option<usize>,
-}
+/// `design.resolved.json`, its factors, cases, situations and array: the results contract's
+/// types, as the runner wrote them.
+pub use hunting_results::{ArraySpec, Case, Factor, ResolvedDesign as Design, Situation};
 
 /// One vehicle parameter from the optional `vehicle.json`.
 #[derive(Debug, Clone, Deserialize)]
@@ -119,7 +69,7 @@ impl ConfirmRun {
 impl Results {
     /// Reads and validates `dir` (see `docs/results-format.md`).
     pub fn read(dir: &Path) -> Result<Results, ReportError> {
-        let design_path = dir.join("design.resolved.json");
+        let design_path = dir.join(hunting_results::RESOLVED_DESIGN);
         let design: Design = read_json(&design_path, "the resolved design")?;
         validate_design(&design, &design_path)?;
 

@@ -42,6 +42,7 @@ pub use record::{
     Analysis, FailureKind, JobFailure, JobMeta, JobOutput, JobRecord, JobResult, JobStatus,
     LineError, Response,
 };
+pub use resolved::{ArraySpec, Case, Factor, RESOLVED_DESIGN, ResolvedDesign, Situation};
 pub use table::{TableLayout, results_table, speed_column};
 pub use write::{write_frame_atomic, write_json_atomic, write_table_atomic, write_text_atomic};
 
@@ -53,6 +54,7 @@ pub mod linear;
 mod manifest;
 pub mod nonlinear;
 mod record;
+pub mod resolved;
 mod table;
 mod version;
 mod write;

@@ -402,3 +402,18 @@ fn a_partial_last_line_is_tolerated_and_left_in_place() {
     assert_eq!(after[before.len()], b'\n');
     assert_eq!(lines(tmp.path()).len(), 36 + 6);
 }
+
+#[test]
+fn the_resolved_design_on_disk_is_the_contracts_type_and_reads_back_whole() {
+    let design = parse(&small_design()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    go(&design, &Analytic::new(), tmp.path(), 2, false);
+    let text = std::fs::read_to_string(tmp.path().join(hunting_results::RESOLVED_DESIGN)).unwrap();
+    let back: hunting_results::ResolvedDesign = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, design.resolved());
+    // What the report needs from it: the array's rows as cases, the factors' SI levels.
+    assert_eq!(back.cases.len(), 9);
+    assert_eq!(back.factors[0].levels, vec![1.0e7, 1.2e7, 1.4e7]);
+    assert_eq!(back.analyses, vec![Analysis::Linear, Analysis::Nonlinear]);
+    assert_eq!(back.threads, Some(2));
+}

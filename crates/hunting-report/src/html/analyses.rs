@@ -52,7 +52,7 @@ pub(super) fn range_section(results: &Results, analysis: &Analysis, figures: &[F
                         tr {
                             td.l { (fi + 1) " " (f.label) }
                             @for s in &d.situations {
-                                @let r = analysis.response(a, &s.name).map(|r| &r.factors[fi]);
+                                @let r = analysis.response(a.as_str(), &s.name).map(|r| &r.factors[fi]);
                                 td { (fmt_opt(r.and_then(|r| r.range), 1)) }
                                 td { (rank(r.and_then(|r| r.rank))) }
                             }
@@ -60,7 +60,7 @@ pub(super) fn range_section(results: &Results, analysis: &Analysis, figures: &[F
                     }
                 }
                 @for s in &d.situations {
-                    @if let Some(r) = analysis.response(a, &s.name) { (balance_note(r)) }
+                    @if let Some(r) = analysis.response(a.as_str(), &s.name) { (balance_note(r)) }
                 }
                 @for f in figures_of(figures, &format!("range-{a}")) { (figure(f)) }
             }
@@ -88,7 +88,7 @@ pub(super) fn level_means_section(
                     }
                     @for (fi, f) in d.factors.iter().enumerate() {
                         @for s in &d.situations {
-                            @if let Some(r) = analysis.response(a, &s.name) {
+                            @if let Some(r) = analysis.response(a.as_str(), &s.name) {
                                 tr {
                                     td.l { (fi + 1) " " (f.label) }
                                     td { (s.name) }

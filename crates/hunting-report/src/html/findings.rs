@@ -218,7 +218,7 @@ fn speed_table(results: &Results, findings: &Findings) -> Markup {
                 tr {
                     th.l { (situation_label(results, &s.name)) }
                     @for a in &d.analyses {
-                        @match findings.speed(a, &s.name) {
+                        @match findings.speed(a.as_str(), &s.name) {
                             Some(sp) => (speed_cells(sp, reference)),
                             None => { td colspan="4" { "—" } }
                         }

@@ -21,7 +21,7 @@ pub(super) fn results_section(results: &Results) -> Markup {
     for c in &d.cases {
         for a in &d.analyses {
             for s in &d.situations {
-                match results.response(c.case, &s.name, a) {
+                match results.response(c.case, &s.name, a.as_str()) {
                     Response::Failed { error } => {
                         problems.push(format!("case {} {} {}: failed: {error}", c.case, s.name, a))
                     }
@@ -63,7 +63,7 @@ pub(super) fn results_section(results: &Results) -> Markup {
                         @for l in &c.levels { td { (l) } }
                         @for a in &d.analyses {
                             @for s in &d.situations {
-                                @let r = results.response(c.case, &s.name, a);
+                                @let r = results.response(c.case, &s.name, a.as_str());
                                 @let tip = match &r { Response::Failed { error } => Some(error.clone()), _ => None };
                                 td class=[cell_class(&r)] title=[tip] { (r.display()) }
                             }

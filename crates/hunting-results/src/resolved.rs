@@ -1,0 +1,97 @@
+//! `design.resolved.json`: the validated design as the run used it (docs/results-format.md):
+//! the array, the factors with their levels in SI units, the cases, the fixed parameters, the
+//! situations, the analyses and the resolved solver settings. The runner writes it at the
+//! start of a run (`hunting-design`'s `Design::resolved`); the report reads it to know what
+//! the records belong to. Fields a reader may miss in older files have defaults.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::record::Analysis;
+
+/// The file's name in a results directory.
+pub const RESOLVED_DESIGN: &str = "design.resolved.json";
+
+/// `design.resolved.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ResolvedDesign {
+    /// Short name.
+    pub name: String,
+    /// One-line title.
+    #[serde(default)]
+    pub title: String,
+    /// The orthogonal array.
+    pub array: ArraySpec,
+    /// The factors, in design order.
+    pub factors: Vec<Factor>,
+    /// One per row of the array.
+    pub cases: Vec<Case>,
+    /// Parameters set to the same value in every case, SI units.
+    #[serde(default)]
+    pub fixed: BTreeMap<String, f64>,
+    /// The situations, in design order.
+    pub situations: Vec<Situation>,
+    /// The analyses, linear before nonlinear.
+    pub analyses: Vec<Analysis>,
+    /// The resolved solver settings (every default filled in).
+    #[serde(default)]
+    pub solver: serde_json::Value,
+    /// Worker threads.
+    #[serde(default)]
+    pub threads: Option<usize>,
+}
+
+/// The orthogonal array a design uses.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ArraySpec {
+    /// e.g. `L49(7^8)`.
+    pub name: String,
+    /// Rows.
+    pub runs: usize,
+    /// The level count of each column.
+    pub columns: Vec<usize>,
+    /// The columns no factor uses, 1-based.
+    #[serde(default)]
+    pub unused_columns: Vec<usize>,
+}
+
+/// One factor: its name, label, the parameter it sets, unit, column and level values (SI).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Factor {
+    /// Identifier, the results table's column name.
+    pub name: String,
+    /// Human-readable label.
+    pub label: String,
+    /// The model parameter it sets.
+    #[serde(default)]
+    pub parameter: String,
+    /// SI unit of the levels.
+    pub unit: String,
+    /// The array column it occupies, 1-based.
+    #[serde(default)]
+    pub column: usize,
+    /// Level values, level 1 first.
+    pub levels: Vec<f64>,
+}
+
+/// One row of the array: its 1-based case number and the 1-based level of every factor.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Case {
+    /// Case number, 1-based.
+    pub case: usize,
+    /// Each factor's level, 1-based, in factor order.
+    pub levels: Vec<usize>,
+}
+
+/// An aerodynamic situation (the seed's A, B, C).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Situation {
+    /// Short name, e.g. `A`.
+    pub name: String,
+    /// Label for reports.
+    pub label: String,
+    /// Crosswind speed, m/s; `None` = no aerodynamic load at all, `Some(0.0)` = loads from
+    /// the running speed only.
+    pub crosswind_ms: Option<f64>,
+}
