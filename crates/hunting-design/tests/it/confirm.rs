@@ -47,22 +47,27 @@ impl Closed {
     }
 }
 
+/// The output of a closed-form job: linear `v` km/h, nonlinear 0.8 `v`.
+fn output(analysis: Analysis, v: f64) -> JobOutput {
+    let result = match analysis {
+        Analysis::Linear => JobResult::Linear(LinearRecord::critical(v, 1500.0)),
+        Analysis::Nonlinear => JobResult::Nonlinear(NonlinearRecord::critical(
+            0.8 * v,
+            NonlinearMethod::PathFollowing,
+        )),
+    };
+    JobOutput {
+        result,
+        detail: None,
+        stats: json!({}),
+    }
+}
+
 impl JobSolver for Closed {
     fn solve(&self, job: &JobInput, _: Option<&LinearRecord>) -> Result<JobOutput, JobFailure> {
         self.calls.fetch_add(1, Ordering::SeqCst);
         let v = self.linear(&job.parameters, job.situation.crosswind_ms);
-        let result = match job.analysis {
-            Analysis::Linear => JobResult::Linear(LinearRecord::critical(v, 1500.0)),
-            Analysis::Nonlinear => JobResult::Nonlinear(NonlinearRecord::critical(
-                0.8 * v,
-                NonlinearMethod::PathFollowing,
-            )),
-        };
-        Ok(JobOutput {
-            result,
-            detail: None,
-            stats: json!({}),
-        })
+        Ok(output(job.analysis, v))
     }
 }
 
@@ -80,18 +85,7 @@ impl JobSolver for Product {
             * (p["yaw_damper.damping"] / 2e5).powf(0.3)
             * (p["lateral_damper.damping"] / 1e5).powf(0.2)
             * (1.0 + job.situation.crosswind_ms.unwrap_or(0.0) / 100.0);
-        let result = match job.analysis {
-            Analysis::Linear => JobResult::Linear(LinearRecord::critical(v, 1500.0)),
-            Analysis::Nonlinear => JobResult::Nonlinear(NonlinearRecord::critical(
-                0.8 * v,
-                NonlinearMethod::PathFollowing,
-            )),
-        };
-        Ok(JobOutput {
-            result,
-            detail: None,
-            stats: json!({}),
-        })
+        Ok(output(job.analysis, v))
     }
 }
 
