@@ -82,23 +82,7 @@ impl KalkerShe {
         let fy = -f22 * creepages.lateral - f23 * creepages.spin;
         let mz = f23 * creepages.lateral - f33 * creepages.spin;
         let limit = self.material.friction * normal_force;
-        let resultant = (fx * fx + fy * fy).sqrt();
-        let scale = if resultant > 0.0 {
-            let u = resultant / limit;
-            let saturated = if u <= 3.0 {
-                limit * (u - u * u / 3.0 + u * u * u / 27.0)
-            } else {
-                limit
-            };
-            saturated / resultant
-        } else {
-            1.0
-        };
-        CreepForces {
-            longitudinal: scale * fx,
-            lateral: scale * fy,
-            spin_moment: scale * mz,
-        }
+        saturate(fx, fy, mz, limit)
     }
 
     /// Linear (unsaturated) Kalker forces, for comparison and for linear stability analysis.
@@ -135,8 +119,48 @@ impl CreepLaw for KalkerShe {
         if normal_force <= 0.0 || contact.curvature_sum <= 0.0 {
             return CreepForces::default();
         }
-        let ellipse = self.ellipse(normal_force, contact);
-        self.forces_on_ellipse(normal_force, ellipse, creepages)
+        // The formulas of `forces_on_ellipse`, re-associated so that little waits on the
+        // cube root (the longest chain of the right-hand side, issue 12): a/b = m/n and
+        // √(ab) = √(mn)·c do not depend on c = ∛(…), so the table lookup and the square
+        // root run beside it; ab = mn·c². Equal to `forces_on_ellipse` to rounding (test
+        // `the_short_chain_equals_the_ellipse_form`).
+        let (m, n) = (contact.hertz_rolling, contact.hertz_lateral);
+        let k = self.kalker.at(m, n); // scale-free: at(m c, n c) = at(m, n)
+        let mn = m * n;
+        let root_mn = mn.sqrt();
+        let limit = self.material.friction * normal_force;
+        let c = super::hertz::cube_root(self.hertz_factor * normal_force / contact.curvature_sum);
+        let gab = self.shear_modulus * mn * (c * c);
+        let f11 = gab * k.c11;
+        let f22 = gab * k.c22;
+        let f23 = gab * (root_mn * c) * k.c23;
+        let f33 = gab * (mn * (c * c)) * k.c33;
+        let fx = -f11 * creepages.longitudinal;
+        let fy = -f22 * creepages.lateral - f23 * creepages.spin;
+        let mz = f23 * creepages.lateral - f33 * creepages.spin;
+        saturate(fx, fy, mz, limit)
+    }
+}
+
+/// The Shen–Hedrick–Elkins saturation (seed Eqs. (6)–(9)) of the linear forces (fx, fy) and
+/// spin moment mz, limit = f N: with F = |(fx, fy)| and u = F/(fN), F' = fN (u − u²/3 + u³/27)
+/// for u ≤ 3, fN beyond; all three scaled by F'/F. For u ≤ 3, F'/F = 1 − u/3 + u²/27
+/// (F = fN u), which needs no division by F.
+#[inline]
+fn saturate(fx: f64, fy: f64, mz: f64, limit: f64) -> CreepForces {
+    let resultant = (fx * fx + fy * fy).sqrt();
+    let u = resultant / limit;
+    let scale = if u <= 3.0 {
+        1.0 + u * (u / 27.0 - 1.0 / 3.0)
+    } else if resultant > 0.0 {
+        limit / resultant
+    } else {
+        1.0 // no friction (limit 0) and no creep force
+    };
+    CreepForces {
+        longitudinal: scale * fx,
+        lateral: scale * fy,
+        spin_moment: scale * mz,
     }
 }
 
@@ -228,6 +252,41 @@ mod tests {
             ),
             CreepForces::default()
         );
+    }
+
+    /// `forces` (the short dependency chain) and `forces_on_ellipse` at the Hertz ellipse
+    /// are one formula, re-associated: equal to a few ulp (1e-14 relative: ~10 roundings),
+    /// from creep far below to far above saturation.
+    #[test]
+    fn the_short_chain_equals_the_ellipse_form() {
+        let law = KalkerShe::new(ContactMaterial::default());
+        let c = tread_contact();
+        for n in [1e3, 60e3, 150e3] {
+            for (x, y, phi) in [
+                (1e-5, -2e-5, 1e-4),
+                (1e-3, 2e-3, -0.05),
+                (0.2, -0.1, 1.0),
+                (0.0, 0.0, 0.0),
+            ] {
+                let s = Creepages {
+                    longitudinal: x,
+                    lateral: y,
+                    spin: phi,
+                };
+                let short = law.forces(n, &c, &s);
+                let long = law.forces_on_ellipse(n, law.ellipse(n, &c), &s);
+                for (a, b) in [
+                    (short.longitudinal, long.longitudinal),
+                    (short.lateral, long.lateral),
+                    (short.spin_moment, long.spin_moment),
+                ] {
+                    assert!(
+                        (a - b).abs() <= 1e-14 * b.abs().max(1e-300),
+                        "{n} {x} {y} {phi}: {a} vs {b}"
+                    );
+                }
+            }
+        }
     }
 
     /// The creep curve of wheel-rail.md §5 (a = 6.304 mm, b = 12.61 mm, N = 106.7 kN, G = 82 GPa, ν = 0.28, μ = 0.33).
