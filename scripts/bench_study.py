@@ -2,8 +2,8 @@
 """Benchmark of a whole study (`just bench-study`): runs a design (default designs/l49.json)
 with the release binary in a temporary folder and prints
 
-- the wall time of `hunting run --report` and its peak resident memory (the child's
-  ru_maxrss, which on Linux is the peak RSS of the largest process waited for);
+- the wall time of `hunting run --report` and its peak resident memory (ru_maxrss of that
+  process, from `wait4`);
 - the time per job by analysis and situation, median and max (each job runs on one
   worker thread, so its wall time is its CPU time unless the machine is oversubscribed);
 - the 1- versus 2-thread speed-up of the design's linear half, and whether the two
@@ -28,17 +28,20 @@ BIN = ROOT / "target" / "release" / "hunting"
 
 
 def run(args, log: pathlib.Path):
-    """Runs the binary (its output to `log`); returns (wall seconds, peak RSS of the
-    children in MiB so far)."""
+    """Runs the binary (its output to `log`); returns (wall seconds, peak RSS of this run in
+    MiB). The peak is the run's own (`wait4` on its pid), not RUSAGE_CHILDREN, which would
+    also hold the `cargo build` that ran before it (rustc's peak: 545 MiB read as the
+    study's before this was fixed)."""
     t = time.perf_counter()
     with open(log, "w") as out:
-        done = subprocess.run([str(BIN), *args], stdout=out, stderr=subprocess.STDOUT)
+        child = subprocess.Popen([str(BIN), *args], stdout=out, stderr=subprocess.STDOUT)
+        _, status, usage = os.wait4(child.pid, 0)
+        child.returncode = os.waitstatus_to_exitcode(status)
     wall = time.perf_counter() - t
-    if done.returncode not in (0, 1):  # 1: some jobs failed, reported below
-        sys.exit(f"hunting {' '.join(args)} exited with {done.returncode}:\n"
+    if child.returncode not in (0, 1):  # 1: some jobs failed, reported below
+        sys.exit(f"hunting {' '.join(args)} exited with {child.returncode}:\n"
                  + "\n".join(log.read_text().splitlines()[-20:]))
-    rss = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
-    return wall, rss
+    return wall, usage.ru_maxrss / 1024
 
 
 def jobs(results: pathlib.Path):
@@ -60,8 +63,12 @@ def main():
             tmp / "study.log",
         )
         records = jobs(tmp / "results" / name)
-        print(f"study {design_path.name}: {len(records)} jobs, {wall:.1f} s wall on 2 threads "
-              f"(report included), peak RSS {rss:.0f} MiB")
+        confirm = tmp / "results" / name / "confirm.jsonl"
+        confirmed = len([l for l in confirm.read_text().splitlines() if l.strip()]) \
+            if confirm.exists() else 0
+        print(f"study {design_path.name}: {len(records)} jobs"
+              + (f" and {confirmed} confirmation jobs" if confirmed else "")
+              + f", {wall:.1f} s wall on 2 threads (report included), peak RSS {rss:.0f} MiB")
         failed = [r["job_id"] for r in records if r["status"] != "ok"]
         if failed:
             print(f"  {len(failed)} jobs failed: {', '.join(failed[:10])}")
