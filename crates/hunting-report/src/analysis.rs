@@ -179,7 +179,7 @@ pub fn analyse(results: &Results) -> Result<Analysis, ReportError> {
         ));
         let this: Vec<&ResponseAnalysis> = responses
             .iter()
-            .filter(|r| r.analysis == *analysis)
+            .filter(|r| r.analysis == analysis.as_str())
             .collect();
         rankings.push(RankingComparison::new(analysis.as_str(), &this));
     }

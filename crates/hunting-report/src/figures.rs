@@ -66,7 +66,7 @@ fn analysis_word(a: &str) -> &str {
 /// (falling back to the first with any linear detail).
 pub fn root_locus_case(results: &Results) -> Option<usize> {
     let d = &results.design;
-    if !d.analyses.iter().any(|a| a == "linear") {
+    if !d.analyses.contains(&hunting_results::Analysis::Linear) {
         return None;
     }
     let has = |c: usize, s: &str| {
@@ -204,7 +204,7 @@ pub fn draw_all(
     if let Some(case) = root_locus_case(results) {
         figs.extend(linear_detail_figures(results, case, dir)?);
     }
-    if d.analyses.iter().any(|a| a == "nonlinear") {
+    if d.analyses.contains(&hunting_results::Analysis::Nonlinear) {
         for c in &d.cases {
             if let Some(f) = bifurcation_figure(results, c.case, dir)? {
                 figs.push(f);

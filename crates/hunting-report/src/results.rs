@@ -246,7 +246,7 @@ fn read_confirm(dir: &Path, design: &Design) -> Result<Option<ConfirmRun>, Repor
     for (i, t) in plan.targets.iter().enumerate() {
         let at = |field: &str| format!("targets[{i}].{field}");
         if !design.situations.iter().any(|s| s.name == t.situation)
-            || !design.analyses.iter().any(|a| a == t.analysis.as_str())
+            || !design.analyses.contains(&t.analysis)
         {
             return Err(invalid(
                 &plan_path,
@@ -272,7 +272,7 @@ fn read_confirm(dir: &Path, design: &Design) -> Result<Option<ConfirmRun>, Repor
     }
     for (i, t) in plan.signal_noise.iter().enumerate() {
         let at = |field: &str| format!("signal_noise[{i}].{field}");
-        if !design.analyses.iter().any(|a| a == t.analysis.as_str()) {
+        if !design.analyses.contains(&t.analysis) {
             return Err(invalid(
                 &plan_path,
                 at("analysis"),
@@ -357,7 +357,7 @@ fn validate_job(
             ),
         ));
     }
-    if !design.analyses.iter().any(|a| a == job.analysis.as_str()) {
+    if !design.analyses.contains(&job.analysis) {
         return Err(invalid(
             path,
             at("analysis"),

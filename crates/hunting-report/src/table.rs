@@ -7,7 +7,7 @@
 
 use std::path::Path;
 
-use hunting_results::{Analysis, TableLayout, results_table, write_table_atomic};
+use hunting_results::{TableLayout, results_table, write_table_atomic};
 use polars::prelude::*;
 
 use crate::ReportError;
@@ -18,17 +18,6 @@ pub fn speed_column(analysis: &str) -> String {
     format!("{analysis}_critical_speed_kmh")
 }
 
-/// The design's analyses as the contract names them (unknown words are left out: the
-/// design's validation names them).
-fn analyses(results: &Results) -> Vec<Analysis> {
-    results
-        .design
-        .analyses
-        .iter()
-        .filter_map(|a| Analysis::ALL.into_iter().find(|k| k.as_str() == a))
-        .collect()
-}
-
 /// Builds the run table: the same builder, and so the same columns, as the runner's
 /// `results/<design>/table.csv`.
 pub fn run_table(results: &Results) -> Result<DataFrame, ReportError> {
@@ -37,7 +26,7 @@ pub fn run_table(results: &Results) -> Result<DataFrame, ReportError> {
         factors: d.factors.iter().map(|f| f.name.clone()).collect(),
         cases: d.cases.iter().map(|c| (c.case, c.levels.clone())).collect(),
         situations: d.situations.iter().map(|s| s.name.clone()).collect(),
-        analyses: analyses(results),
+        analyses: d.analyses.clone(),
     };
     results_table(&layout, results.jobs.values()).map_err(|source| ReportError::Table {
         path: results.dir.join("jobs.jsonl"),

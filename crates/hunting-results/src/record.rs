@@ -43,36 +43,6 @@ impl std::fmt::Display for Analysis {
     }
 }
 
-impl PartialEq<str> for Analysis {
-    fn eq(&self, other: &str) -> bool {
-        self.as_str() == other
-    }
-}
-
-impl PartialEq<&str> for Analysis {
-    fn eq(&self, other: &&str) -> bool {
-        self.as_str() == *other
-    }
-}
-
-impl PartialEq<String> for Analysis {
-    fn eq(&self, other: &String) -> bool {
-        self.as_str() == other
-    }
-}
-
-impl PartialEq<Analysis> for String {
-    fn eq(&self, other: &Analysis) -> bool {
-        self == other.as_str()
-    }
-}
-
-impl PartialEq<Analysis> for str {
-    fn eq(&self, other: &Analysis) -> bool {
-        self == other.as_str()
-    }
-}
-
 /// Whether a job succeeded.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]

@@ -123,7 +123,7 @@ fn lead(results: &Results, findings: &Findings) -> Markup {
             findings
                 .speeds
                 .iter()
-                .filter(|s| s.analysis == *a)
+                .filter(|s| s.analysis == a.as_str())
                 .filter_map(|s| {
                     s.lowest
                         .map(|l| (s.analysis.as_str(), s.situation.as_str(), l))

@@ -97,7 +97,7 @@ struct MethodCounts {
 /// shooting (and by how much), per situation; shooting failures listed.
 pub(super) fn methods_section(results: &Results) -> Markup {
     let d = &results.design;
-    if !d.analyses.iter().any(|a| a == "nonlinear") {
+    if !d.analyses.contains(&hunting_results::Analysis::Nonlinear) {
         return html! {};
     }
     let mut failures = Vec::new();
