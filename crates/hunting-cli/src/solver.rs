@@ -7,14 +7,18 @@
 //!   "linear":    { "speed_min_kmh": 50, "speed_max_kmh": 1600, "speed_step_kmh": 10, "tolerance_kmh": 0.1 },
 //!   "nonlinear": { "step_kmh": 10, "resolution_kmh": 1, "min_speed_kmh": 50, "max_speed_kmh": 1500,
 //!                  "start_speed_kmh": null, "start_margin": 0.05, "disturbance_mm": 8,
-//!                  "integrator": { "rtol": 1e-6, "atol": 1e-8 }, "classify": { "settle_time": 3 },
+//!                  "integrator": { "rtol": 1e-4, "atol": 1e-8 }, "classify": { "settle_time": 3 },
 //!                  "refine": "by_trend", "shooting": { "integrator": { "rtol": 1e-8 } } } }
 //! ```
 //! `refine` says when the path-following fold is refined by shooting and continuation
 //! (`refine_by_shooting`): `by_trend` (default) when a run at the bracket needed the
 //! end-of-time trend rule, `always`, or `never`; `shooting` holds `ShootingSettings` (SI).
 //! Defaults are those of `LinearSettings::default()` / `NonlinearSettings::default()` in the
-//! dynamics crate, which document their reasons.
+//! dynamics crate, which document their reasons. An `integrator` object may name only some of
+//! its keys (`method`, `rtol`, `atol`, `max_step`, `max_steps`, `sample_interval`); the others
+//! keep the defaults of the analysis it belongs to: path following's (rtol 1e-4, atol 1e-8)
+//! under `nonlinear`, shooting's (rtol 1e-7, atol 1e-10) under `nonlinear.shooting`, not the
+//! general `IntegratorSettings::default()`.
 
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
@@ -25,7 +29,7 @@ use hunting_dynamics::contact::ContactTable;
 use hunting_dynamics::cooperrider::RsgeoTable;
 use hunting_dynamics::linear::with_crossing_mode;
 use hunting_dynamics::nonlinear::{
-    ClassifySettings, CriticalSpeedSettings, IntegratorSettings, NonlinearSettings, Refine,
+    ClassifySettings, CriticalSpeedSettings, IntegratorSettings, Method, NonlinearSettings, Refine,
     SearchSettings, ShootingSettings, critical_speed,
 };
 use hunting_dynamics::vehicle::WheelRailParams;
@@ -78,11 +82,42 @@ pub struct NonlinearSpec {
     pub start_speed_kmh: Option<f64>,
     pub start_margin: Option<f64>,
     pub disturbance_mm: Option<f64>,
-    pub integrator: Option<IntegratorSettings>,
+    pub integrator: Option<IntegratorSpec>,
     pub classify: Option<ClassifySettings>,
     pub refine: Option<Refine>,
     pub shooting: Option<ShootingSettings>,
     pub search: Option<SearchSpec>,
+    /// `shooting.integrator`, taken out of `shooting` before it is read (`SolverSpec::from_value`)
+    /// so that the keys it leaves out keep shooting's defaults.
+    #[serde(skip)]
+    pub shooting_integrator: Option<IntegratorSpec>,
+}
+
+/// An integrator object at the edge: every key optional, the rest from the analysis's
+/// defaults (module docs).
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntegratorSpec {
+    pub method: Option<Method>,
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    pub max_step: Option<f64>,
+    pub max_steps: Option<usize>,
+    pub sample_interval: Option<f64>,
+}
+
+impl IntegratorSpec {
+    /// `base` with the keys this object names.
+    fn over(&self, base: &IntegratorSettings) -> IntegratorSettings {
+        IntegratorSettings {
+            method: self.method.unwrap_or(base.method),
+            rtol: self.rtol.unwrap_or(base.rtol),
+            atol: self.atol.unwrap_or(base.atol),
+            max_step: self.max_step.unwrap_or(base.max_step),
+            max_steps: self.max_steps.unwrap_or(base.max_steps),
+            sample_interval: self.sample_interval.unwrap_or(base.sample_interval),
+        }
+    }
 }
 
 /// The multi-start search at the edge (km/h, mm); see `SearchSettings` for the defaults.
@@ -134,7 +169,19 @@ impl SolverSpec {
         if value.is_null() {
             return Ok(SolverSpec::default());
         }
-        serde_json::from_value(value.clone()).context(
+        let mut value = value.clone();
+        let shooting_integrator = match value
+            .pointer_mut("/nonlinear/shooting")
+            .and_then(Value::as_object_mut)
+            .and_then(|shooting| shooting.remove("integrator"))
+        {
+            Some(v) => Some(serde_json::from_value::<IntegratorSpec>(v).context(
+                "field `solver.nonlinear.shooting.integrator`: expected { method?: \"dopri5\" | \
+                 \"dop853\", rtol?, atol?, max_step?, max_steps?, sample_interval? }",
+            )?),
+            None => None,
+        };
+        let mut spec: SolverSpec = serde_json::from_value(value).context(
             "field `solver`: expected { vehicle?, linear?: {speed_min_kmh, speed_max_kmh, \
              speed_step_kmh, max_speed_step_kmh, step_safety, scan_past_crossing_kmh, \
              tolerance_kmh}, nonlinear?: {step_kmh, resolution_kmh, min_speed_kmh, \
@@ -142,7 +189,9 @@ impl SolverSpec {
              refine: \"by_trend\" | \"always\" | \"never\", shooting, search: {start_factors, \
              start_speeds_kmh, amplitudes_mm, same_attractor_tolerance, attractor_max_time, \
              cross_check_offset_kmh, cross_check_time}} }",
-        )
+        )?;
+        spec.nonlinear.shooting_integrator = shooting_integrator;
+        Ok(spec)
     }
 
     pub fn linear_settings(&self) -> LinearSettings {
@@ -166,7 +215,10 @@ impl SolverSpec {
         let d = NonlinearSettings::default();
         let n = &self.nonlinear;
         NonlinearSettings {
-            integrator: n.integrator.clone().unwrap_or(d.integrator.clone()),
+            integrator: n
+                .integrator
+                .as_ref()
+                .map_or(d.integrator.clone(), |i| i.over(&d.integrator)),
             classify: n.classify.clone().unwrap_or(d.classify.clone()),
             start_parameter: n.start_speed_kmh.map(|v| v * KMH).or(d.start_parameter),
             start_margin: n.start_margin.unwrap_or(d.start_margin),
@@ -186,6 +238,9 @@ impl SolverSpec {
     /// stopped at the path-following range's lowest speed.
     pub fn shooting_settings(&self) -> ShootingSettings {
         let mut s = self.nonlinear.shooting.clone().unwrap_or_default();
+        if let Some(i) = &self.nonlinear.shooting_integrator {
+            s.integrator = i.over(&ShootingSettings::default().integrator);
+        }
         if s.min_parameter == f64::NEG_INFINITY {
             s.min_parameter = self.nonlinear_settings().min_parameter;
         }
@@ -425,5 +480,47 @@ mod tests {
         let spec =
             SolverSpec::from_value(&json!({ "nonlinear": { "min_speed_kmh": 72 } })).unwrap();
         assert!((spec.shooting_settings().min_parameter - 20.0).abs() < 1e-12);
+    }
+
+    /// An integrator object that names some keys keeps the others from its own analysis's
+    /// defaults: path following's under `nonlinear`, shooting's under `nonlinear.shooting`
+    /// (before, a shooting `{"rtol": 1e-8}` silently took the general atol 1e-8 for
+    /// shooting's 1e-10).
+    #[test]
+    fn a_partial_integrator_keeps_the_defaults_of_its_analysis() {
+        let path = NonlinearSettings::default().integrator;
+        let shooting = ShootingSettings::default().integrator;
+        assert_ne!(path.rtol, IntegratorSettings::default().rtol);
+        assert_ne!(shooting.atol, IntegratorSettings::default().atol);
+        let spec = SolverSpec::from_value(&json!({ "nonlinear": {
+            "integrator": { "atol": 1e-9 },
+            "shooting": { "integrator": { "rtol": 1e-8 }, "fd_step": 2e-7 } } }))
+        .unwrap();
+        let n = spec.nonlinear_settings().integrator;
+        assert_eq!((n.rtol, n.atol), (path.rtol, 1e-9));
+        assert_eq!(n.sample_interval, path.sample_interval);
+        let s = spec.shooting_settings();
+        assert_eq!(
+            (s.integrator.rtol, s.integrator.atol),
+            (1e-8, shooting.atol)
+        );
+        assert_eq!(s.fd_step, 2e-7);
+        // Nothing given: the analyses' own defaults.
+        let none = SolverSpec::from_value(&json!({})).unwrap();
+        assert_eq!(none.nonlinear_settings().integrator, path);
+        assert_eq!(none.shooting_settings().integrator, shooting);
+        // An unknown key is refused with the field named.
+        let err = SolverSpec::from_value(&json!({ "nonlinear": {
+            "shooting": { "integrator": { "rtoll": 1e-8 } } } }))
+        .unwrap_err();
+        let msg = format!("{err:#}");
+        assert!(
+            msg.contains("solver.nonlinear.shooting.integrator") && msg.contains("rtoll"),
+            "{msg}"
+        );
+        let err =
+            SolverSpec::from_value(&json!({ "nonlinear": { "integrator": { "rtoll": 1e-8 } } }))
+                .unwrap_err();
+        assert!(format!("{err:#}").contains("rtoll"), "{err:#}");
     }
 }

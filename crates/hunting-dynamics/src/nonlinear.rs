@@ -68,6 +68,17 @@
 //! stiffness ratio, and DOPRI5 is the cheaper of the two explicit methods.
 //! All three runs gave the same critical speed, 250.26 km/h.
 //!
+//! Measured again in issue 12 on today's car (default car, B, the whole search of
+//! `critical_speed`, 629 s simulated): the accepted steps barely follow the tolerance
+//! (82.9 k at rtol 1e-4, 105.0 k at 1e-5, 120.6 k at 1e-6, 125.4 k at 1e-7; steps ≈ 5 ms),
+//! and 18–22 % of the attempted steps are rejected, yet the Jacobian's fastest eigenvalue
+//! along the cycle is −245 s⁻¹ (the lateral damper's series node, k/c = 292 s⁻¹), which
+//! would let DOPRI5 take ≈ 13 ms; the error of the rejected steps lies in the wheelsets'
+//! yaw velocities (70 %). Neither the contact table's knot spacing (0.01, 0.05 or 0.2 mm:
+//! within 9 % the same steps) nor DOP853 (fewer accepted steps, a third rejected, 1.6×
+//! the rhs evaluations) changes that; what limits the step is not settled. The classified
+//! runs use rtol 1e-4 ([`IntegratorSettings::classification`]).
+//!
 //! [`DynamicsError`]: crate::DynamicsError
 
 pub use car::{

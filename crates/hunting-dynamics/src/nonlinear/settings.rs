@@ -68,6 +68,32 @@ impl Default for IntegratorSettings {
 }
 
 impl IntegratorSettings {
+    /// The integrator of the runs that path following and the search classify: the
+    /// defaults with rtol 1e-4.
+    ///
+    /// Why looser than the default: a run is only classified (a steady amplitude to
+    /// `steady_tolerance` = 2e-3, a decay to `decay_fraction` = 5 %, two runs on one
+    /// attractor to `same_attractor_tolerance` = 15 %) and hands its last state to the
+    /// next run or to shooting, which converges it to its own Newton tolerance. rtol
+    /// 1e-4 keeps the amplitude 20× finer than the tightest of those criteria; atol
+    /// stays 1e-8 (10 nm against amplitudes of mm). The step is accuracy-limited here
+    /// (steps ∝ tolerance^(−1/5); the fastest eigenvalue of the Jacobian, −245 s⁻¹ at the
+    /// lateral damper's series node, allows 13 ms against the ≈ 5 ms taken).
+    /// Measured (issue 12, `hunting run designs/l49.json`, 294 jobs and 20 confirmation
+    /// jobs, against rtol 1e-6): the search's rhs evaluations fall by a third (default
+    /// car B: 1.00e6 → 0.69e6); every adopted critical speed within 0.07 km/h, by the
+    /// same method on the same branch (pattern and flange contact); every search found
+    /// the same runs, cycles, decays, derailments and branches, except in one
+    /// confirmation job, where two upper-start cycles that both join the adopted branch
+    /// fell together. Path following's own bracket moved in one job (case 36 A, decided
+    /// by the trend rule both times; the adopted shooting fold is unchanged).
+    pub fn classification() -> Self {
+        Self {
+            rtol: 1e-4,
+            ..Self::default()
+        }
+    }
+
     /// Checks the ranges of every field.
     pub fn validate(&self) -> Result<(), DynamicsError> {
         positive("integrator.rtol", self.rtol)?;
@@ -167,6 +193,8 @@ impl ClassifySettings {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct NonlinearSettings {
+    /// Integrator of every classified run (brute force, path following, cross-check).
+    /// Default [`IntegratorSettings::classification`]: rtol 1e-4, atol 1e-8.
     pub integrator: IntegratorSettings,
     pub classify: ClassifySettings,
     /// Parameter at which the limit cycle is first sought. `None`: for the car,
@@ -203,7 +231,7 @@ pub struct NonlinearSettings {
 impl Default for NonlinearSettings {
     fn default() -> Self {
         Self {
-            integrator: IntegratorSettings::default(),
+            integrator: IntegratorSettings::classification(),
             classify: ClassifySettings::default(),
             start_parameter: None,
             start_margin: 0.05,

@@ -3,7 +3,8 @@
 //! fixed 10 km/h scan with bisection; shooting with Broyden-updated chord matrices and
 //! multipliers at every 4th orbit against multipliers everywhere and the plain chord.
 //! The old values are frozen in `tests/data/equivalence/before-issue-12.jsonl`
-//! (`tests/data/README.md` says how they were made).
+//! (`tests/data/README.md` says how they were made). The classified runs' tolerance (rtol
+//! 1e-4 now, 1e-6 before) stays a setting, so that comparison runs both live.
 //!
 //! Tolerances are the issue's equivalence targets: 0.1 km/h for the linear critical speed
 //! (the search tolerance of both methods: each brackets the crossing to 0.1 km/h) and
@@ -11,7 +12,10 @@
 //! tolerance; they differ in the continuation points, hence in the quadratic that locates
 //! the fold between them).
 
-use hunting_dynamics::nonlinear::{CarSystem, ShootingSettings, fold_from_hopf};
+use hunting_dynamics::nonlinear::{
+    CarSystem, CriticalSpeedSettings, IntegratorSettings, NonlinearAnalysis, NonlinearSettings,
+    ShootingSettings, critical_speed, fold_from_hopf,
+};
 use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
 use serde::Deserialize;
 
@@ -143,5 +147,88 @@ fn shooting_gives_the_old_folds_of_the_other_cases() {
         (49, "C"),
     ] {
         check_fold(case, situation);
+    }
+}
+
+/// The whole nonlinear analysis (search, shooting, cross-check) with the classified runs at
+/// their old tolerance, rtol 1e-6, and at today's default, rtol 1e-4
+/// (`IntegratorSettings::classification`).
+fn both_tolerances(case: u32, situation: &str) -> (NonlinearAnalysis, NonlinearAnalysis) {
+    let car = car(case, situation);
+    let vc = linear_critical_speed(&car, &LinearSettings::default())
+        .expect("linear")
+        .outcome
+        .critical_speed();
+    let new = CriticalSpeedSettings::default();
+    let old = CriticalSpeedSettings {
+        nonlinear: NonlinearSettings {
+            integrator: IntegratorSettings::default(),
+            ..new.nonlinear.clone()
+        },
+        ..new.clone()
+    };
+    assert_eq!(old.nonlinear.integrator.rtol, 1e-6);
+    assert_eq!(new.nonlinear.integrator.rtol, 1e-4);
+    let run = |s: &CriticalSpeedSettings| critical_speed(&car, vc, s).expect("nonlinear analysis");
+    (run(&old), run(&new))
+}
+
+/// Same method, same adopted branch (start pattern and flange contact), the same runs'
+/// outcomes, and the critical speed within the issue's 0.5 km/h.
+fn check_tolerance(case: u32, situation: &str) {
+    let (old, new) = both_tolerances(case, situation);
+    let (v_old, m_old) = old.critical().expect("a critical speed before");
+    let (v_new, m_new) = new.critical().expect("a critical speed now");
+    let what = format!(
+        "case {case} {situation}: {:.3} km/h ({m_new:?}) now, {:.3} km/h ({m_old:?}) before",
+        v_new * 3.6,
+        v_old * 3.6
+    );
+    assert_eq!(m_old, m_new, "{what}");
+    assert!((v_new - v_old).abs() * 3.6 < 0.5, "{what}");
+    let (s_old, s_new) = (old.search.expect("search"), new.search.expect("search"));
+    let adopted = |s: &hunting_dynamics::nonlinear::SearchResult| {
+        let b = &s.branches[s.adopted.expect("an adopted branch")];
+        let a = &s.attractors[b.attractor];
+        (
+            a.pattern.clone(),
+            a.parameter,
+            a.start_amplitude,
+            a.flange_contact,
+        )
+    };
+    assert_eq!(adopted(&s_old), adopted(&s_new), "{what}");
+    let kinds = |s: &hunting_dynamics::nonlinear::SearchResult| {
+        s.attractors
+            .iter()
+            .map(|a| std::mem::discriminant(&a.kind))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(kinds(&s_old), kinds(&s_new), "{what}");
+    eprintln!(
+        "{what}; search rhs {} before, {} now",
+        s_old.stats.rhs_evaluations, s_new.stats.rhs_evaluations
+    );
+}
+
+#[test]
+fn the_looser_run_tolerance_gives_the_old_critical_speed_in_situation_b() {
+    check_tolerance(25, "B");
+}
+
+#[test]
+#[ignore = "≈ a minute: eight more nonlinear analyses, twice each"]
+fn the_looser_run_tolerance_gives_the_old_critical_speeds_of_the_other_cases() {
+    for (case, situation) in [
+        (1, "A"),
+        (1, "B"),
+        (1, "C"),
+        (25, "A"),
+        (25, "C"),
+        (49, "A"),
+        (49, "B"),
+        (49, "C"),
+    ] {
+        check_tolerance(case, situation);
     }
 }
