@@ -220,10 +220,10 @@ impl Car {
     /// Whether any wheel touches its rail on the flange in state `x`.
     pub fn flange_contact(&self, x: &[f64]) -> bool {
         (0..4).any(|i| {
-            let c = self
+            let [left, right] = self
                 .geometry
-                .at(x.get(state::wheelset_lateral(i)).copied().unwrap_or(0.0));
-            c.left.on_flange || c.right.on_flange
+                .on_flange(x.get(state::wheelset_lateral(i)).copied().unwrap_or(0.0));
+            left || right
         })
     }
 

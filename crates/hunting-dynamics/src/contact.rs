@@ -127,6 +127,14 @@ pub trait ContactGeometry: Send + Sync + std::fmt::Debug {
             (plus.roll - minus.roll) / (2.0 * H),
         )
     }
+    /// Whether the left and the right wheel touch on the flange at `y`
+    /// ([`WheelContact::on_flange`] of [`ContactGeometry::at`]). The classifier asks this at
+    /// every sample of every run; a table answers from the two contact-angle cubics
+    /// alone, the same numbers as `at`.
+    fn on_flange(&self, y: f64) -> [bool; 2] {
+        let c = self.at(y);
+        [c.left.on_flange, c.right.on_flange]
+    }
     /// Range of lateral displacement (y_min, y_max), m, over which the geometry is
     /// defined: a wheelset beyond it has climbed past the tabulated flange (a
     /// derailment criterion, `car::Derailment`). `None`: defined for every y.

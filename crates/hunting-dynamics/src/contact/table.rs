@@ -467,6 +467,16 @@ impl ContactGeometry for ContactTable {
         evaluate(piece, t)
     }
 
+    /// The contact angles' cubics only (indices 1 and 11 of `pack`), as `evaluate` computes them.
+    #[inline]
+    fn on_flange(&self, y: f64) -> [bool; 2] {
+        let (piece, t, _) = self.piece(y);
+        [1, 11].map(|i| {
+            let c = &piece.coefficients[i];
+            c[0] + t * (c[1] + t * (c[2] + t * c[3])) > std::f64::consts::FRAC_PI_4
+        })
+    }
+
     fn nominal_radius(&self) -> f64 {
         self.nominal_radius
     }

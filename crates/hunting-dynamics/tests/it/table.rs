@@ -81,3 +81,28 @@ fn the_table_does_not_depend_on_the_number_of_threads() {
         assert_eq!(one.at(y), two.at(y), "y = {y}");
     }
 }
+
+/// The table's quick flange test (two cubics) answers as its full lookup does, everywhere:
+/// on the tread, at the jumps to the flange root (±1e-9 m around each), on the flange and
+/// beyond the range; and the flanges are reached (so the comparison covers both answers).
+#[test]
+fn the_quick_flange_test_agrees_with_the_full_lookup() {
+    let table = ContactTable::lma_60e1(&TrackGeometry::default()).unwrap();
+    let mut ys: Vec<f64> = (-4400..=4400).map(|i| i as f64 * 5e-6).collect();
+    for j in table.jumps() {
+        ys.extend([-1e-9, 0.0, 1e-9].map(|d| j.lateral_displacement + d));
+    }
+    let mut flange = [false; 2];
+    for y in ys {
+        let c = table.at(y);
+        let full = [c.left.on_flange, c.right.on_flange];
+        assert_eq!(table.on_flange(y), full, "y = {y:e} m");
+        flange[0] |= full[0];
+        flange[1] |= full[1];
+    }
+    assert_eq!(
+        flange,
+        [true, true],
+        "both flanges are reached within ±22 mm"
+    );
+}
