@@ -34,6 +34,13 @@ pub trait JobSolver: Sync {
     /// when the job is nonlinear and the linear job succeeded (`None` otherwise).
     fn solve(&self, job: &JobInput, linear: Option<&LinearRecord>)
     -> Result<JobOutput, JobFailure>;
+
+    /// Work that every job needs, done once before the first job starts, on the run's
+    /// thread pool so that it can use all its threads (for the CLI's solver: the base
+    /// vehicle's contact table, which the first job would otherwise build on one thread
+    /// while the other workers wait for it). A failure is left for the jobs to report.
+    /// Default: nothing.
+    fn warm_up(&self) {}
 }
 
 /// A planned job with its input hash.

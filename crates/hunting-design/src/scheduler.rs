@@ -18,7 +18,9 @@ use crate::design::Design;
 use crate::error::DesignError;
 use crate::job::{Chain, JobSolver, PlannedJob, plan};
 use crate::shard::{ShardHeader, read_shard, shard_path};
-use crate::store::{ExistingRecords, ResultsStore, RunMode, now, prepare_results_dir};
+use crate::store::{
+    ExistingRecords, ResultsStore, RunMode, now, prepare_results_dir, write_detail,
+};
 use hunting_results::{
     Analysis, CONFIRM_JOURNAL, ConfirmPlan, FORMAT_VERSION, FailureKind, JobCounts, JobFailure,
     JobMeta, JobOutput, JobRecord, JobResult, JobStatus, LinearRecord, Manifest,
@@ -430,6 +432,7 @@ fn execute(
     progress: &dyn Progress,
     kept: &(dyn Fn(&PlannedJob) -> Option<JobRecord> + Sync),
 ) -> Result<(BTreeMap<String, JobRecord>, ResultsStore), DesignError> {
+    let detail_dir = store.detail_dir();
     let store = Mutex::new(store);
     let records = Mutex::new(BTreeMap::new());
     let store_error = Mutex::new(None::<DesignError>);
@@ -439,13 +442,26 @@ fn execute(
         .build()
         .map_err(|source| DesignError::ThreadPool { threads, source })?;
     pool.install(|| {
+        if chains
+            .iter()
+            .any(|c| c.jobs.iter().any(|j| kept(j).is_none()))
+        {
+            // A panic here is the jobs' to report (each job catches its own).
+            let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| solver.warm_up()));
+        }
         chains.par_iter().for_each(|chain| {
             let mut linear: Option<LinearRecord> = None;
             for job in &chain.jobs {
                 let record = match kept(job) {
                     Some(record) => record,
                     None => {
-                        let record = run_one(solver, job, linear.as_ref(), &store, &store_error);
+                        let record = run_one(
+                            solver,
+                            job,
+                            linear.as_ref(),
+                            (&detail_dir, &store),
+                            &store_error,
+                        );
                         progress.job_done(&record);
                         record
                     }
@@ -473,7 +489,7 @@ fn run_one(
     solver: &dyn JobSolver,
     job: &PlannedJob,
     linear: Option<&LinearRecord>,
-    store: &Mutex<ResultsStore>,
+    (detail_dir, store): (&Path, &Mutex<ResultsStore>),
     store_error: &Mutex<Option<DesignError>>,
 ) -> JobRecord {
     let linear = if job.input.analysis == Analysis::Nonlinear {
@@ -501,7 +517,13 @@ fn run_one(
         input_hash: job.input_hash.clone(),
     };
     let (record, detail) = JobRecord::finished(meta, outcome, wall_time_s, now());
-    if let Err(e) = lock(store).append(&record, detail.as_ref()) {
+    // The detail file outside the journal's lock (an fsync: the other workers go on), then
+    // the journal line under it.
+    let written = match &detail {
+        Some(d) => write_detail(detail_dir, &record.job_id, d),
+        None => Ok(()),
+    };
+    if let Err(e) = written.and_then(|()| lock(store).append_record(&record)) {
         lock(store_error).get_or_insert(e);
     }
     record

@@ -204,20 +204,15 @@ impl ResultsStore {
         })
     }
 
-    /// Writes the detail file (if any) and then appends the record as one line, at once: a
-    /// crash loses only jobs still running, and a record's detail exists when its line does.
-    pub fn append(
-        &mut self,
-        record: &JobRecord,
-        detail: Option<&Detail>,
-    ) -> Result<(), DesignError> {
-        if let Some(detail) = detail {
-            let path = self
-                .dir
-                .join("detail")
-                .join(format!("{}.json", record.job_id));
-            write_json_atomic(&path, detail)?;
-        }
+    /// The folder of the per-job detail files (`detail/<job>.json`).
+    pub fn detail_dir(&self) -> PathBuf {
+        self.dir.join("detail")
+    }
+
+    /// Appends the record to the journal as one line, at once: a crash loses only jobs still
+    /// running. Its detail file, if any, is written before, by [`write_detail`] (outside the
+    /// journal's lock), so a record's detail exists when its line does.
+    pub fn append_record(&mut self, record: &JobRecord) -> Result<(), DesignError> {
         let line = record.to_line().map_err(|source| DesignError::Serialise {
             path: self.jobs_path.clone(),
             what: format!("job {}", record.job_id),
@@ -240,6 +235,15 @@ impl ResultsStore {
     pub fn write_manifest(&self, manifest: &Manifest) -> Result<(), DesignError> {
         write_manifest(&self.dir, manifest)
     }
+}
+
+/// Writes the detail file of job `job_id` into `detail_dir` (atomically: a reader never sees
+/// half of it). Called before the job's journal line is appended, so that a record in the
+/// journal always has its detail on disk; a crash between the two leaves an unreferenced
+/// detail file, which the next write of that job replaces.
+pub fn write_detail(detail_dir: &Path, job_id: &str, detail: &Detail) -> Result<(), DesignError> {
+    write_json_atomic(&detail_dir.join(format!("{job_id}.json")), detail)?;
+    Ok(())
 }
 
 /// Opens a JSON-lines file for appending, creating it if needed. If its last line is partial

@@ -417,3 +417,80 @@ fn the_resolved_design_on_disk_is_the_contracts_type_and_reads_back_whole() {
     assert_eq!(back.analyses, vec![Analysis::Linear, Analysis::Nonlinear]);
     assert_eq!(back.threads, Some(2));
 }
+
+/// A solver that never fails and counts its warm-ups, and the jobs that started before one.
+struct Warming {
+    warm_ups: AtomicUsize,
+    on_pool: AtomicUsize,
+    cold_jobs: AtomicUsize,
+    calls: AtomicUsize,
+}
+
+impl JobSolver for Warming {
+    fn solve(
+        &self,
+        job: &JobInput,
+        _linear: Option<&LinearRecord>,
+    ) -> Result<JobOutput, JobFailure> {
+        self.calls.fetch_add(1, Ordering::SeqCst);
+        if self.warm_ups.load(Ordering::SeqCst) == 0 {
+            self.cold_jobs.fetch_add(1, Ordering::SeqCst);
+        }
+        let result = match job.analysis {
+            Analysis::Linear => JobResult::Linear(LinearRecord::critical(300.0, 1500.0)),
+            Analysis::Nonlinear => JobResult::Nonlinear(NonlinearRecord::critical(
+                250.0,
+                NonlinearMethod::PathFollowing,
+            )),
+        };
+        Ok(JobOutput {
+            result,
+            detail: None,
+            stats: json!({}),
+        })
+    }
+
+    fn warm_up(&self) {
+        self.warm_ups.fetch_add(1, Ordering::SeqCst);
+        let worker = std::thread::current()
+            .name()
+            .is_some_and(|n| n.starts_with(hunting_design::WORKER_THREAD_PREFIX));
+        if worker {
+            self.on_pool.fetch_add(1, Ordering::SeqCst);
+        }
+    }
+}
+
+/// `JobSolver::warm_up` runs once per run with work to do, on the run's pool, before any job;
+/// a resumed run with nothing left to solve does not run it.
+#[test]
+fn the_warm_up_runs_once_on_the_pool_before_the_jobs_and_not_when_nothing_is_left() {
+    let design = parse(&small_design()).unwrap();
+    let tmp = tempfile::tempdir().unwrap();
+    let solver = Warming {
+        warm_ups: AtomicUsize::new(0),
+        on_pool: AtomicUsize::new(0),
+        cold_jobs: AtomicUsize::new(0),
+        calls: AtomicUsize::new(0),
+    };
+    run(
+        &design,
+        &solver,
+        tmp.path(),
+        &options(2, false),
+        &NoProgress,
+    )
+    .unwrap();
+    assert_eq!(solver.warm_ups.load(Ordering::SeqCst), 1);
+    assert_eq!(solver.on_pool.load(Ordering::SeqCst), 1);
+    assert_eq!(solver.cold_jobs.load(Ordering::SeqCst), 0);
+    assert_eq!(solver.calls.load(Ordering::SeqCst), 36);
+    let summary = run(&design, &solver, tmp.path(), &options(2, true), &NoProgress).unwrap();
+    assert_eq!(summary.counts.skipped, 36);
+    assert_eq!(
+        solver.warm_ups.load(Ordering::SeqCst),
+        1,
+        "nothing left: no warm-up"
+    );
+    assert_eq!(solver.calls.load(Ordering::SeqCst), 36);
+}
