@@ -1,5 +1,5 @@
 //! Benchmarks of the car model and the linear analysis: one right-hand side, one
-//! Jacobian, the eigenvalues of the 52×52 Jacobian (nalgebra's Schur, used by the
+//! Jacobian, the eigenvalues of the 52×52 Jacobian (nalgebra's Hessenberg reduction and our Q-free Francis QR, used by the
 //! scan, and faer's, for comparison), one equilibrium + Jacobian, and one linear
 //! critical speed of the default car in each situation (A: no wind, B: 5.4 m/s,
 //! C: 10.7 m/s crosswind).
@@ -26,9 +26,10 @@ fn benches(c: &mut Criterion) {
         b.iter(|| windy.jacobian(black_box(v), black_box(&xe)).unwrap())
     });
     let jac = windy.jacobian(v, &xe).unwrap();
-    c.bench_function("eigenvalues of the 52x52 Jacobian (nalgebra Schur)", |b| {
-        b.iter(|| eigenvalues(black_box(&jac), v).unwrap())
-    });
+    c.bench_function(
+        "eigenvalues of the 52x52 Jacobian (Hessenberg + Francis QR, no Schur vectors)",
+        |b| b.iter(|| eigenvalues(black_box(&jac), v).unwrap()),
+    );
     let faer_jac = faer::Mat::from_fn(jac.nrows(), jac.ncols(), |i, j| jac[(i, j)]);
     c.bench_function(
         "eigenvalues of the 52x52 Jacobian (faer, comparison)",

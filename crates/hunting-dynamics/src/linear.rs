@@ -9,6 +9,7 @@
 
 mod critical;
 mod crossing;
+mod hqr;
 mod mode;
 mod models;
 
@@ -78,14 +79,34 @@ fn to_faer(a: &DMatrix<f64>) -> faer::Mat<f64> {
 /// Jacobian's ~100.
 const SCHUR_MAX_SWEEPS: usize = 1000;
 
-/// Eigenvalues of `a` (nalgebra's real Schur decomposition, Francis
-/// double-shift QR), faer's where that does not converge. `speed` labels a failure.
+/// Eigenvalues of `a`: nalgebra's Hessenberg reduction, then Francis double-shift QR
+/// without Schur vectors (`linear/hqr.rs`, which says why our own); where that does not
+/// converge, nalgebra's real Schur decomposition, and faer's where neither does. `speed`
+/// labels a failure.
 ///
-/// Why nalgebra here and faer for the eigenvectors (`eigen`): for the car's
-/// 52×52 Jacobian, the Schur eigenvalues take half the time of faer's
-/// (criterion `benches/linear.rs`: 0.36 ms against 0.70 ms on this project's
-/// 2-core Xeon under load), and the scan needs eigenvalues only.
+/// Why not faer here (it gives the eigenvectors, `eigen`): for the car's 52×52 Jacobian its
+/// eigenvalues take 1.5× nalgebra's Schur time and 3× the Q-free QR's (criterion
+/// `benches/linear.rs`), and the scan needs eigenvalues only.
 pub fn eigenvalues(a: &DMatrix<f64>, speed: f64) -> Result<Vec<Eigenvalue>, DynamicsError> {
+    if a.nrows() == a.ncols()
+        && a.iter().all(|v| v.is_finite())
+        && let Some(values) =
+            hqr::hessenberg_eigenvalues(nalgebra::linalg::Hessenberg::new(a.clone()).h())
+        && values
+            .iter()
+            .all(|(re, im)| re.is_finite() && im.is_finite())
+    {
+        return Ok(values
+            .into_iter()
+            .map(|(re, im)| Eigenvalue { re, im })
+            .collect());
+    }
+    schur_eigenvalues(a, speed)
+}
+
+/// Eigenvalues of `a` by nalgebra's real Schur decomposition, faer's where that does not
+/// converge (the fallback of [`eigenvalues`]).
+fn schur_eigenvalues(a: &DMatrix<f64>, speed: f64) -> Result<Vec<Eigenvalue>, DynamicsError> {
     let Some(schur) = nalgebra::linalg::Schur::try_new(a.clone(), f64::EPSILON, SCHUR_MAX_SWEEPS)
     else {
         // nalgebra's QR does not converge on 68 % of the Cooperrider car's 66×66
