@@ -380,14 +380,6 @@ impl DynamicsSolver {
         }
     }
 
-    /// The base vehicle's contact table, built now (`JobSolver::warm_up`).
-    fn build_base_table(&self) {
-        if let VehicleSpec::Crh2(params) = &self.base {
-            // An error is the jobs' to report: each asks for the table again.
-            let _ = self.table(params);
-        }
-    }
-
     fn table(&self, params: &VehicleParams) -> Result<Arc<ContactTable>, String> {
         let mut tables = self.tables.lock().unwrap_or_else(|p| p.into_inner());
         if let Some((_, t)) = tables.iter().find(|(wr, _)| *wr == params.wheel_rail) {
@@ -438,7 +430,10 @@ impl JobSolver for DynamicsSolver {
     /// built by the first job (under the tables' lock) it ran on one core while the other
     /// workers waited, the serial part of a run of short jobs (issue 12, the linear half).
     fn warm_up(&self) {
-        self.build_base_table();
+        if let VehicleSpec::Crh2(params) = &self.base {
+            // An error is the jobs' to report: each asks for the table again.
+            let _ = self.table(params);
+        }
     }
 }
 

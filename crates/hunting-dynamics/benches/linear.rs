@@ -1,8 +1,8 @@
 //! Benchmarks of the car model and the linear analysis: one right-hand side, one
-//! Jacobian, the eigenvalues of the 52×52 Jacobian (nalgebra's Hessenberg reduction and our Q-free Francis QR, used by the
-//! scan, and faer's, for comparison), one equilibrium + Jacobian, and one linear
-//! critical speed of the default car in each situation (A: no wind, B: 5.4 m/s,
-//! C: 10.7 m/s crosswind).
+//! Jacobian, the eigenvalues of the 52×52 Jacobian (nalgebra's Hessenberg reduction and
+//! our Q-free Francis QR, used by the scan, and faer's, for comparison), one
+//! equilibrium + Jacobian, and one linear critical speed of the default car in each
+//! situation (A: no wind, B: 5.4 m/s, C: 10.7 m/s crosswind).
 
 use std::hint::black_box;
 

@@ -2,11 +2,11 @@
 //! iteration, with no Schur vectors.
 //!
 //! Method: the implicit double-shift QR step with deflation on negligible subdiagonal
-//! entries and Wilkinson's exceptional shifts after 10 and 20 iterations on one eigenvalue
-//! (Golub & Van Loan, *Matrix Computations*, 4th ed., Algorithm 7.5.1 and §7.5.6;
+//! entries and Wilkinson's exceptional shifts (Golub & Van Loan, *Matrix Computations*, 4th ed., Algorithm 7.5.1 and §7.5.6;
 //! Wilkinson & Reinsch, *Handbook for Automatic Computation* II, contribution II/14, the
-//! procedure `hqr`; Press et al., *Numerical Recipes*, 3rd ed., §11.6.3), with `hqr`'s
-//! exceptional shift every 10 iterations and LAPACK `dlahqr`'s iteration limit. Only the
+//! procedure `hqr`; Press et al., *Numerical Recipes*, 3rd ed., §11.6.3). `hqr` shifts
+//! exceptionally after 10 and 20 iterations and gives up at 30; here, as in LAPACK's
+//! `dlahqr`, every 10 iterations, up to `dlahqr`'s limit (`EXCEPTIONAL_EVERY`). Only the
 //! rows and columns of the active block are updated, as the eigenvalues need no more.
 //!
 //! Why our own: the linear scan needs the eigenvalues of one 52×52 Jacobian per speed,

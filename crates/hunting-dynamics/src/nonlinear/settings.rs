@@ -76,9 +76,10 @@ impl IntegratorSettings {
     /// attractor to `same_attractor_tolerance` = 15 %) and hands its last state to the
     /// next run or to shooting, which converges it to its own Newton tolerance. rtol
     /// 1e-4 keeps the amplitude 20× finer than the tightest of those criteria; atol
-    /// stays 1e-8 (10 nm against amplitudes of mm). The step is accuracy-limited here
-    /// (steps ∝ tolerance^(−1/5); the fastest eigenvalue of the Jacobian, −245 s⁻¹ at the
-    /// lateral damper's series node, allows 13 ms against the ≈ 5 ms taken).
+    /// stays 1e-8 (10 nm against amplitudes of mm). The steps follow the tolerance only
+    /// weakly (default car, B: 120.6 k accepted steps at 1e-6, 82.9 k at 1e-4; what limits
+    /// them is not settled, `nonlinear` module docs), so the gain is a third, not the
+    /// 100^(1/5) = 2.5× of a smooth accuracy-limited problem.
     /// Measured (issue 12, `hunting run designs/l49.json`, 294 jobs and 20 confirmation
     /// jobs, against rtol 1e-6): the search's rhs evaluations fall by a third (default
     /// car B: 1.00e6 → 0.69e6); every adopted critical speed within 0.07 km/h, by the
