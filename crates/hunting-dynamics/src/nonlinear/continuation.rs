@@ -29,7 +29,8 @@
 //! through +1 (Kuznetsov §1.5, §4.3).
 //!
 //! **Floquet multipliers** cost one finite-difference monodromy matrix (n + 1
-//! integrations of the period map) each, more than the Newton corrections of
+//! integrations of the period map, or q + 1 on the dominant subspace:
+//! shooting docs, "Subspace builds") each, more than the Newton corrections of
 //! a point, so they are computed only at every `floquet_every`-th orbit, at
 //! the first and the last and at the three around the fold. The stability of
 //! the orbits between is inferred: where two computed orbits agree, the ones
@@ -71,8 +72,8 @@ use serde::{Deserialize, Serialize};
 
 use super::integrator::Work;
 use super::shooting::{
-    Closure, Jacobian, Orbit, Scales, ShootingSettings, ShootingStart, compute_multipliers,
-    correct, primary_index,
+    Closure, Jacobian, Orbit, Scales, ShootingSettings, ShootingStart, Subspace,
+    compute_multipliers, correct, primary_index,
 };
 use super::{ParametrisedSystem, RunStats};
 use crate::DynamicsError;
@@ -357,7 +358,15 @@ fn run_branch<S: ParametrisedSystem + ?Sized>(
         }
     };
     let fold = fold_index.map(|i| locate_fold(&branch[i - 1], &branch[i], &branch[i + 1]));
-    settle_stability(system, &mut branch, fold_index, scales, settings, &mut work)?;
+    settle_stability(
+        system,
+        &mut branch,
+        fold_index,
+        scales,
+        settings,
+        jacobian.basis(),
+        &mut work,
+    )?;
     Ok(ShootingResult {
         fold,
         end,
@@ -491,7 +500,15 @@ pub fn fold_from_hopf<S: ParametrisedSystem + ?Sized>(
         .map(|o| o.name.clone())
         .collect();
     if orbits[1].parameter > orbits[0].parameter {
-        settle_stability(system, &mut orbits, None, &scales, settings, &mut work)?;
+        settle_stability(
+            system,
+            &mut orbits,
+            None,
+            &scales,
+            settings,
+            jacobian.basis(),
+            &mut work,
+        )?;
         return Ok(ShootingResult {
             fold: None,
             end: BranchEnd::Supercritical,
@@ -525,6 +542,7 @@ fn settle_stability<S: ParametrisedSystem + ?Sized>(
     fold_index: Option<usize>,
     scales: &Scales,
     settings: &ShootingSettings,
+    basis: Option<&Subspace>,
     work: &mut Work,
 ) -> Result<(), DynamicsError> {
     let Some(last) = branch.len().checked_sub(1) else {
@@ -536,7 +554,7 @@ fn settle_stability<S: ParametrisedSystem + ?Sized>(
     }
     for i in must {
         if !branch[i].multipliers_computed {
-            compute_multipliers(system, &mut branch[i], scales, settings, work)?;
+            compute_multipliers(system, &mut branch[i], scales, settings, basis, work)?;
         }
     }
     loop {
@@ -550,7 +568,7 @@ fn settle_stability<S: ParametrisedSystem + ?Sized>(
             break;
         };
         let middle = (w[0] + w[1]) / 2;
-        compute_multipliers(system, &mut branch[middle], scales, settings, work)?;
+        compute_multipliers(system, &mut branch[middle], scales, settings, basis, work)?;
     }
     let mut previous = 0;
     for i in 1..=last {

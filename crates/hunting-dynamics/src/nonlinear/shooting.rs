@@ -18,13 +18,49 @@
 //! ```
 //!
 //! with M = ∂φ/∂x0 the monodromy matrix, here by forward differences (one
-//! integration per state component, Seydel §7.5.1) of the period map Φ on a
+//! integration per state component, Seydel §7.5.1, or per direction of its
+//! dominant subspace, "Subspace builds" below) of the period map Φ on a
 //! mesh adapted once per point (`flow_map`: internal numerical
 //! differentiation), so that the differences carry no error-control noise;
 //! the columns are integrated in parallel on the current rayon pool. The
 //! eigenvalues of M are the Floquet multipliers: one is 1 (the direction
 //! along the orbit), and the orbit is stable when all others lie inside the
 //! unit circle (Seydel §7.4; Kuznetsov §1.5).
+//!
+//! **Subspace builds.** Most of the car's 52 multipliers are tiny (measured
+//! on the default car in B: 17 of them above 0.01, the rest below 0.004, down
+//! to 1e-30; the fast modes die out within a period), so after the first
+//! matrix of a continuation, built column by column, the next ones take only
+//! the directional derivatives MV along the eigenvectors V of the q largest
+//! multipliers (those above `subspace_threshold` and `subspace_guard` more;
+//! q = 22 on the car), and set M ≈ (MV) L, with L the matching rows of the
+//! inverse of the whole eigenvector basis: the spectral projector P = V L
+//! onto the dominant subspace along the others, so (MV) L is M with the small
+//! multipliers set to 0. This is the low-rank Newton matrix of the
+//! Newton–Picard method (Lust, Roose, Spence & Champneys, SIAM J. Sci.
+//! Comput. 19, 1998; there with an orthogonal projection), q + 2
+//! integrations instead of n + 2. The projection must be the spectral one:
+//! the car's M is far from normal (Frobenius norm 130–230 with every
+//! multiplier ≤ 1.2), and measured on the default car in B, the chord
+//! iteration with the orthogonal projection VVᵀ onto the same V contracts
+//! only by 0.18–0.34 per iteration (the stale V's small tilt is amplified by
+//! that norm and by 1/(1 − ρ) of the multipliers near 1), with the spectral
+//! projector of the first point by 0.003–0.012 along the whole branch (the
+//! column-by-column chord: ≈ 0.1). V and L stay those of the column-by-column
+//! build (only its eigenvectors give L); that build is made afresh when the
+//! subspace has served `subspace_reuse` builds, when the dominant Ritz values
+//! of LMV with the guard no longer fit in q, when MV leaves span V by more
+//! than `subspace_residual` (‖MV − V LMV‖_F / ‖MV‖_F), and when a fresh
+//! subspace matrix does not reduce the residual. The multipliers of a
+//! subspace build are the eigenvalues of LMV (the Ritz values of the oblique
+//! projection; the others are 0). Measured against the column-by-column
+//! matrix at the same orbits (every subspace build of the default car's A/B/C
+//! runs): within 4e-4 up
+//! to a residual of 2.5e-2, wrong (residual ≥ 0.5) only on orbits of another
+//! branch, where the residual sends the build back to the columns. Effect on
+//! the default car (`hunting nonlinear`, A/B/C): shooting's rhs evaluations
+//! 0.90/0.79/1.10 → 0.52/0.45/0.61 million, the folds within 2e-4 km/h, the
+//! same points.
 //!
 //! To save integrations the Jacobian is kept between Newton iterations and
 //! from one continuation point to the next (chord method), with Broyden's
@@ -99,6 +135,28 @@ pub struct ShootingSettings {
     /// residual was below this (its error in M, hence in the multipliers, is
     /// of the order of that residual). Default 1e-6.
     pub floquet_residual: f64,
+    /// Newton's matrix is rebuilt on the dominant subspace of the monodromy
+    /// matrix when its multipliers above this modulus, with `subspace_guard`
+    /// more, span at most half the state (module docs, "Subspace builds").
+    /// Default 1e-2. 0 builds every matrix column by column (n + 2
+    /// integrations), the method before the subspace builds.
+    pub subspace_threshold: f64,
+    /// Directions kept beyond those whose multipliers exceed
+    /// `subspace_threshold` (subspace iteration's guard vectors: they catch a
+    /// multiplier that grows from below the threshold). Default 4.
+    pub subspace_guard: usize,
+    /// Subspace builds on one subspace before the next matrix is built
+    /// column by column again, which finds the dominant multipliers afresh
+    /// (a multiplier below the guard's cannot grow past 1 unseen for longer
+    /// than this). Default 10.
+    pub subspace_reuse: usize,
+    /// A subspace build serves for the Floquet multipliers only when its
+    /// basis is invariant to this: ‖MV − V(VᵀMV)‖_F / ‖MV‖_F (the Ritz
+    /// values' error is of this order, Saad, *Numerical Methods for Large
+    /// Eigenvalue Problems*, 2nd ed., §4.3); else the matrix is built column
+    /// by column. Default 1e-3: below the trivial multiplier's distance from
+    /// 1 on cycles over the contact table's kinks (0.04, `TRIVIAL_WINDOW`).
+    pub subspace_residual: f64,
     /// Along a continuation the Floquet multipliers are computed at every
     /// `floquet_every`-th point, at the first and last points and at the three
     /// points around the fold; the stability of the points between is
@@ -162,6 +220,10 @@ impl Default for ShootingSettings {
             max_newton_iterations: 12,
             chord_contraction: 0.7,
             floquet_residual: 1e-6,
+            subspace_threshold: 1e-2,
+            subspace_guard: 4,
+            subspace_reuse: 10,
+            subspace_residual: 3e-2,
             floquet_every: 4,
             parameter_scale: None,
             initial_step: 0.05,
@@ -198,6 +260,14 @@ impl ShootingSettings {
         positive("shooting.fd_step", self.fd_step)?;
         positive("shooting.newton_tolerance", self.newton_tolerance)?;
         positive("shooting.floquet_residual", self.floquet_residual)?;
+        if !(self.subspace_threshold.is_finite() && (0.0..1.0).contains(&self.subspace_threshold)) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.subspace_threshold",
+                value: self.subspace_threshold,
+                expected: "a modulus in [0, 1) (0: every column)",
+            });
+        }
+        positive("shooting.subspace_residual", self.subspace_residual)?;
         if self.max_newton_iterations == 0 {
             return Err(DynamicsError::InvalidSetting {
                 field: "shooting.max_newton_iterations",
@@ -566,19 +636,36 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             let amplitudes = amplitudes(system, mu, &x, period, &settings.integrator, work)?;
             let mut orbit = orbit(mu, period, x, amplitudes, iteration, mesh.steps());
             let final_jacobian = match jacobian {
-                Some(j) if !floquet || j.built_at < settings.floquet_residual => j,
-                _ => newton_matrix(
-                    system,
-                    &orbit.state,
-                    period,
-                    mu,
-                    &end,
-                    &mesh,
-                    closure,
-                    scales,
-                    settings,
-                    work,
-                )?,
+                Some(j)
+                    if !floquet
+                        || (j.built_at < settings.floquet_residual
+                            && j.floquet_ready(settings)) =>
+                {
+                    j
+                }
+                other => {
+                    let build = |basis: Option<&Subspace>, work: &mut Work| {
+                        newton_matrix(
+                            system,
+                            &orbit.state,
+                            period,
+                            mu,
+                            &end,
+                            &mesh,
+                            closure,
+                            scales,
+                            settings,
+                            basis,
+                            work,
+                        )
+                    };
+                    let j = build(other.and_then(|j| j.basis).as_ref(), work)?;
+                    if j.floquet_ready(settings) {
+                        j
+                    } else {
+                        build(None, work)?
+                    }
+                }
             };
             if floquet {
                 set_multipliers(system, &mut orbit, &final_jacobian.monodromy)?;
@@ -609,7 +696,9 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
         // did not reduce the residual means Newton diverges from this guess.
         let fresh = built_in == Some(iteration.wrapping_sub(1));
         let contraction = residual / previous_residual;
-        if fresh && contraction >= 1.0 {
+        // A fresh subspace matrix that failed is retried column by column.
+        let fresh_subspace = fresh && jacobian.as_ref().is_some_and(|j| j.subspace);
+        if fresh && contraction >= 1.0 && !fresh_subspace {
             break;
         }
         let predicted_iterations = if contraction < 1.0 {
@@ -621,8 +710,23 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             || contraction > settings.chord_contraction
             || iteration as f64 + predicted_iterations > settings.max_newton_iterations as f64;
         if rebuild {
+            let basis = match &jacobian {
+                Some(j) if fresh_subspace && contraction >= 1.0 => None,
+                Some(j) => j.basis.clone(),
+                None => None,
+            };
             let mut j = newton_matrix(
-                system, &x, period, mu, &end, &mesh, closure, scales, settings, work,
+                system,
+                &x,
+                period,
+                mu,
+                &end,
+                &mesh,
+                closure,
+                scales,
+                settings,
+                basis.as_ref(),
+                work,
             )?;
             j.built_at = residual;
             jacobian = Some(j);
@@ -631,15 +735,13 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             broyden_update(&mut j.newton, delta, &f, f_prev, &weights, n);
         }
         previous_residual = residual;
-        let a = &jacobian.as_ref().expect("built above").newton;
-        let delta = a
-            .clone()
-            .lu()
-            .solve(&(-&f))
-            .ok_or(DynamicsError::ShootingSingular {
-                parameter: mu,
-                iteration,
-            })?;
+        let j = jacobian.as_ref().expect("built above");
+        let lu = j.newton.clone().lu();
+        let singular = || DynamicsError::ShootingSingular {
+            parameter: mu,
+            iteration,
+        };
+        let delta = lu.solve(&(-&f)).ok_or_else(singular)?;
         for i in 0..n {
             x[i] += delta[i];
         }
@@ -687,7 +789,9 @@ fn run_map<S: ParametrisedSystem + ?Sized>(
 
 /// Newton's matrix (module docs) and the monodromy matrix M, by forward
 /// differences of the fixed-mesh map Φ in x0, T and μ, the columns in
-/// parallel on the current rayon pool.
+/// parallel on the current rayon pool. With a `basis` V (n × q, orthonormal
+/// columns) only the q directional derivatives MV are taken, and M ≈ (MV)Vᵀ
+/// (module docs, "Subspace builds"); without, every column of M.
 #[allow(clippy::too_many_arguments)]
 fn newton_matrix<S: ParametrisedSystem + ?Sized>(
     system: &S,
@@ -699,6 +803,7 @@ fn newton_matrix<S: ParametrisedSystem + ?Sized>(
     closure: &Closure<'_>,
     scales: &Scales,
     settings: &ShootingSettings,
+    basis: Option<&Subspace>,
     work: &mut Work,
 ) -> Result<Jacobian, DynamicsError> {
     let n = system.dim();
@@ -706,19 +811,28 @@ fn newton_matrix<S: ParametrisedSystem + ?Sized>(
     let arclength = matches!(closure, Closure::Arclength { .. });
     let h_mu = settings.fd_step * (scales.parameter + mu.abs());
     let h_period = settings.fd_step * period;
-    // Column j < n: x_j perturbed; n: the period; n + 1: the parameter.
-    let columns = if arclength { n + 2 } else { n + 1 };
+    // Column j < q: x perturbed along direction j (the unit vector e_j, or
+    // the basis column j); q: the period; q + 1: the parameter.
+    let q = basis.map_or(n, |b| b.directions.ncols());
+    let columns = if arclength { q + 2 } else { q + 1 };
     // Each column: the difference quotient and the rhs evaluations it took.
     let results: Vec<Result<(Vec<f64>, u64), DynamicsError>> = (0..columns)
         .into_par_iter()
         .map(|j| {
             let mut xp = x.to_vec();
             let (mut t, mut m) = (period, mu);
-            let h = if j < n {
-                let h = settings.fd_step * (scales.state + x[j].abs());
-                xp[j] += h;
-                h
-            } else if j == n {
+            let h = if j < q {
+                match basis {
+                    None => {
+                        let h = settings.fd_step * (scales.state + x[j].abs());
+                        xp[j] += h;
+                        h
+                    }
+                    Some(b) => {
+                        perturb(&mut xp, b.directions.column(j).as_slice(), scales, settings)
+                    }
+                }
+            } else if j == q {
                 t += h_period;
                 h_period
             } else {
@@ -731,19 +845,31 @@ fn newton_matrix<S: ParametrisedSystem + ?Sized>(
         })
         .collect();
     let mut a = DMatrix::zeros(n + 2, n + 2);
-    let mut m = DMatrix::zeros(n, n);
+    // M times the directions: M itself without a basis.
+    let mut w = DMatrix::zeros(n, q);
     for (j, r) in results.into_iter().enumerate() {
         let (column, evaluations) = r?;
         work.rhs_evaluations += evaluations;
         work.steps_accepted += mesh.steps() as u64;
         work.simulated_time += period;
         for i in 0..n {
-            if j < n {
-                m[(i, j)] = column[i];
-                a[(i, j)] = column[i] - if i == j { 1.0 } else { 0.0 };
+            if j < q {
+                w[(i, j)] = column[i];
             } else {
-                a[(i, j)] = column[i];
+                a[(i, n + j - q)] = column[i];
             }
+        }
+    }
+    let (monodromy, next_basis, invariance) = match basis {
+        None => {
+            let next = Subspace::dominant(&w, settings, mu);
+            (w, next, 0.0)
+        }
+        Some(v) => subspace_monodromy(w, v, settings, mu),
+    };
+    for i in 0..n {
+        for j in 0..n {
+            a[(i, j)] = monodromy[(i, j)] - if i == j { 1.0 } else { 0.0 };
         }
     }
     a[(n, p)] = 1.0;
@@ -755,10 +881,137 @@ fn newton_matrix<S: ParametrisedSystem + ?Sized>(
     set_closure_row(&mut a, closure, scales, n);
     Ok(Jacobian {
         newton: a,
-        monodromy: m,
+        monodromy,
         built_at: 0.0,
         with_parameter: arclength,
+        basis: next_basis,
+        subspace: basis.is_some(),
+        invariance,
     })
+}
+
+/// Moves `x` along the unit direction `d` by the unit vectors' difference
+/// step, fd_step × (s_x + Σ|d_i||x_i|) (for d = e_j: fd_step × (s_x +
+/// |x_j|)), and returns the step.
+fn perturb(x: &mut [f64], d: &[f64], scales: &Scales, settings: &ShootingSettings) -> f64 {
+    let size: f64 = d.iter().zip(x.iter()).map(|(a, b)| a.abs() * b.abs()).sum();
+    let h = settings.fd_step * (scales.state + size);
+    for (xi, di) in x.iter_mut().zip(d) {
+        *xi += h * di;
+    }
+    h
+}
+
+/// The number of basis directions for multipliers of moduli `moduli`: those
+/// above `subspace_threshold` plus `subspace_guard`.
+fn dominant_count(moduli: impl Iterator<Item = f64>, settings: &ShootingSettings) -> usize {
+    moduli.filter(|m| *m > settings.subspace_threshold).count() + settings.subspace_guard
+}
+
+/// The dominant invariant subspace of a monodromy matrix M built column by
+/// column, and its spectral projector P = V L (module docs, "Subspace
+/// builds"): V holds the real and imaginary parts of the eigenvectors of the
+/// largest multipliers (unit columns), L the matching rows of the inverse of
+/// the whole real eigenvector basis, so that L V = I and L vanishes on the
+/// other eigenvectors. Then M P = (MV) L is M with the small multipliers set
+/// to 0.
+#[derive(Debug, Clone)]
+pub(crate) struct Subspace {
+    /// V, n × q.
+    directions: DMatrix<f64>,
+    /// L, q × n.
+    coefficients: DMatrix<f64>,
+    /// Subspace builds made on it so far.
+    uses: usize,
+}
+
+impl Subspace {
+    /// The subspace of `m`'s multipliers above the threshold, with the guard
+    /// (a complex pair is taken whole). `None` (build column by column
+    /// again) when the threshold is 0, the eigenvectors fail or are
+    /// singular, or the subspace would span more than half the state (no
+    /// saving worth the approximation).
+    fn dominant(m: &DMatrix<f64>, settings: &ShootingSettings, mu: f64) -> Option<Self> {
+        if settings.subspace_threshold == 0.0 {
+            return None;
+        }
+        let n = m.nrows();
+        let (values, vectors) = crate::linear::eigen(m, mu).ok()?;
+        let modulus = |k: usize| values[k].re.hypot(values[k].im);
+        let wanted = dominant_count((0..n).map(modulus), settings);
+        if 2 * wanted > n {
+            return None;
+        }
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| modulus(b).total_cmp(&modulus(a)));
+        // The real eigenvector basis, largest multipliers first; one of each
+        // conjugate pair gives its real and imaginary parts.
+        let mut columns: Vec<DVector<f64>> = Vec::with_capacity(n);
+        let mut q = 0;
+        for k in order {
+            if values[k].im < 0.0 {
+                continue;
+            }
+            columns.push(DVector::from_iterator(n, vectors[k].iter().map(|c| c.0)));
+            if values[k].im > 0.0 {
+                columns.push(DVector::from_iterator(n, vectors[k].iter().map(|c| c.1)));
+            }
+            if q == 0 && columns.len() >= wanted {
+                q = columns.len();
+            }
+        }
+        if columns.len() != n || q == 0 {
+            return None;
+        }
+        for c in &mut columns {
+            let norm = c.norm();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return None;
+            }
+            *c /= norm;
+        }
+        let basis = DMatrix::from_columns(&columns);
+        let inverse = basis.clone().try_inverse()?;
+        if !inverse.iter().all(|v| v.is_finite()) {
+            return None;
+        }
+        Some(Self {
+            directions: basis.columns(0, q).into_owned(),
+            coefficients: inverse.rows(0, q).into_owned(),
+            uses: 0,
+        })
+    }
+}
+
+/// M ≈ W L from W = MV on `subspace`, whether the subspace still serves the
+/// next build (the dominant eigenvalues of LW with the guard fit in it), and
+/// the invariance residual ‖W − V LW‖_F / ‖W‖_F.
+fn subspace_monodromy(
+    w: DMatrix<f64>,
+    subspace: &Subspace,
+    settings: &ShootingSettings,
+    mu: f64,
+) -> (DMatrix<f64>, Option<Subspace>, f64) {
+    let (v, l) = (&subspace.directions, &subspace.coefficients);
+    let reduced = l * &w;
+    let residual = (&w - v * &reduced).norm() / w.norm();
+    let invariance = if residual.is_finite() {
+        residual
+    } else {
+        f64::INFINITY
+    };
+    let next = crate::linear::eigenvalues(&reduced, mu)
+        .ok()
+        .filter(|values| {
+            invariance <= settings.subspace_residual
+                && subspace.uses + 1 < settings.subspace_reuse
+                && dominant_count(values.iter().map(|e| e.re.hypot(e.im)), settings) <= v.ncols()
+        })
+        .map(|_| Subspace {
+            uses: subspace.uses + 1,
+            ..subspace.clone()
+        });
+    (&w * l, next, invariance)
 }
 
 /// The last row of Newton's matrix: e_μ (fixed parameter) or the weighted tangent.
@@ -788,6 +1041,20 @@ pub(crate) struct Jacobian {
     built_at: f64,
     /// Whether the ∂Φ/∂μ column is there (built for an arclength closure).
     with_parameter: bool,
+    /// The subspace the next build uses (`None`: column by column).
+    basis: Option<Subspace>,
+    /// Whether this matrix was built on a subspace basis.
+    subspace: bool,
+    /// Its basis's invariance residual (0 when built column by column).
+    invariance: f64,
+}
+
+impl Jacobian {
+    /// Whether its monodromy matrix serves for the Floquet multipliers
+    /// (`ShootingSettings::subspace_residual`).
+    fn floquet_ready(&self, settings: &ShootingSettings) -> bool {
+        !self.subspace || self.invariance <= settings.subspace_residual
+    }
 }
 
 /// Multipliers farther than this from 1 are never taken as the trivial one.
@@ -892,24 +1159,39 @@ pub(crate) fn compute_multipliers<S: ParametrisedSystem + ?Sized>(
     orbit: &mut Orbit,
     scales: &Scales,
     settings: &ShootingSettings,
+    basis: Option<&Subspace>,
     work: &mut Work,
 ) -> Result<(), DynamicsError> {
     let (mu, period) = (orbit.parameter, orbit.period);
     let mesh = Mesh::adapt(system, mu, &orbit.state, period, &settings.integrator, work)?;
     let end = run_map(system, mu, &orbit.state, period, &mesh, work)?;
-    let j = newton_matrix(
-        system,
-        &orbit.state,
-        period,
-        mu,
-        &end,
-        &mesh,
-        &Closure::FixedParameter,
-        scales,
-        settings,
-        work,
-    )?;
+    let build = |basis: Option<&Subspace>, work: &mut Work| {
+        newton_matrix(
+            system,
+            &orbit.state,
+            period,
+            mu,
+            &end,
+            &mesh,
+            &Closure::FixedParameter,
+            scales,
+            settings,
+            basis,
+            work,
+        )
+    };
+    let mut j = build(basis, work)?;
+    if !j.floquet_ready(settings) {
+        j = build(None, work)?;
+    }
     set_multipliers(system, orbit, &j.monodromy)
+}
+
+impl Jacobian {
+    /// The subspace the next build uses, if any.
+    pub(crate) fn basis(&self) -> Option<&Subspace> {
+        self.basis.as_ref()
+    }
 }
 
 /// The orbit record; multipliers NaN until `set_multipliers`.

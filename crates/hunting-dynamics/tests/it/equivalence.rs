@@ -4,7 +4,9 @@
 //! multipliers at every 4th orbit against multipliers everywhere and the plain chord.
 //! The old values are frozen in `tests/data/equivalence/before-issue-12.jsonl`
 //! (`tests/data/README.md` says how they were made). The classified runs' tolerance (rtol
-//! 1e-4 now, 1e-6 before) stays a setting, so that comparison runs both live.
+//! 1e-4 now, 1e-6 before) and shooting's subspace builds (`subspace_threshold`; 0 builds
+//! Newton's matrix column by column, as before) stay settings, so those comparisons run
+//! both live.
 //!
 //! Tolerances are the issue's equivalence targets: 0.1 km/h for the linear critical speed
 //! (the search tolerance of both methods: each brackets the crossing to 0.1 km/h) and
@@ -230,5 +232,95 @@ fn the_looser_run_tolerance_gives_the_old_critical_speeds_of_the_other_cases() {
         (49, "C"),
     ] {
         check_tolerance(case, situation);
+    }
+}
+
+/// Shooting from the Hopf point with Newton's matrix on the dominant subspace (today's
+/// default, shooting docs "Subspace builds") and column by column (`subspace_threshold` 0,
+/// the method before): both live. The same end, the same changes of stability along the
+/// branch within 0.5 km/h, the fold within the issue's 0.5 km/h (both solve the same
+/// shooting equations to the same Newton tolerance; measured on the default car within
+/// 2e-4 km/h), and fewer rhs evaluations.
+fn check_subspace(case: u32, situation: &str) {
+    let car = car(case, situation);
+    let vc = linear_critical_speed(&car, &LinearSettings::default())
+        .expect("linear")
+        .outcome
+        .critical_speed()
+        .expect("a crossing");
+    let system = CarSystem::new(&car);
+    let new = ShootingSettings::default();
+    assert!(new.subspace_threshold > 0.0);
+    let old = ShootingSettings {
+        subspace_threshold: 0.0,
+        ..new.clone()
+    };
+    let run = |s: &ShootingSettings| fold_from_hopf(&system, vc, 1e-4, s).expect("shooting");
+    let (old, new) = (run(&old), run(&new));
+    let what = format!(
+        "case {case} {situation}: fold {:?} km/h now, {:?} before; {} points now, {} before; \
+         rhs {} now, {} before",
+        new.fold.as_ref().map(|f| f.parameter * 3.6),
+        old.fold.as_ref().map(|f| f.parameter * 3.6),
+        new.branch.len(),
+        old.branch.len(),
+        new.stats.rhs_evaluations,
+        old.stats.rhs_evaluations
+    );
+    eprintln!("{what}");
+    assert_eq!(new.end, old.end, "{what}");
+    match (&new.fold, &old.fold) {
+        (Some(a), Some(b)) => assert!((a.parameter - b.parameter).abs() * 3.6 < 0.5, "{what}"),
+        (None, None) => {}
+        _ => panic!("{what}"),
+    }
+    // The changes of stability along the branch: where (km/h, between the two orbits) and
+    // which way; the continuations may take other points (other Newton iteration counts,
+    // other step sizes), so the changes are compared, not the points.
+    let changes = |r: &hunting_dynamics::nonlinear::ShootingResult| {
+        r.branch
+            .windows(2)
+            .filter(|w| w[0].stable != w[1].stable)
+            .map(|w| ((w[0].parameter + w[1].parameter) / 2.0 * 3.6, w[1].stable))
+            .collect::<Vec<_>>()
+    };
+    let (c_new, c_old) = (changes(&new), changes(&old));
+    assert_eq!(
+        c_new.len(),
+        c_old.len(),
+        "{what}: {c_new:?} against {c_old:?}"
+    );
+    for ((v_new, s_new), (v_old, s_old)) in c_new.iter().zip(&c_old) {
+        assert_eq!(s_new, s_old, "{what}: {c_new:?} against {c_old:?}");
+        assert!(
+            (v_new - v_old).abs() < 0.5,
+            "{what}: {c_new:?} against {c_old:?}"
+        );
+    }
+    assert!(
+        new.stats.rhs_evaluations < old.stats.rhs_evaluations,
+        "{what}"
+    );
+}
+
+#[test]
+fn subspace_builds_give_the_column_by_column_fold_in_situation_b() {
+    check_subspace(25, "B");
+}
+
+#[test]
+#[ignore = "≈ 20 s: eight more continuations from the Hopf point, twice each"]
+fn subspace_builds_give_the_column_by_column_folds_of_the_other_cases() {
+    for (case, situation) in [
+        (1, "A"),
+        (1, "B"),
+        (1, "C"),
+        (25, "A"),
+        (25, "C"),
+        (49, "A"),
+        (49, "B"),
+        (49, "C"),
+    ] {
+        check_subspace(case, situation);
     }
 }

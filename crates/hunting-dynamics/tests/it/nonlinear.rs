@@ -8,3 +8,4 @@ mod search;
 mod shooting;
 mod shooting_car;
 mod simulate;
+mod subspace;
