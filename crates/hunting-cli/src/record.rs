@@ -380,6 +380,7 @@ pub fn nonlinear_detail(analysis: &NonlinearAnalysis, linear_kmh: Option<f64>) -
                 frequency_hz: a.frequency,
                 flange_contact: a.flange_contact,
                 branch: a.branch,
+                mirror_of: a.mirror_of,
             })
             .collect();
     }

@@ -27,7 +27,6 @@ use anyhow::Context;
 use hunting_design::{Analysis, JobInput, JobSolver};
 use hunting_dynamics::contact::ContactTable;
 use hunting_dynamics::cooperrider::RsgeoTable;
-use hunting_dynamics::linear::with_crossing_mode;
 use hunting_dynamics::nonlinear::{
     ClassifySettings, CriticalSpeedSettings, IntegratorSettings, Method, NonlinearSettings, Refine,
     SearchSettings, ShootingSettings, critical_speed,
@@ -136,6 +135,8 @@ pub struct SearchSpec {
     pub cross_check_offset_kmh: Option<f64>,
     /// Length of each cross-check run, s.
     pub cross_check_time: Option<f64>,
+    /// Take a mirrored start's run as its twin's mirror image on a symmetric car.
+    pub skip_mirror_images: Option<bool>,
 }
 
 impl SearchSpec {
@@ -159,6 +160,7 @@ impl SearchSpec {
                 .cross_check_offset_kmh
                 .map_or(d.cross_check_offset, |v| v * KMH),
             cross_check_time: self.cross_check_time.unwrap_or(d.cross_check_time),
+            skip_mirror_images: self.skip_mirror_images.unwrap_or(d.skip_mirror_images),
         }
     }
 }
@@ -188,7 +190,7 @@ impl SolverSpec {
              max_speed_kmh, start_speed_kmh, start_margin, disturbance_mm, integrator, classify, \
              refine: \"by_trend\" | \"always\" | \"never\", shooting, search: {start_factors, \
              start_speeds_kmh, amplitudes_mm, same_attractor_tolerance, attractor_max_time, \
-             cross_check_offset_kmh, cross_check_time}} }",
+             cross_check_offset_kmh, cross_check_time, skip_mirror_images}} }",
         )?;
         spec.nonlinear.shooting_integrator = shooting_integrator;
         Ok(spec)
@@ -412,9 +414,7 @@ impl JobSolver for DynamicsSolver {
         };
         match job.analysis {
             Analysis::Linear => {
-                let result = linear_critical_speed(car, &self.linear)
-                    .and_then(|r| with_crossing_mode(car, r))
-                    .map_err(solver_failed)?;
+                let result = linear_critical_speed(car, &self.linear).map_err(solver_failed)?;
                 linear_output(&result, &self.linear)
             }
             Analysis::Nonlinear => {

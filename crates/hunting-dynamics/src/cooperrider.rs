@@ -63,7 +63,7 @@
 //!    [`FLANGE_CONTACT_ANGLE`]) for the bifurcation diagram and the search; DYTSI has no such
 //!    flag, and the flag does not enter the equations.
 //! 10. **The crossing mode** of the linear analysis is the one unstable just above the
-//!     critical speed (`linear::with_crossing_mode`): DYTSI's input has no primary vertical
+//!     critical speed (`linear_critical_speed`'s crossing mode): DYTSI's input has no primary vertical
 //!     damping (D4 = 0), so the two bogie pitch modes at 7.93 Hz are undamped
 //!     (Re λ ≈ −1e-7 /s) and would otherwise be reported as the largest real part there.
 

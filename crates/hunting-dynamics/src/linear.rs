@@ -8,7 +8,6 @@
 //! equilibria themselves and do not import this module.
 
 mod critical;
-mod crossing;
 mod hqr;
 mod mode;
 mod models;
@@ -20,7 +19,6 @@ pub use critical::{
     KinematicCheck, LinearOutcome, LinearResult, LinearSettings, LinearStats, RootLocus,
     linear_critical_speed,
 };
-pub use crossing::{crossing_mode, with_crossing_mode};
 pub use mode::{BodyShare, ModeBody, ModeKind, ModeShape};
 
 use crate::error::DynamicsError;

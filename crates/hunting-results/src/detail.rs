@@ -186,6 +186,11 @@ pub struct Attractor {
     /// The `index` of the branch this run started or joined.
     #[serde(default)]
     pub branch: Option<usize>,
+    /// When this start was the mirror image of an earlier run's on a mirror-symmetric car,
+    /// that run's position in `attractors`: this one was not run but taken as its mirror
+    /// image.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mirror_of: Option<usize>,
 }
 
 /// Detail of a nonlinear job.

@@ -6,7 +6,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
-use hunting_dynamics::linear::with_crossing_mode;
 use hunting_dynamics::nonlinear::{
     InitialState, IntegratorSettings, MotionState, Outcome, critical_speed, running_safety,
     simulate,
@@ -209,9 +208,7 @@ pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> 
     let car = built.model();
     let settings = spec.linear_settings();
     let clock = std::time::Instant::now();
-    let r = linear_critical_speed(car, &settings)
-        .and_then(|r| with_crossing_mode(car, r))
-        .context("linear critical speed")?;
+    let r = linear_critical_speed(car, &settings).context("linear critical speed")?;
     if args.json {
         let outcome = crate::record::linear_output(&r, &settings);
         return print_record(out, args, Analysis::Linear, outcome, clock);
@@ -348,9 +345,8 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     let params = args.params(&spec)?;
     let built = args.car(&params)?;
     let car = built.model();
-    let linear = linear_critical_speed(car, &spec.linear_settings())
-        .and_then(|r| with_crossing_mode(car, r))
-        .context("linear critical speed")?;
+    let linear =
+        linear_critical_speed(car, &spec.linear_settings()).context("linear critical speed")?;
     let vc = linear.outcome.critical_speed();
     let clock = std::time::Instant::now();
     let analysis = critical_speed(car, vc, &spec.critical_speed_settings())

@@ -1,9 +1,7 @@
 //! DYTSI's Cooperrider car through the real binary: `--vehicle` in `linear`, `vehicle show`,
 //! `simulate` and a design's `solver.vehicle`; errors of a bad vehicle file.
 
-use hunting_dynamics::{
-    CooperriderCar, LinearSettings, VehicleSpec, linear::with_crossing_mode, linear_critical_speed,
-};
+use hunting_dynamics::{CooperriderCar, LinearSettings, VehicleSpec, linear_critical_speed};
 
 use crate::support::{hunting, root};
 
@@ -45,7 +43,6 @@ fn linear_with_the_cooperrider_vehicle_prints_the_librarys_critical_speed_and_fr
     };
     let car = CooperriderCar::new(&params).unwrap();
     let r = linear_critical_speed(&car, &LinearSettings::default()).unwrap();
-    let r = with_crossing_mode(&car, r).unwrap();
     let vc = r.outcome.critical_speed().unwrap() * 3.6;
     assert!(
         (printed - vc).abs() <= 0.05 + 1e-9,

@@ -57,6 +57,27 @@ pub const fn is_antisymmetric_position(p: usize) -> bool {
     k == LATERAL || k == ROLL || k == YAW
 }
 
+/// The mirror image y → −y of a state: lateral displacements, rolls and yaws
+/// and their velocities change sign, vertical and pitch ones stay; the lateral
+/// dampers' nodes change sign, and the left and right yaw dampers' nodes of
+/// each bogie swap (each is a longitudinal displacement, which the mirror
+/// keeps, of the damper on the other side).
+pub fn mirror(x: &[f64]) -> Vec<f64> {
+    let mut m = x.to_vec();
+    for p in 0..POSITIONS {
+        if is_antisymmetric_position(p) {
+            m[p] = -x[p];
+            m[velocity(p)] = -x[velocity(p)];
+        }
+    }
+    for b in 0..2 {
+        m[lateral_damper_node(b)] = -x[lateral_damper_node(b)];
+        m[yaw_damper_node(b, true)] = x[yaw_damper_node(b, false)];
+        m[yaw_damper_node(b, false)] = x[yaw_damper_node(b, true)];
+    }
+    m
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -25,6 +25,16 @@
 //! superlinearly on the smooth m(V) near a crossing, until the bracket is
 //! narrower than `tolerance`; the crossing is then interpolated linearly in
 //! the final bracket, as before.
+//!
+//! **The crossing mode** is chosen by where it goes rather than by the largest
+//! real part at the crossing itself. At the interpolated critical speed the
+//! crossing eigenvalue has a real part of about the threshold, so a neutral
+//! mode (real part ~ −1e-7/s, e.g. the bogie pitch of DYTSI's Cooperrider car,
+//! whose primary vertical suspension has no damping) can have the largest real
+//! part there. The crossing mode is the one that is unstable at the unstable
+//! end of the final bracket: the eigenvalue of largest real part there,
+//! followed to the critical speed by nearest neighbour (at most 0.1 km/h
+//! away). Its frequency also sets the kinematic ratio.
 
 use serde::{Deserialize, Serialize};
 
@@ -239,6 +249,36 @@ fn dominant_mode<M: StabilityModel + ?Sized>(
     Ok(identify(&model.bodies(), values[k], &vectors[k]))
 }
 
+/// The mode that crosses at `speed` (module docs, "The crossing mode"): the
+/// eigenvalue (im ≥ 0) nearest to the one of largest real part among
+/// `unstable`, the eigenvalues at the bracket's unstable end; the one of
+/// largest real part when `unstable` has none.
+fn crossing_mode<M: StabilityModel + ?Sized>(
+    model: &M,
+    speed: f64,
+    x: &[f64],
+    unstable: &[Eigenvalue],
+) -> Result<ModeShape, DynamicsError> {
+    let Some(target) = unstable
+        .iter()
+        .filter(|e| e.im >= 0.0)
+        .max_by(|a, b| a.re.total_cmp(&b.re))
+        .copied()
+    else {
+        return dominant_mode(model, speed, x);
+    };
+    let jac = model.jacobian(speed, x)?;
+    let (values, vectors) = eigen(&jac, speed)?;
+    let k = (0..values.len())
+        .filter(|&k| values[k].im >= 0.0)
+        .min_by(|&a, &b| {
+            let d = |k: usize| (values[k].re - target.re).hypot(values[k].im - target.im);
+            d(a).total_cmp(&d(b))
+        })
+        .unwrap_or(0);
+    Ok(identify(&model.bodies(), values[k], &vectors[k]))
+}
+
 /// The next scan step (module docs): `step_safety` of the smallest predicted
 /// distance to the axis of a rising eigenvalue, within the step limits.
 fn adaptive_step(
@@ -338,6 +378,8 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
             let (mut lo, mut hi) = (locus.speeds[k - 1], locus.speeds[k]);
             let (mut f_lo, mut f_hi) = (max_re[k - 1] - thr, max_re[k] - thr);
             let mut guess = equilibria[k - 1].clone();
+            // The eigenvalues at the bracket's unstable end, for the crossing mode.
+            let mut unstable = locus.eigenvalues[k].clone();
             // Illinois (module docs): the regula-falsi point, with the value at
             // an end kept twice in a row halved; bisection if the values do not
             // bracket. After the first step the point is aimed 0.4 tolerance past
@@ -360,6 +402,7 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
                 let f = max_real_part(&point.values) - thr;
                 if f > 0.0 {
                     (hi, f_hi, g_hi) = (mid, f, f);
+                    unstable = point.values;
                     kept = if kept < 0 { kept.saturating_sub(1) } else { -1 };
                     if kept <= -2 {
                         g_lo *= 0.5;
@@ -381,7 +424,7 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
             };
             let (x, it) = model.equilibrium_near(speed, Some(&guess))?;
             stats.newton_iterations += it;
-            let mode = dominant_mode(model, speed, &x)?;
+            let mode = crossing_mode(model, speed, &x, &unstable)?;
             let kinematic = model.kinematic_reference(speed, &x).map(|mut c| {
                 c.ratio = mode.frequency_hz / c.kinematic_frequency_hz;
                 c

@@ -61,6 +61,15 @@ impl ParametrisedSystem for CarSystem<'_> {
         self.car.flange_contact(x)
     }
 
+    /// The car is mirror symmetric when its aerodynamic loads are (no crosswind,
+    /// or none at all): both wheels and rails carry one profile, mirrored
+    /// (`contact::geometry` docs), and every suspension element has one value
+    /// for both sides (`VehicleParams`). Checked by `tests/it/car_invariants.rs`.
+    fn mirror(&self, x: &[f64]) -> Option<Vec<f64>> {
+        let aero = self.car.aerodynamics();
+        (*aero == aero.mirrored()).then(|| state::mirror(x))
+    }
+
     /// Moves every wheelset laterally by `size` m (toward the left rail for
     /// `size > 0`), everything else at the equilibrium: with `size` beyond the
     /// flange clearance all four flanges are hit at the start.

@@ -79,6 +79,16 @@ pub struct SearchSettings {
     pub cross_check_offset: f64,
     /// Time simulated by each cross-check run, s. Default 30 s (issue 10).
     pub cross_check_time: f64,
+    /// On a mirror-symmetric system ([`ParametrisedSystem::mirror`]: the car
+    /// without crosswind) a start that is the mirror image of an earlier one of
+    /// the same start parameter (to 1e-12 of the state's size, rounding) is not
+    /// run: its run is the mirror image of the earlier run, so it ends on the
+    /// mirror image of that attractor, with the same amplitude, frequency,
+    /// flange contact and fold, and is recorded as such (`Attractor::mirror_of`).
+    /// Default true. Measured in the L49 study before this (all 49 cases,
+    /// situation A): every mirrored run ended on its twin's cycle and no branch
+    /// started from one. False runs every start.
+    pub skip_mirror_images: bool,
 }
 
 impl Default for SearchSettings {
@@ -91,6 +101,7 @@ impl Default for SearchSettings {
             attractor_max_time: 40.0,
             cross_check_offset: 2.0 * KMH,
             cross_check_time: 30.0,
+            skip_mirror_images: true,
         }
     }
 }
@@ -183,6 +194,11 @@ pub struct Attractor {
     pub decided_by_trend: bool,
     /// Index of the branch this run started or joined (into `SearchResult::branches`).
     pub branch: Option<usize>,
+    /// When the start was the mirror image of an earlier run's, that run's index
+    /// (into `SearchResult::attractors`): this one was not run but taken as its
+    /// mirror image (`SearchSettings::skip_mirror_images`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mirror_of: Option<usize>,
 }
 
 /// One followed branch of stable cycles.
@@ -238,6 +254,25 @@ fn same_cycle(a: &Classified, b: &Classified, tolerance: f64) -> bool {
         _ => false,
     };
     close(aa, ab) && frequency
+}
+
+/// The earlier run (index, and its cycle's index into `distinct`) whose start's mirror
+/// image is `x` to 1e-12 of |x| (`SearchSettings::skip_mirror_images`), on a
+/// mirror-symmetric system.
+fn mirror_twin<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    x: &[f64],
+    started: &[(Vec<f64>, usize, Option<usize>)],
+) -> Option<(usize, Option<usize>)> {
+    let size = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    started.iter().find_map(|(start, index, cycle)| {
+        let image = system.mirror(start)?;
+        let apart = image
+            .iter()
+            .zip(x)
+            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+        (apart <= 1e-12 * size).then_some((*index, *cycle))
+    })
 }
 
 fn primary(c: &Classified) -> f64 {
@@ -296,6 +331,9 @@ pub fn search_critical<S: ParametrisedSystem + ?Sized>(
         // runs that ended on one of them (run index, index into `distinct`).
         let mut distinct: Vec<(Classified, usize)> = Vec::new();
         let mut repeats: Vec<(usize, usize)> = Vec::new();
+        // This start parameter's runs: start state, run index, and the index into
+        // `distinct` of the cycle it ended on (for mirror images).
+        let mut started: Vec<(Vec<f64>, usize, Option<usize>)> = Vec::new();
         // Above the first start parameter only the largest amplitude: the higher starts
         // look for cycles whose basin near the Hopf point is small, the large ones.
         let largest = search.amplitudes.iter().copied().fold(0.0, f64::max);
@@ -321,7 +359,29 @@ pub fn search_critical<S: ParametrisedSystem + ?Sized>(
                     flange_contact: false,
                     decided_by_trend: false,
                     branch: None,
+                    mirror_of: None,
                 };
+                let twin = if search.skip_mirror_images {
+                    mirror_twin(system, &x, &started)
+                } else {
+                    None
+                };
+                if let Some((twin, cycle)) = twin {
+                    let t = &attractors[twin];
+                    attractor = Attractor {
+                        pattern: pattern.name.clone(),
+                        branch: None,
+                        mirror_of: Some(twin),
+                        ..t.clone()
+                    };
+                    if let Some(d) = cycle {
+                        repeats.push((attractors.len(), d));
+                    }
+                    started.push((x, attractors.len(), cycle));
+                    attractors.push(attractor);
+                    continue;
+                }
+                let mut cycle = None;
                 match classify_run(system, mu, &x, None, &brute) {
                     Ok(run) => {
                         stats.add(&run.point.stats);
@@ -335,8 +395,14 @@ pub fn search_critical<S: ParametrisedSystem + ?Sized>(
                                 same_cycle(c, &run, search.same_attractor_tolerance)
                             });
                             match known {
-                                Some(d) => repeats.push((attractors.len(), d)),
-                                None => distinct.push((run, attractors.len())),
+                                Some(d) => {
+                                    repeats.push((attractors.len(), d));
+                                    cycle = Some(d);
+                                }
+                                None => {
+                                    cycle = Some(distinct.len());
+                                    distinct.push((run, attractors.len()));
+                                }
                             }
                         }
                     }
@@ -347,6 +413,7 @@ pub fn search_critical<S: ParametrisedSystem + ?Sized>(
                         };
                     }
                 }
+                started.push((x, attractors.len(), cycle));
                 attractors.push(attractor);
             }
         }

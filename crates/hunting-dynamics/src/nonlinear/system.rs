@@ -102,6 +102,15 @@ pub trait ParametrisedSystem: Sync {
         false
     }
 
+    /// The mirror image M x of the state `x` when the system is mirror
+    /// symmetric, f(μ, M x) = M f(μ, x) with M x_e(μ) = x_e(μ) (for the car:
+    /// y → −y on a symmetric track without crosswind); `None` (the default)
+    /// when it is not. The multi-start search then takes the run from a
+    /// mirrored start as the mirror image of its twin's (`search_critical`).
+    fn mirror(&self, _x: &[f64]) -> Option<Vec<f64>> {
+        None
+    }
+
     /// Directions of the initial disturbances of the multi-start search
     /// ([`super::search_critical`]): each is added to the equilibrium scaled by
     /// every start amplitude. The default: the primary observable, + and −.

@@ -4,6 +4,7 @@ use std::sync::Arc;
 
 use hunting_dynamics::aero::{AeroRowSpec, AeroTable, AeroTableSpec};
 use hunting_dynamics::car::state;
+use hunting_dynamics::car::state::mirror;
 use hunting_dynamics::linear::{StabilityModel, eigenvalues, max_real_part};
 use hunting_dynamics::{Aerodynamics, Car, DynamicsError, VehicleParams};
 
@@ -83,22 +84,6 @@ fn zero_conicity_leaves_no_mode_unstable() {
             assert!(l.re < 0.0, "{v} m/s: unstable {l:?}");
         }
     }
-}
-
-fn mirror(x: &[f64]) -> Vec<f64> {
-    let mut m = x.to_vec();
-    for p in 0..state::POSITIONS {
-        if state::is_antisymmetric_position(p) {
-            m[p] = -x[p];
-            m[state::velocity(p)] = -x[state::velocity(p)];
-        }
-    }
-    for b in 0..2 {
-        m[state::lateral_damper_node(b)] = -x[state::lateral_damper_node(b)];
-        m[state::yaw_damper_node(b, true)] = x[state::yaw_damper_node(b, false)];
-        m[state::yaw_damper_node(b, false)] = x[state::yaw_damper_node(b, true)];
-    }
-    m
 }
 
 #[test]
@@ -265,4 +250,39 @@ fn car_model_exposes_52_states_and_seven_bodies() {
     let car = conical_car(0.1, Aerodynamics::None);
     assert_eq!(StabilityModel::state_count(&car), 52);
     assert_eq!(car.bodies().len(), 7);
+}
+
+#[test]
+fn the_car_without_crosswind_is_mirror_symmetric_and_with_it_is_not() {
+    use hunting_dynamics::nonlinear::{CarSystem, ParametrisedSystem};
+    let v = 300.0 / 3.6;
+    let car = Car::new(&VehicleParams::crh2_default(), Aerodynamics::None).unwrap();
+    let system = CarSystem::new(&car);
+    let xe = car.equilibrium(v).unwrap();
+    // The equilibrium is its own mirror image (Newton's residual ~1e-12 m).
+    let image = system.mirror(&xe).expect("symmetric without crosswind");
+    let diff: Vec<f64> = image.iter().zip(&xe).map(|(a, b)| a - b).collect();
+    assert!(max_abs(&diff) < 1e-10, "{}", max_abs(&diff));
+    // f(M x) = M f(x) on states off the equilibrium (tread and flange contact, every
+    // component moved), to the rounding of the force sums (~1e-13 of |f|).
+    for (k, amplitude) in [1e-3, 8e-3].into_iter().enumerate() {
+        let x: Vec<f64> = xe
+            .iter()
+            .enumerate()
+            .map(|(i, e)| e + amplitude * (0.3 + 0.7 * ((i * 7 + k) as f64).sin()))
+            .collect();
+        let (mut f, mut fm) = (vec![0.0; Car::STATES], vec![0.0; Car::STATES]);
+        system.rhs(v, &x, &mut f).unwrap();
+        system.rhs(v, &system.mirror(&x).unwrap(), &mut fm).unwrap();
+        let mf = system.mirror(&f).unwrap();
+        let scale = max_abs(&f);
+        let diff: Vec<f64> = mf.iter().zip(&fm).map(|(a, b)| a - b).collect();
+        assert!(
+            max_abs(&diff) < 1e-9 * scale,
+            "f(Mx) − M f(x): {} of {scale}",
+            max_abs(&diff)
+        );
+    }
+    let windy = car.with_aerodynamics(Aerodynamics::crosswind(5.4));
+    assert!(CarSystem::new(&windy).mirror(&xe).is_none());
 }

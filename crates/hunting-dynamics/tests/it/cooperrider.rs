@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use hunting_dynamics::cooperrider::{CooperriderCar, CooperriderParams, RsgeoTable, state};
-use hunting_dynamics::linear::{eigenvalues, max_real_part, with_crossing_mode};
+use hunting_dynamics::linear::{eigenvalues, max_real_part};
 use hunting_dynamics::nonlinear::{CooperriderSystem, InitialState, IntegratorSettings, simulate};
 use hunting_dynamics::{
     DynamicsError, LinearOutcome, LinearSettings, VehicleSpec, linear_critical_speed,
@@ -153,7 +153,6 @@ fn mirror_symmetry_gives_the_same_rates_and_eigenvalues() {
 fn the_linear_critical_speed_is_where_the_largest_real_part_changes_sign() {
     let car = car();
     let r = linear_critical_speed(&car, &LinearSettings::default()).unwrap();
-    let r = with_crossing_mode(&car, r).unwrap();
     let LinearOutcome::Critical { speed, mode, .. } = &r.outcome else {
         panic!("no crossing: {:?}", r.outcome);
     };

@@ -126,3 +126,76 @@ fn the_search_finds_the_outer_fold_and_keeps_the_inner_branch() {
     assert!(!check.below.oscillating, "{check:?}");
     assert!(check.agrees);
 }
+
+/// The three-fold normal form about the origin is odd, f(μ, −x) = −f(μ, x): mirror
+/// symmetric with M = −I and x_e = 0 = M x_e.
+struct Odd(NormalForm);
+
+impl hunting_dynamics::nonlinear::ParametrisedSystem for Odd {
+    fn dim(&self) -> usize {
+        self.0.dim()
+    }
+    fn rhs(
+        &self,
+        mu: f64,
+        x: &[f64],
+        dx: &mut [f64],
+    ) -> Result<(), hunting_dynamics::DynamicsError> {
+        self.0.rhs(mu, x, dx)
+    }
+    fn equilibrium(&self, mu: f64) -> Result<Vec<f64>, hunting_dynamics::DynamicsError> {
+        self.0.equilibrium(mu)
+    }
+    fn observables(&self) -> &[hunting_dynamics::nonlinear::Observable] {
+        self.0.observables()
+    }
+    fn mirror(&self, x: &[f64]) -> Option<Vec<f64>> {
+        Some(x.iter().map(|v| -v).collect())
+    }
+}
+
+#[test]
+fn a_mirror_image_start_is_taken_from_its_twin_and_gives_the_same_fold() {
+    let system = Odd(NormalForm::new(Kind::ThreeFolds));
+    assert_eq!(system.0.centre(5.0), [0.0; 4], "about the origin");
+    let gain = system.0.observable_gain(0);
+    let with = |skip: bool| NonlinearSettings {
+        search: SearchSettings {
+            amplitudes: vec![1.5 / gain, 3.5 / gain],
+            skip_mirror_images: skip,
+            ..settings().search
+        },
+        ..settings()
+    };
+    let skipped = search_critical(&system, None, &with(true)).expect("search");
+    let all = search_critical(&system, None, &with(false)).expect("search");
+    // Patterns primary+ then primary−, two amplitudes each: the two − runs mirror the + runs.
+    assert_eq!(skipped.attractors.len(), 4);
+    let mirrored: Vec<Option<usize>> = skipped.attractors.iter().map(|a| a.mirror_of).collect();
+    assert_eq!(mirrored, [None, None, Some(0), Some(1)]);
+    for (a, b) in skipped.attractors.iter().zip(&all.attractors) {
+        assert_eq!(a.pattern, b.pattern);
+        assert_eq!(a.kind, b.kind);
+        assert!(b.mirror_of.is_none());
+        // The run made from the mirrored start ends on the mirror image of its twin's
+        // cycle: the same amplitude to the classifier's steady tolerance (1e-3).
+        assert!(
+            (a.amplitude - b.amplitude).abs() <= 1e-3 * b.amplitude,
+            "{a:?} vs {b:?}"
+        );
+        assert_eq!(a.branch, b.branch, "{a:?} vs {b:?}");
+    }
+    for a in &skipped.attractors[2..] {
+        let twin = &skipped.attractors[a.mirror_of.unwrap()];
+        assert_eq!((a.amplitude, a.frequency), (twin.amplitude, twin.frequency));
+    }
+    let (c_skip, c_all) = (skipped.critical().unwrap(), all.critical().unwrap());
+    assert!(
+        (c_skip - MU3).abs() < 1e-3 && (c_all - MU3).abs() < 1e-3,
+        "{c_skip} {c_all}"
+    );
+    assert!(skipped.stats.rhs_evaluations < all.stats.rhs_evaluations);
+    // Not symmetric (the default `mirror`): every start is run.
+    let plain = search_critical(&system.0, None, &with(true)).expect("search");
+    assert!(plain.attractors.iter().all(|a| a.mirror_of.is_none()));
+}
