@@ -449,7 +449,11 @@ fn execute(
             // A panic here is the jobs' to report (each job catches its own).
             let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| solver.warm_up()));
         }
-        chains.par_iter().for_each(|chain| {
+        // One task per chain: rayon's default splitting hands each worker runs of
+        // several chains, which it works through in order while the other worker,
+        // once out of work, cannot take them (measured on the L49 run: 12 s at the end
+        // of the array with one worker idle).
+        chains.par_iter().with_max_len(1).for_each(|chain| {
             let mut linear: Option<LinearRecord> = None;
             for job in &chain.jobs {
                 let record = match kept(job) {
