@@ -643,29 +643,17 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
                 {
                     j
                 }
-                other => {
-                    let build = |basis: Option<&Subspace>, work: &mut Work| {
-                        newton_matrix(
-                            system,
-                            &orbit.state,
-                            period,
-                            mu,
-                            &end,
-                            &mesh,
-                            closure,
-                            scales,
-                            settings,
-                            basis,
-                            work,
-                        )
-                    };
-                    let j = build(other.and_then(|j| j.basis).as_ref(), work)?;
-                    if j.floquet_ready(settings) {
-                        j
-                    } else {
-                        build(None, work)?
-                    }
-                }
+                other => floquet_matrix(
+                    system,
+                    (&orbit.state, period, mu),
+                    &end,
+                    &mesh,
+                    closure,
+                    scales,
+                    settings,
+                    other.and_then(|j| j.basis).as_ref(),
+                    work,
+                )?,
             };
             if floquet {
                 set_multipliers(system, &mut orbit, &final_jacobian.monodromy)?;
@@ -1165,26 +1153,45 @@ pub(crate) fn compute_multipliers<S: ParametrisedSystem + ?Sized>(
     let (mu, period) = (orbit.parameter, orbit.period);
     let mesh = Mesh::adapt(system, mu, &orbit.state, period, &settings.integrator, work)?;
     let end = run_map(system, mu, &orbit.state, period, &mesh, work)?;
+    let j = floquet_matrix(
+        system,
+        (&orbit.state, period, mu),
+        &end,
+        &mesh,
+        &Closure::FixedParameter,
+        scales,
+        settings,
+        basis,
+        work,
+    )?;
+    set_multipliers(system, orbit, &j.monodromy)
+}
+
+/// Newton's matrix at the orbit (x, T, μ) for its Floquet multipliers: on `basis` when
+/// the build there meets `subspace_residual`, else column by column.
+#[allow(clippy::too_many_arguments)]
+fn floquet_matrix<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    (x, period, mu): (&[f64], f64, f64),
+    end: &[f64],
+    mesh: &Mesh,
+    closure: &Closure<'_>,
+    scales: &Scales,
+    settings: &ShootingSettings,
+    basis: Option<&Subspace>,
+    work: &mut Work,
+) -> Result<Jacobian, DynamicsError> {
     let build = |basis: Option<&Subspace>, work: &mut Work| {
         newton_matrix(
-            system,
-            &orbit.state,
-            period,
-            mu,
-            &end,
-            &mesh,
-            &Closure::FixedParameter,
-            scales,
-            settings,
-            basis,
-            work,
+            system, x, period, mu, end, mesh, closure, scales, settings, basis, work,
         )
     };
-    let mut j = build(basis, work)?;
-    if !j.floquet_ready(settings) {
-        j = build(None, work)?;
+    let j = build(basis, work)?;
+    if j.floquet_ready(settings) {
+        Ok(j)
+    } else {
+        build(None, work)
     }
-    set_multipliers(system, orbit, &j.monodromy)
 }
 
 impl Jacobian {

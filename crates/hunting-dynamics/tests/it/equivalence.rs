@@ -152,6 +152,19 @@ fn shooting_gives_the_old_folds_of_the_other_cases() {
     }
 }
 
+/// The cases of the ignored tests: the frozen ones but case 25 in situation B, which the
+/// tests that always run take.
+const OTHER_CASES: [(u32, &str); 8] = [
+    (1, "A"),
+    (1, "B"),
+    (1, "C"),
+    (25, "A"),
+    (25, "C"),
+    (49, "A"),
+    (49, "B"),
+    (49, "C"),
+];
+
 /// The whole nonlinear analysis (search, shooting, cross-check) with the classified runs at
 /// their old tolerance, rtol 1e-6, and at today's default, rtol 1e-4
 /// (`IntegratorSettings::classification`).
@@ -221,16 +234,7 @@ fn the_looser_run_tolerance_gives_the_old_critical_speed_in_situation_b() {
 #[test]
 #[ignore = "≈ a minute: eight more nonlinear analyses, twice each"]
 fn the_looser_run_tolerance_gives_the_old_critical_speeds_of_the_other_cases() {
-    for (case, situation) in [
-        (1, "A"),
-        (1, "B"),
-        (1, "C"),
-        (25, "A"),
-        (25, "C"),
-        (49, "A"),
-        (49, "B"),
-        (49, "C"),
-    ] {
+    for (case, situation) in OTHER_CASES {
         check_tolerance(case, situation);
     }
 }
@@ -311,16 +315,7 @@ fn subspace_builds_give_the_column_by_column_fold_in_situation_b() {
 #[test]
 #[ignore = "≈ 20 s: eight more continuations from the Hopf point, twice each"]
 fn subspace_builds_give_the_column_by_column_folds_of_the_other_cases() {
-    for (case, situation) in [
-        (1, "A"),
-        (1, "B"),
-        (1, "C"),
-        (25, "A"),
-        (25, "C"),
-        (49, "A"),
-        (49, "B"),
-        (49, "C"),
-    ] {
+    for (case, situation) in OTHER_CASES {
         check_subspace(case, situation);
     }
 }

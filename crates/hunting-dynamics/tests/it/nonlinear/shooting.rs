@@ -11,7 +11,7 @@ use hunting_dynamics::nonlinear::{
 use super::normal_form::{Kind, NormalForm};
 
 /// Settings in the normal form's time unit (period 1 for ω = 2π).
-fn settings() -> ShootingSettings {
+pub(super) fn settings() -> ShootingSettings {
     ShootingSettings {
         integrator: IntegratorSettings {
             rtol: 1e-10,

@@ -17,8 +17,8 @@
 
 use hunting_dynamics::DynamicsError;
 use hunting_dynamics::nonlinear::{
-    IntegratorSettings, Observable, ParametrisedSystem, ShootingResult, ShootingSettings,
-    ShootingStart, fold_by_shooting,
+    Observable, ParametrisedSystem, ShootingResult, ShootingSettings, ShootingStart,
+    fold_by_shooting,
 };
 
 use super::normal_form::{Kind, NormalForm};
@@ -87,22 +87,11 @@ impl ParametrisedSystem for Driven {
     }
 }
 
-/// The normal-form test's settings (shooting.rs tests), with the subspace
-/// threshold given.
+/// The normal-form test's settings (shooting.rs), with the subspace threshold given.
 fn settings(threshold: f64) -> ShootingSettings {
     ShootingSettings {
-        integrator: IntegratorSettings {
-            rtol: 1e-10,
-            atol: 1e-12,
-            sample_interval: 1e-3,
-            ..IntegratorSettings::default()
-        },
-        parameter_scale: Some(0.5),
-        max_step: 0.03,
-        initial_step: 0.02,
-        points_after_fold: 40,
         subspace_threshold: threshold,
-        ..ShootingSettings::default()
+        ..super::shooting::settings()
     }
 }
 
