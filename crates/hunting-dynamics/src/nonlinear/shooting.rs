@@ -605,6 +605,8 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
     let mut last_step: Option<(DVector<f64>, DVector<f64>)> = None;
     // The iteration whose state the current matrix was built at.
     let mut built_in: Option<usize> = None;
+    // The iterate before the last step and its residual, to undo a failed subspace step.
+    let mut undo: Option<(Vec<f64>, f64, f64, f64)> = None;
     for iteration in 0..=settings.max_newton_iterations {
         check_period(period)?;
         let eq = system.equilibrium(mu)?;
@@ -684,10 +686,24 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
         // did not reduce the residual means Newton diverges from this guess.
         let fresh = built_in == Some(iteration.wrapping_sub(1));
         let contraction = residual / previous_residual;
-        // A fresh subspace matrix that failed is retried column by column.
-        let fresh_subspace = fresh && jacobian.as_ref().is_some_and(|j| j.subspace);
-        if fresh && contraction >= 1.0 && !fresh_subspace {
-            break;
+        if fresh && contraction >= 1.0 {
+            // A fresh subspace matrix that failed: its step is undone and taken again
+            // with the matrix built column by column where it was built (going on from
+            // the worse iterate let Newton wander to another orbit, measured on L49
+            // case 30, C: from a start 0.1 % above the fold onto a branch 1.4 % below
+            // it); a fresh column-by-column matrix that failed means divergence.
+            match (jacobian.as_ref().is_some_and(|j| j.subspace), undo.take()) {
+                (true, Some((x0, t0, m0, r0))) => {
+                    (x, period, mu) = (x0, t0, m0);
+                    jacobian = None;
+                    last_step = None;
+                    built_in = None;
+                    residual = r0;
+                    previous_residual = f64::INFINITY;
+                    continue;
+                }
+                _ => break,
+            }
         }
         let predicted_iterations = if contraction < 1.0 {
             (settings.newton_tolerance / residual).ln() / contraction.ln()
@@ -698,11 +714,7 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             || contraction > settings.chord_contraction
             || iteration as f64 + predicted_iterations > settings.max_newton_iterations as f64;
         if rebuild {
-            let basis = match &jacobian {
-                Some(j) if fresh_subspace && contraction >= 1.0 => None,
-                Some(j) => j.basis.clone(),
-                None => None,
-            };
+            let basis = jacobian.as_ref().and_then(|j| j.basis.clone());
             let mut j = newton_matrix(
                 system,
                 &x,
@@ -730,6 +742,7 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             iteration,
         };
         let delta = lu.solve(&(-&f)).ok_or_else(singular)?;
+        undo = Some((x.clone(), period, mu, residual));
         for i in 0..n {
             x[i] += delta[i];
         }
