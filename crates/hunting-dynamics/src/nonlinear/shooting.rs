@@ -57,7 +57,10 @@
 //! matrix at the same orbits (every subspace build of the default car's A/B/C
 //! runs): within 4e-4 up
 //! to a residual of 2.5e-2, wrong (residual ≥ 0.5) only on orbits of another
-//! branch, where the residual sends the build back to the columns. Effect on
+//! branch, where the residual sends the build back to the columns. Near a fold,
+//! where the trivial and the radial multiplier nearly coincide, they differ by
+//! up to 2.5e-3 (L49 case 40, C, residual 2.6e-3), within the column-by-column
+//! values' own uncertainty there (`TRIVIAL_WINDOW` docs). Effect on
 //! the default car (`hunting nonlinear`, A/B/C): shooting's rhs evaluations
 //! 0.90/0.79/1.10 → 0.52/0.45/0.61 million, the folds within 2e-4 km/h, the
 //! same points.
