@@ -608,8 +608,8 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
     let mut last_step: Option<(DVector<f64>, DVector<f64>)> = None;
     // The iteration whose state the current matrix was built at.
     let mut built_in: Option<usize> = None;
-    // The iterate before the last step and its residual, to undo a failed subspace step.
-    let mut undo: Option<(Vec<f64>, f64, f64, f64)> = None;
+    // The iterate before the last step, to undo a failed subspace step.
+    let mut undo: Option<(Vec<f64>, f64, f64)> = None;
     for iteration in 0..=settings.max_newton_iterations {
         check_period(period)?;
         let eq = system.equilibrium(mu)?;
@@ -696,12 +696,11 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             // case 30, C: from a start 0.1 % above the fold onto a branch 1.4 % below
             // it); a fresh column-by-column matrix that failed means divergence.
             match (jacobian.as_ref().is_some_and(|j| j.subspace), undo.take()) {
-                (true, Some((x0, t0, m0, r0))) => {
+                (true, Some((x0, t0, m0))) => {
                     (x, period, mu) = (x0, t0, m0);
                     jacobian = None;
                     last_step = None;
                     built_in = None;
-                    residual = r0;
                     previous_residual = f64::INFINITY;
                     continue;
                 }
@@ -745,7 +744,7 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             iteration,
         };
         let delta = lu.solve(&(-&f)).ok_or_else(singular)?;
-        undo = Some((x.clone(), period, mu, residual));
+        undo = Some((x.clone(), period, mu));
         for i in 0..n {
             x[i] += delta[i];
         }
