@@ -6,8 +6,8 @@ with the release binary in a temporary folder and prints
   process, from `wait4`);
 - the time per job by analysis and situation, median and max (each job runs on one
   worker thread, so its wall time is its CPU time unless the machine is oversubscribed);
-- the 1- versus 2-thread speed-up of the design's linear half, and whether the two
-  runs' tables are byte-identical.
+- the 1- versus 2-thread speed-up of the design's linear half (medians of REPEATS runs
+  each), and whether the tables of 1 and 2 threads are byte-identical.
 
 Measure on an idle machine and say so: other processes inflate every figure here.
 """
@@ -25,6 +25,8 @@ import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 BIN = ROOT / "target" / "release" / "hunting"
+# Runs of the linear half on 1 and on 2 threads each.
+REPEATS = 5
 
 
 def run(args, log: pathlib.Path):
@@ -87,15 +89,25 @@ def main():
             linear = dict(design, name=f"{name}-linear", analyses=["linear"])
             lin_path = tmp / f"{name}-linear.json"
             lin_path.write_text(json.dumps(linear))
-            walls = {}
-            for threads in (1, 2):
-                out = tmp / f"lin{threads}"
-                walls[threads], _ = run(["run", str(lin_path), "--threads", str(threads),
-                                         "--results", str(out)], tmp / f"lin{threads}.log")
-            same = (tmp / "lin1" / linear["name"] / "table.csv").read_bytes() == (
-                tmp / "lin2" / linear["name"] / "table.csv").read_bytes()
-            print(f"linear half: {walls[1]:.2f} s on 1 thread, {walls[2]:.2f} s on 2: speed-up "
-                  f"{walls[1] / walls[2]:.2f}; tables {'byte-identical' if same else 'DIFFER'}")
+            # The linear half takes ~1 s on 2 threads, so one noisy moment on the host moves a
+            # single ratio by 0.3 or more (measured: 1.40, 1.74 and 1.80 in three runs of one
+            # build). The runs alternate 1 and 2 threads, REPEATS of each, and the medians
+            # give the speed-up.
+            walls = {1: [], 2: []}
+            tables = {}
+            for k in range(REPEATS):
+                for threads in (1, 2):
+                    out = tmp / f"lin{threads}-{k}"
+                    wall_k, _ = run(["run", str(lin_path), "--threads", str(threads),
+                                     "--results", str(out)], tmp / f"lin{threads}-{k}.log")
+                    walls[threads].append(wall_k)
+                    tables.setdefault(threads, (out / linear["name"] / "table.csv").read_bytes())
+            same = tables[1] == tables[2]
+            one, two = statistics.median(walls[1]), statistics.median(walls[2])
+            print(f"linear half, median of {REPEATS} runs each: {one:.2f} s on 1 thread, "
+                  f"{two:.2f} s on 2: speed-up {one / two:.2f} (single runs: "
+                  + ", ".join(f"{a / b:.2f}" for a, b in zip(walls[1], walls[2]))
+                  + f"); tables {'byte-identical' if same else 'DIFFER'}")
     load = os.getloadavg()
     print(f"load average after the run: {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} "
           f"({os.cpu_count()} CPUs)")

@@ -37,8 +37,10 @@
 //! another window, up to `max_time`, after which the trend decides
 //! (converging transient → cycle, accelerating fall → decayed).
 //!
-//! Integration uses the adaptive methods of the `differential-equations`
-//! crate (DOPRI5 by default, or DOP853; see [`Method`] for why), stepped one step at a time so
+//! Integration uses an adaptive method: DOPRI5 with Hairer's PI step-size
+//! control by default (our own, `dopri5`: the `differential-equations` crate's
+//! DOPRI5 has an integral-only control that rejected 21 % of the car's steps),
+//! or DOP853 of `differential-equations` (see [`Method`]), stepped one step at a time so
 //! that every failure — step-size collapse, a NaN, the system's own error
 //! such as a wheel lifting off — ends the run with a [`DynamicsError`]
 //! carrying the time, the parameter and the largest state component.
@@ -109,6 +111,7 @@ mod classify;
 mod continuation;
 mod cooperrider;
 mod critical;
+mod dopri5;
 mod flow_map;
 mod integrator;
 mod model;

@@ -23,7 +23,19 @@
 //! It is located by the quadratic μ(a) through the three points around the
 //! smallest μ (a the primary amplitude); at a fold μ(a) is locally quadratic
 //! (Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., §3.3 and
-//! §10.2), so the error is O(Δa³) for point spacing Δa. The Floquet
+//! §10.2), so the error is O(Δa³) for point spacing Δa.
+//!
+//! **Wiggles.** Where the branch runs nearly vertically (dμ/da ≈ 0 over a
+//! stretch before the fold), μ along the computed points can turn up by a few
+//! thousandths of a km/h and fall again. Measured on L49 case 7, situation B
+//! (shooting on the mesh of DOPRI5 with PI control): μ rose by 0.006 km/h at
+//! 1.87 mm, where the multipliers of the orbits alternate about 1 (0.994,
+//! 1.012), and the branch then fell 0.44 km/h further to its fold at
+//! 453.80 km/h, past which the orbits are stable (0.89, 0.75). Such a turn is
+//! not the fold: when a point after it lies below it, the turn is dropped and
+//! the continuation goes on to the next one. The fold reported is then the
+//! lowest speed of the branch's stable cycles, as the safety criterion asks,
+//! not the first turn. The Floquet
 //! multipliers tell the branches apart: above the fold the stable cycle has
 //! all nontrivial multipliers inside the unit circle, past it one leaves
 //! through +1 (Kuznetsov §1.5, §4.3).
@@ -345,6 +357,14 @@ fn run_branch<S: ParametrisedSystem + ?Sized>(
         }
         let falling_before = b.parameter < a.parameter;
         let rising_now = orbit.parameter > b.parameter;
+        // A turn that the branch falls below again within the points after it was a
+        // wiggle, not the fold (module docs, "Wiggles"): the continuation goes on to the
+        // next turn.
+        if let Some(i) = fold_index
+            && orbit.parameter < branch[i].parameter
+        {
+            fold_index = None;
+        }
         branch.push(orbit);
         if fold_index.is_none() && falling_before && rising_now {
             if step_cap > settings.fold_step && k >= 3 {

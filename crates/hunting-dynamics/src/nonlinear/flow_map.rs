@@ -8,8 +8,8 @@
 //! rtol 1e-8 and relative perturbations 1e-5: the trivial Floquet multiplier,
 //! exactly 1, came out anywhere in 0.92–1.18.
 //!
-//! Here the step sequence of one adaptive run (DOPRI5 of
-//! `differential-equations`, [`Mesh::adapt`]) is kept as fractions
+//! Here the step sequence of one adaptive run (DOPRI5 with PI step-size
+//! control, `dopri5`, [`Mesh::adapt`]) is kept as fractions
 //! s_0 = 0 < s_1 < … < s_N = 1 of the period, and the map
 //!
 //! ```text

@@ -7,7 +7,9 @@ use crate::DynamicsError;
 /// One kilometre per hour in m/s (the unit in which the seed quotes speeds).
 const KMH: f64 = 1.0 / 3.6;
 
-/// Which integration method to use (both from the `differential-equations` crate).
+/// Which integration method to use: DOPRI5 is ours (`nonlinear::dopri5`: the crate's
+/// has no PI step-size control, module docs there), DOP853 that of the
+/// `differential-equations` crate.
 ///
 /// Radau5 is not offered: in `differential-equations` 0.7.0 it panics with
 /// `Vec<f64>` states (its error-scale vector is never sized; assertion
@@ -16,7 +18,8 @@ const KMH: f64 = 1.0 / 3.6;
 #[serde(rename_all = "lowercase")]
 pub enum Method {
     /// Dormand–Prince 5(4) with 4th-order dense output (Dormand & Prince
-    /// 1980; Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed., §II.5, §II.6).
+    /// 1980; Hairer, Nørsett & Wanner, *Solving ODEs I*, 2nd ed., §II.5, §II.6)
+    /// and Hairer's PI step-size control (ibid. §IV.2, β = 0.04).
     Dopri5,
     /// Dormand–Prince 8(5,3) (Hairer et al. §II.10). Its steps are accurate,
     /// but the crate's dense output (0.7.0) swaps s and 1 − s in the terms of
@@ -31,8 +34,13 @@ pub enum Method {
 #[serde(default, deny_unknown_fields)]
 pub struct IntegratorSettings {
     /// Integration method. Default DOPRI5: its dense output is right (unlike
-    /// DOP853's, see `Method`), and on the car the step is limited by
-    /// stability rather than accuracy, where a higher order does not pay.
+    /// DOP853's, see `Method`). On the car its step is limited mostly by
+    /// accuracy, not stability (measured with the crate's DOPRI5, L49 case 1,
+    /// situation A, the whole search: 108, 149 and 211 accepted steps per
+    /// simulated second at rtol 1e-3, 1e-4 and 1e-5, against the factor
+    /// 10^(1/5) = 1.58 per decade of a purely accuracy-limited fifth-order
+    /// step; the largest eigenvalue modulus of the Jacobian is ≈ 245 s⁻¹, whose
+    /// stability limit, h ≈ 3.3 / 245 s = 13 ms, lies above the mean step of 7 ms).
     pub method: Method,
     /// Relative tolerance, dimensionless. Default 1e-6: the amplitude then has
     /// ~6 significant digits, far finer than the 1 km/h resolution requires
@@ -69,14 +77,21 @@ impl Default for IntegratorSettings {
 
 impl IntegratorSettings {
     /// The integrator of the runs that path following and the search classify: the
-    /// defaults with rtol 1e-4.
+    /// defaults with rtol 1e-4 and atol 1e-7.
     ///
     /// Why looser than the default: a run is only classified (a steady amplitude to
     /// `steady_tolerance` = 2e-3, a decay to `decay_fraction` = 5 %, two runs on one
     /// attractor to `same_attractor_tolerance` = 15 %) and hands its last state to the
     /// next run or to shooting, which converges it to its own Newton tolerance. rtol
-    /// 1e-4 keeps the amplitude 20× finer than the tightest of those criteria; atol
-    /// stays 1e-8 (10 nm against amplitudes of mm). The steps follow the tolerance only
+    /// 1e-4 keeps the amplitude 20× finer than the tightest of those criteria.
+    ///
+    /// atol 1e-7 is rtol × the motion's scale (1 mm, 1 mrad: Hairer, Nørsett & Wanner I
+    /// §II.4 take atol as the accuracy wanted for components near zero). With 1e-8 every
+    /// zero crossing of a component tightened its error weight tenfold for a few steps.
+    /// Measured (L8 of four L49 factors at levels 1 and 7, A/B/C, 48 jobs, `farm-bench`,
+    /// 3 runs each, paired): the search's rhs evaluations −8.5 %, the run's CPU time
+    /// −6.6 %; every critical speed within 2e-4 km/h and every path-following fold the
+    /// same to 0.01 km/h, with the same branches and searches. The steps follow the tolerance only
     /// weakly (default car, B: 120.6 k accepted steps at 1e-6, 82.9 k at 1e-4; what limits
     /// them is not settled, `nonlinear` module docs), so the gain is a third, not the
     /// 100^(1/5) = 2.5× of a smooth accuracy-limited problem.
@@ -91,6 +106,7 @@ impl IntegratorSettings {
     pub fn classification() -> Self {
         Self {
             rtol: 1e-4,
+            atol: 1e-7,
             ..Self::default()
         }
     }

@@ -15,6 +15,14 @@
 //!   unstable) and μ₃ = P(9) = −101.25 (the outer branch, stable for every larger
 //!   amplitude): the lowest stable cycle hides on the outer branch.
 //!
+//! - a wiggle: the subcritical form less a bump, r' = r (μ + r² − r⁴ − B(r²)),
+//!   B(s) = 0.05 exp(−((s − 0.3)/0.05)²): μ along the branch from the Hopf
+//!   point falls, turns up at μ = −0.17061 (r = 0.4874), falls again from
+//!   μ = −0.15784 (r = 0.5375) and folds at μ = −1/4, r = sqrt(1/2), as the
+//!   subcritical form (B(1/2) = 5.6e-9); between the two turns the cycles are
+//!   stable, so the lowest μ with a stable cycle is still −1/4 (the extrema by
+//!   a scan of μ = s² − s + B(s) in steps of 1e-5).
+//!
 //! Two more states decay linearly (s1' = −2 s1, s2' = s1 − 5 s2), and the
 //! observed coordinates are u = c(μ) + Q z with z = (a, b, s1, s2), Q a fixed
 //! rotation mixing all four and c(μ) a shift of the equilibrium. On the cycle
@@ -33,6 +41,12 @@ pub enum Kind {
     Subcritical,
     Supercritical,
     ThreeFolds,
+    Wiggle,
+}
+
+/// B(s) of the wiggle (module docs).
+fn wiggle_bump(s: f64) -> f64 {
+    0.05 * (-((s - 0.3) / 0.05).powi(2)).exp()
 }
 
 /// P(s) of the three-fold normal form.
@@ -119,7 +133,7 @@ impl NormalForm {
         Some(match self.kind {
             Kind::Subcritical => mu + 3.0 * r * r - 5.0 * r.powi(4),
             Kind::Supercritical => mu - 3.0 * r * r,
-            Kind::ThreeFolds => return None,
+            Kind::ThreeFolds | Kind::Wiggle => return None,
         })
     }
 
@@ -151,6 +165,7 @@ impl ParametrisedSystem for NormalForm {
             Kind::Subcritical => mu + r2 - r2 * r2,
             Kind::Supercritical => mu - r2,
             Kind::ThreeFolds => mu - three_fold_p(r2),
+            Kind::Wiggle => mu + r2 - r2 * r2 - wiggle_bump(r2),
         };
         let fz = [
             g * z[0] - self.omega * z[1],

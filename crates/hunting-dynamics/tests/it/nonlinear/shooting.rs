@@ -217,6 +217,30 @@ fn from_the_hopf_point_the_subcritical_branch_runs_down_to_the_fold() {
 }
 
 #[test]
+fn a_wiggle_of_the_branch_from_the_hopf_point_is_not_taken_for_its_fold() {
+    // μ along the branch turns up at μ = −0.1706 and falls again to the fold at −1/4
+    // (normal_form docs, the wiggle). A continuation that stopped at the first turn would
+    // report −0.17: above the lowest μ with a stable cycle, the unsafe side.
+    let system = NormalForm::shifted(Kind::Wiggle);
+    let gain = system.observable_gain(0);
+    let result = fold_from_hopf(&system, 0.0, 0.05 * gain, &settings()).expect("shooting");
+    // The continuation did see the wiggle: μ rose between two orbits inside it.
+    let turned_up = result.branch.windows(2).any(|w| {
+        let r = w[1].amplitudes[0] / gain;
+        w[1].parameter > w[0].parameter && (0.48..0.55).contains(&r)
+    });
+    assert!(turned_up, "the branch stepped over the wiggle");
+    let fold = result.fold.expect("a fold");
+    // The same bound as the subcritical form's (the bump is 5.6e-9 at the fold).
+    assert!(
+        (fold.parameter + 0.25).abs() < 1e-3,
+        "fold at {}",
+        fold.parameter
+    );
+    assert!((fold.amplitude / gain - 0.5f64.sqrt()).abs() < 1e-2);
+}
+
+#[test]
 fn from_a_supercritical_hopf_point_the_branch_rises_and_has_no_fold() {
     // r' = μ r − r³: cycles r = sqrt(μ) above μ = 0 only.
     let system = NormalForm::shifted(Kind::Supercritical);
