@@ -5,16 +5,19 @@
 //! exponent 1/5 − 0.75 β of their code; the continuous extension §II.6, the coefficients
 //! d_i of their CONTD5; the starting step §II.4, Hairer's HINIT).
 //!
-//! Why not `differential-equations`' DOPRI5 (0.7.0), which the driver used before: its
-//! step-size control is the elementary integral one, h_new = h · 0.9 · err^(−1/5), which
-//! oscillates between accepted and rejected steps on the car. Measured on L49 case 1,
-//! situation A (the whole nonlinear analysis, rtol 1e-4): 24 977 of 120 887 attempted steps
-//! of the search rejected (21 %). With the PI control (β = 0.04) 14 290 were, and the
-//! search took 4.4 % fewer right-hand-side evaluations for the same simulated time;
-//! β = 0.08 rejected 4 % of steps but needed 19 % more accepted ones. The crate also
-//! allocates vectors for every stage and every dense-output sample (~5 % of the search's
-//! time in the profile). The formula is the one `flow_map` already uses on a fixed mesh;
-//! this adds the error estimate, the controller and the dense output.
+//! Why not `differential-equations`' DOPRI5 (0.7.0), which the driver used before:
+//! - its step-size control is the elementary integral one, h_new = h · 0.9 · err^(−1/5),
+//!   which oscillates between accepted and rejected steps on the car: 18.1 % of the L49
+//!   search's attempted steps were rejected (2.57 of 14.2 million), 10.1 % with the PI
+//!   control here;
+//! - it evaluates f at the new point twice per accepted step (as the seventh stage and again
+//!   as the next step's first), 7 evaluations where 6 do;
+//! - it allocates vectors for every stage, every step and every dense-output sample.
+//! Measured on the whole L49 run (same simulated time, 90.6 k s, and the same classified
+//! runs): the search's right-hand-side evaluations 96.8 → 79.7 million (−18 %). The formula
+//! is the one `flow_map` already uses on a fixed mesh; this adds the error estimate, the
+//! controller and the dense output. β = 0.08 (tried with the crate's steps) rejected 4 % of
+//! the steps but took 19 % more accepted ones: Hairer's 0.04 is kept.
 //!
 //! Stiffness is not detected here (Hairer's test, hλ > 3.25 at fifteen tests): a run that
 //! is stiff shows as `TooManySteps`, a step-size collapse as `StepSizeTooSmall`.
