@@ -13,6 +13,7 @@
 //! - it evaluates f at the new point twice per accepted step (as the seventh stage and again
 //!   as the next step's first), 7 evaluations where 6 do;
 //! - it allocates vectors for every stage, every step and every dense-output sample.
+//!
 //! Measured on the whole L49 run (same simulated time, 90.6 k s, and the same classified
 //! runs): the search's right-hand-side evaluations 96.8 → 79.7 million (−18 %). The formula
 //! is the one `flow_map` already uses on a fixed mesh; this adds the error estimate, the
@@ -24,17 +25,17 @@
 
 /// Nodes c_i of the stages 2–5 (stages 6 and 7 are at c = 1).
 const C: [f64; 4] = [1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0];
-/// Coefficients a_ij of stages 2–6, rows by stage.
-const A2: [f64; 1] = [1.0 / 5.0];
-const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
-const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
-const A5: [f64; 4] = [
+/// Coefficients a_ij of stages 2–6, rows by stage (also the fixed-mesh map's, `flow_map`).
+pub(crate) const A2: [f64; 1] = [1.0 / 5.0];
+pub(crate) const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
+pub(crate) const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
+pub(crate) const A5: [f64; 4] = [
     19372.0 / 6561.0,
     -25360.0 / 2187.0,
     64448.0 / 6561.0,
     -212.0 / 729.0,
 ];
-const A6: [f64; 5] = [
+pub(crate) const A6: [f64; 5] = [
     9017.0 / 3168.0,
     -355.0 / 33.0,
     46732.0 / 5247.0,
@@ -42,7 +43,7 @@ const A6: [f64; 5] = [
     -5103.0 / 18656.0,
 ];
 /// Fifth-order weights b_i (stage 7, f at the new point, has weight 0).
-const B: [f64; 6] = [
+pub(crate) const B: [f64; 6] = [
     35.0 / 384.0,
     0.0,
     500.0 / 1113.0,

@@ -34,6 +34,7 @@
 use std::ops::ControlFlow;
 
 use super::ParametrisedSystem;
+use super::dopri5::{A2, A3, A4, A5, A6, B};
 use super::integrator::{Work, integrate_recording_steps, largest_component};
 use super::settings::IntegratorSettings;
 use crate::DynamicsError;
@@ -91,33 +92,6 @@ impl Mesh {
         self.fractions.len()
     }
 }
-
-/// Dormand–Prince 5(4) coefficients a_ij (rows 2–6) and the fifth-order
-/// weights b (the seventh stage, first-same-as-last, is f at the new point).
-const A2: [f64; 1] = [1.0 / 5.0];
-const A3: [f64; 2] = [3.0 / 40.0, 9.0 / 40.0];
-const A4: [f64; 3] = [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0];
-const A5: [f64; 4] = [
-    19372.0 / 6561.0,
-    -25360.0 / 2187.0,
-    64448.0 / 6561.0,
-    -212.0 / 729.0,
-];
-const A6: [f64; 5] = [
-    9017.0 / 3168.0,
-    -355.0 / 33.0,
-    46732.0 / 5247.0,
-    49.0 / 176.0,
-    -5103.0 / 18656.0,
-];
-const B: [f64; 6] = [
-    35.0 / 384.0,
-    0.0,
-    500.0 / 1113.0,
-    125.0 / 192.0,
-    -2187.0 / 6784.0,
-    11.0 / 84.0,
-];
 
 /// Φ(x0, T, μ) on `mesh` (module docs). `sample` sees the state at every
 /// mesh point, the start included. Returns the end state and the number of
