@@ -145,7 +145,10 @@ impl Dopri5 {
     }
 
     /// Hairer's HINIT for order 5: h from ‖y0‖/‖f0‖, then from the second derivative
-    /// estimated by one Euler step.
+    /// estimated by one Euler step. One difference: the norms here are root-mean-square
+    /// (divided by n, as the step's error norm is), where HINIT sums; for the car's 52
+    /// states the second guess is then n^(1/10) ≈ 1.5 times HINIT's. It is only the first
+    /// step's size: the controller sets the next ones.
     fn initial_step<F: FnMut(f64, &[f64], &mut [f64])>(&mut self, f: &mut F) -> f64 {
         let n = self.y.len() as f64;
         let scale = |y: f64| self.atol + self.rtol * y.abs();
