@@ -36,7 +36,8 @@ use crate::error::DynamicsError;
 use crate::numerics::{NewtonSettings, finite_difference_jacobian, newton};
 use crate::vehicle::VehicleParams;
 use crate::wheelset::{
-    WheelsetForces, WheelsetKinematics, WheelsetMotion, WheelsetSupport, wheelset_forces,
+    ContactProblem, WheelsetForces, WheelsetKinematics, WheelsetMotion, WheelsetSupport,
+    wheelset_forces_in_step,
 };
 use kinematics::{Load, Pose};
 
@@ -318,12 +319,14 @@ impl Car {
         let (vel, nodes) = rest.split_at(POSITIONS);
 
         // Poses: wheelsets (roll and vertical from the contact geometry), bogies, car body.
-        let mut ws_kin = [None; 4];
+        let ws_kin: [WheelsetKinematics; 4] = std::array::from_fn(|i| {
+            WheelsetKinematics::at(self.geometry.as_ref(), pos[wheelset_lateral(i)])
+        });
         let mut pose = [Pose::default(); 7];
         let mut rate = [Pose::default(); 7];
         for i in 0..4 {
             let (y, yd) = (pos[wheelset_lateral(i)], vel[wheelset_lateral(i)]);
-            let k = WheelsetKinematics::at(self.geometry.as_ref(), y);
+            let k = &ws_kin[i];
             pose[i] = Pose {
                 y,
                 z: k.contact.vertical,
@@ -338,7 +341,6 @@ impl Car {
                 yaw: vel[wheelset_yaw(i)],
                 pitch: 0.0,
             };
-            ws_kin[i] = Some(k);
         }
         for b in 0..2 {
             pose[4 + b] = Pose::from_block(&pos[bogie(b)..bogie(b) + 5]);
@@ -444,10 +446,9 @@ impl Car {
         let mut extras = Extras::default();
         let ws = &p.wheelset;
         let omega = speed / r0;
-        for i in 0..4 {
-            let Some(kin) = ws_kin[i].as_ref() else {
-                continue;
-            };
+        // The four wheelsets' contact problems are solved in step
+        // (`wheelset_forces_in_step`: bit-identical to one at a time, faster).
+        let problems: [ContactProblem<'_>; 4] = std::array::from_fn(|i| {
             let motion = WheelsetMotion {
                 y: pose[i].y,
                 yaw: pose[i].yaw,
@@ -463,8 +464,11 @@ impl Car {
                 mass: ws.mass,
                 roll_inertia: ws.roll_inertia,
             };
-            let f = wheelset_forces(kin, &motion, speed, &support, self.creep.as_ref());
-            extras.forces[i] = f;
+            ContactProblem::new(&ws_kin[i], &motion, speed, &support)
+        });
+        extras.forces = wheelset_forces_in_step(problems, self.creep.as_ref());
+        for i in 0..4 {
+            let f = &extras.forces[i];
             dx[wheelset_lateral(i)] = vel[wheelset_lateral(i)];
             dx[wheelset_yaw(i)] = vel[wheelset_yaw(i)];
             dx[velocity(wheelset_lateral(i))] = (load[i].force[1] + f.lateral) / ws.mass;

@@ -181,4 +181,20 @@ pub trait CreepLaw: Send + Sync + std::fmt::Debug {
         contact: &WheelContact,
         creepages: &Creepages,
     ) -> CreepForces;
+
+    /// [`forces`](Self::forces) at several contacts in one call: `out[k]` for
+    /// `normal_forces[k]`, `contacts[k]` and `creepages[k]` (all of `out`'s length).
+    /// The same values as one `forces` call each; one call per batch lets a law
+    /// evaluate the independent contacts side by side (the car's wheels, issue 12).
+    fn forces_each(
+        &self,
+        normal_forces: &[f64],
+        contacts: &[&WheelContact],
+        creepages: &[&Creepages],
+        out: &mut [CreepForces],
+    ) {
+        for (k, f) in out.iter_mut().enumerate() {
+            *f = self.forces(normal_forces[k], contacts[k], creepages[k]);
+        }
+    }
 }

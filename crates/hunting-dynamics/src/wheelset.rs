@@ -65,7 +65,9 @@
 
 pub mod single;
 
-use crate::contact::{ContactGeometry, CreepForces, CreepLaw, Creepages, WheelsetContact};
+use crate::contact::{
+    ContactGeometry, CreepForces, CreepLaw, Creepages, WheelContact, WheelsetContact,
+};
 
 /// Fixed number of passes between normal forces and creep forces. The coupling is
 /// weak (∂N/∂F_y ≈ r0 / (2e) ≈ 0.3, ∂F_y/∂N ≈ (2/3) F_y / N ≪ 1), so two passes leave
@@ -183,64 +185,148 @@ pub fn wheelset_forces(
     support: &WheelsetSupport,
     creep_law: &dyn CreepLaw,
 ) -> WheelsetForces {
-    let c = &kinematics.contact;
-    let phi = c.roll;
-    let phi_dot = kinematics.roll_slope * motion.y_dot;
-    let (sin_phi, cos_phi) = phi.sin_cos();
-    let frame = |lateral_position: f64, radius: f64, theta: f64| {
-        let (sin, cos) = theta.sin_cos();
-        ContactFrame {
-            sin,
-            cos,
-            py: lateral_position * cos_phi + radius * sin_phi,
-            pz: lateral_position * sin_phi - radius * cos_phi,
+    let [f] = wheelset_forces_in_step(
+        [ContactProblem::new(kinematics, motion, speed, support)],
+        creep_law,
+    );
+    f
+}
+
+/// [`wheelset_forces`] of several wheelsets at once, the same arithmetic for each,
+/// with the passes between normal and creep forces taken in step: pass k's creep
+/// forces of every wheel, then pass k's normal forces of every wheelset. Each
+/// wheelset's passes form a chain of dependent divisions and roots (the creep law's
+/// cube root and saturation, the normal forces' 2 × 2 solve), and the wheelsets do
+/// not depend on each other, so taking them in step lets the processor overlap the
+/// chains (issue 12). The results are bit-identical to one [`wheelset_forces`] call
+/// per wheelset (test `in_step_equals_one_at_a_time`).
+pub(crate) fn wheelset_forces_in_step<const K: usize>(
+    problems: [ContactProblem<'_>; K],
+    creep_law: &dyn CreepLaw,
+) -> [WheelsetForces; K] {
+    let mut normal: [([f64; 2], [bool; 2]); K] =
+        std::array::from_fn(|k| problems[k].solve(0.0, 0.0));
+    let mut creep = [[CreepForces::default(); 2]; K];
+    // The wheels in the creep law's batch order: wheelset k's left, then its right.
+    let contacts: [[&WheelContact; 2]; K] =
+        std::array::from_fn(|k| [&problems[k].contact.left, &problems[k].contact.right]);
+    let creepages: [[&Creepages; 2]; K] =
+        std::array::from_fn(|k| [&problems[k].xi[0], &problems[k].xi[1]]);
+    for pass in 0..=NORMAL_FORCE_PASSES {
+        let normal_forces: [[f64; 2]; K] = std::array::from_fn(|k| normal[k].0);
+        creep_law.forces_each(
+            normal_forces.as_flattened(),
+            contacts.as_flattened(),
+            creepages.as_flattened(),
+            creep.as_flattened_mut(),
+        );
+        if pass < NORMAL_FORCE_PASSES {
+            for k in 0..K {
+                normal[k] = problems[k].solve(creep[k][0].lateral, creep[k][1].lateral);
+            }
         }
-    };
-    let left = frame(
-        c.left.lateral_position,
-        c.left.rolling_radius,
-        c.left.contact_angle + phi,
-    );
-    let right = frame(
-        c.right.lateral_position,
-        c.right.rolling_radius,
-        c.right.contact_angle - phi,
-    );
-    let r0 = support.rolling_radius;
-    let omega = speed / r0;
+    }
+    std::array::from_fn(|k| problems[k].resultants(normal[k], creep[k]))
+}
 
-    // Creepages, Garg & Dukkipati (1984) ch. 5.
-    let creepage = |f: &ContactFrame, radius: f64, spin_sign: f64| Creepages {
-        longitudinal: (speed * (1.0 - radius / r0) - f.py * motion.yaw_dot) / speed,
-        lateral: (motion.y_dot - f.pz * phi_dot - speed * motion.yaw) / (speed * f.cos),
-        spin: (motion.yaw_dot * f.cos + spin_sign * omega * f.sin) / speed,
-    };
-    let xi = [
-        creepage(&left, c.left.rolling_radius, -1.0),
-        creepage(&right, c.right.rolling_radius, 1.0),
-    ];
+/// One wheelset's contact problem, set up for the passes of [`wheelset_forces`]:
+/// contact frames, creepages and the coefficients of the normal-force equations.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ContactProblem<'a> {
+    contact: &'a WheelsetContact,
+    left: ContactFrame,
+    right: ContactFrame,
+    xi: [Creepages; 2],
+    support: WheelsetSupport,
+    zp: f64,
+    kp: f64,
+    b_l: f64,
+    b_r: f64,
+    a_l: f64,
+    a_r: f64,
+    gyro: f64,
+}
 
-    // Lateral, vertical and roll equations of the constrained wheelset (seed Eq. (11)),
-    // unknowns ÿ, N_L, N_R, for given lateral creep forces F_yL, F_yR:
-    //   m ÿ + N_L sL − N_R sR = Q_y + F_yL cL + F_yR cR
-    //   m z′ ÿ − N_L cL − N_R cR = Q_z + F_yL sL − F_yR sR
-    //   I φ′ ÿ − N_L aL − N_R aR = Q_mx + I_wy Ω ψ̇ + F_yL bL + F_yR bR
-    // with the roll lever arms of the normal forces aL = p_yL cL + p_zL sL,
-    // aR = p_yR cR − p_zR sR and of the creep forces bL = p_yL sL − p_zL cL,
-    // bR = −p_yR sR − p_zR cR (moments about the wheelset centre, track frame).
-    let m = support.mass;
-    let zp = kinematics.vertical_slope;
-    let kp = support.roll_inertia * kinematics.roll_slope / m;
-    let a_l = left.py * left.cos + left.pz * left.sin;
-    let a_r = right.py * right.cos - right.pz * right.sin;
-    let b_l = left.py * left.sin - left.pz * left.cos;
-    let b_r = -right.py * right.sin - right.pz * right.cos;
-    let gyro = support.spin_inertia * omega * motion.yaw_dot;
-    // Eliminating ÿ = (R1 − N_L sL + N_R sR) / m leaves two equations in N_L, N_R.
-    let solve = |fy_l: f64, fy_r: f64| -> ([f64; 2], [bool; 2]) {
+impl<'a> ContactProblem<'a> {
+    #[inline]
+    pub(crate) fn new(
+        kinematics: &'a WheelsetKinematics,
+        motion: &WheelsetMotion,
+        speed: f64,
+        support: &WheelsetSupport,
+    ) -> Self {
+        let c = &kinematics.contact;
+        let phi = c.roll;
+        let phi_dot = kinematics.roll_slope * motion.y_dot;
+        let (sin_phi, cos_phi) = phi.sin_cos();
+        let frame = |lateral_position: f64, radius: f64, theta: f64| {
+            let (sin, cos) = theta.sin_cos();
+            ContactFrame {
+                sin,
+                cos,
+                py: lateral_position * cos_phi + radius * sin_phi,
+                pz: lateral_position * sin_phi - radius * cos_phi,
+            }
+        };
+        let left = frame(
+            c.left.lateral_position,
+            c.left.rolling_radius,
+            c.left.contact_angle + phi,
+        );
+        let right = frame(
+            c.right.lateral_position,
+            c.right.rolling_radius,
+            c.right.contact_angle - phi,
+        );
+        let r0 = support.rolling_radius;
+        let omega = speed / r0;
+
+        // Creepages, Garg & Dukkipati (1984) ch. 5.
+        let creepage = |f: &ContactFrame, radius: f64, spin_sign: f64| Creepages {
+            longitudinal: (speed * (1.0 - radius / r0) - f.py * motion.yaw_dot) / speed,
+            lateral: (motion.y_dot - f.pz * phi_dot - speed * motion.yaw) / (speed * f.cos),
+            spin: (motion.yaw_dot * f.cos + spin_sign * omega * f.sin) / speed,
+        };
+        let xi = [
+            creepage(&left, c.left.rolling_radius, -1.0),
+            creepage(&right, c.right.rolling_radius, 1.0),
+        ];
+
+        // Lateral, vertical and roll equations of the constrained wheelset (seed Eq. (11)),
+        // unknowns ÿ, N_L, N_R, for given lateral creep forces F_yL, F_yR:
+        //   m ÿ + N_L sL − N_R sR = Q_y + F_yL cL + F_yR cR
+        //   m z′ ÿ − N_L cL − N_R cR = Q_z + F_yL sL − F_yR sR
+        //   I φ′ ÿ − N_L aL − N_R aR = Q_mx + I_wy Ω ψ̇ + F_yL bL + F_yR bR
+        // with the roll lever arms of the normal forces aL = p_yL cL + p_zL sL,
+        // aR = p_yR cR − p_zR sR and of the creep forces bL = p_yL sL − p_zL cL,
+        // bR = −p_yR sR − p_zR cR (moments about the wheelset centre, track frame).
+        let m = support.mass;
+        Self {
+            contact: c,
+            left,
+            right,
+            xi,
+            support: *support,
+            zp: kinematics.vertical_slope,
+            kp: support.roll_inertia * kinematics.roll_slope / m,
+            a_l: left.py * left.cos + left.pz * left.sin,
+            a_r: right.py * right.cos - right.pz * right.sin,
+            b_l: left.py * left.sin - left.pz * left.cos,
+            b_r: -right.py * right.sin - right.pz * right.cos,
+            gyro: support.spin_inertia * omega * motion.yaw_dot,
+        }
+    }
+
+    /// The normal forces [left, right] and wheel lift for lateral creep forces
+    /// `fy_l`, `fy_r`. Eliminating ÿ = (R1 − N_L sL + N_R sR) / m leaves two
+    /// equations in N_L, N_R.
+    #[inline]
+    fn solve(&self, fy_l: f64, fy_r: f64) -> ([f64; 2], [bool; 2]) {
+        let (left, right, support) = (&self.left, &self.right, &self.support);
+        let (zp, kp) = (self.zp, self.kp);
         let r1 = support.lateral + fy_l * left.cos + fy_r * right.cos;
         let r2 = support.vertical + fy_l * left.sin - fy_r * right.sin;
-        let r3 = support.roll + gyro + fy_l * b_l + fy_r * b_r;
+        let r3 = support.roll + self.gyro + fy_l * self.b_l + fy_r * self.b_r;
         // Vertical row: N_L (−z′ sL − cL) + N_R (z′ sR − cR) = R2 − z′ R1.
         let (v_l, v_r, v_b) = (
             -zp * left.sin - left.cos,
@@ -248,7 +334,11 @@ pub fn wheelset_forces(
             r2 - zp * r1,
         );
         // Roll row: N_L (−k sL − aL) + N_R (k sR − aR) = R3 − k R1, k = I φ′ / m.
-        let (w_l, w_r, w_b) = (-kp * left.sin - a_l, kp * right.sin - a_r, r3 - kp * r1);
+        let (w_l, w_r, w_b) = (
+            -kp * left.sin - self.a_l,
+            kp * right.sin - self.a_r,
+            r3 - kp * r1,
+        );
         let det = v_l * w_r - v_r * w_l;
         let both = [(v_b * w_r - v_r * w_b) / det, (v_l * w_b - w_l * v_b) / det];
         if both[0] > 0.0 && both[1] > 0.0 {
@@ -264,51 +354,49 @@ pub fn wheelset_forces(
         } else {
             ([0.0, 0.0], [true, true])
         }
-    };
-    let (mut normal, mut lifted) = solve(0.0, 0.0);
-    let mut creep = [CreepForces::default(); 2];
-    for pass in 0..=NORMAL_FORCE_PASSES {
-        creep = [
-            creep_law.forces(normal[0], &c.left, &xi[0]),
-            creep_law.forces(normal[1], &c.right, &xi[1]),
-        ];
-        if pass < NORMAL_FORCE_PASSES {
-            (normal, lifted) = solve(creep[0].lateral, creep[1].lateral);
-        }
     }
 
-    // Resultants. Lateral: normal-force components (seed Eq. (14)) plus creep forces.
-    let on_left = [
-        -normal[0] * left.sin + creep[0].lateral * left.cos,
-        normal[0] * left.cos + creep[0].lateral * left.sin,
-    ];
-    let on_right = [
-        normal[1] * right.sin + creep[1].lateral * right.cos,
-        normal[1] * right.cos - creep[1].lateral * right.sin,
-    ];
-    let lateral = on_left[0] + on_right[0];
-    let yaw = -left.py * creep[0].longitudinal - right.py * creep[1].longitudinal
-        + creep[0].spin_moment * left.cos
-        + creep[1].spin_moment * right.cos;
-    WheelsetForces {
-        lateral,
-        yaw,
-        normal,
-        creepages: xi,
-        creep,
-        // The wheel pushes its rail with the opposite of the rail's force on it; the
-        // left rail's field side is +y, the right rail's is −y.
-        rail_forces: [
-            RailForce {
-                lateral_outward: -on_left[0],
-                vertical: on_left[1],
-            },
-            RailForce {
-                lateral_outward: on_right[0],
-                vertical: on_right[1],
-            },
-        ],
-        lifted,
+    /// The resultants of the last pass's normal and creep forces.
+    #[inline]
+    fn resultants(
+        &self,
+        (normal, lifted): ([f64; 2], [bool; 2]),
+        creep: [CreepForces; 2],
+    ) -> WheelsetForces {
+        let (left, right) = (&self.left, &self.right);
+        // Resultants. Lateral: normal-force components (seed Eq. (14)) plus creep forces.
+        let on_left = [
+            -normal[0] * left.sin + creep[0].lateral * left.cos,
+            normal[0] * left.cos + creep[0].lateral * left.sin,
+        ];
+        let on_right = [
+            normal[1] * right.sin + creep[1].lateral * right.cos,
+            normal[1] * right.cos - creep[1].lateral * right.sin,
+        ];
+        let lateral = on_left[0] + on_right[0];
+        let yaw = -left.py * creep[0].longitudinal - right.py * creep[1].longitudinal
+            + creep[0].spin_moment * left.cos
+            + creep[1].spin_moment * right.cos;
+        WheelsetForces {
+            lateral,
+            yaw,
+            normal,
+            creepages: self.xi,
+            creep,
+            // The wheel pushes its rail with the opposite of the rail's force on it; the
+            // left rail's field side is +y, the right rail's is −y.
+            rail_forces: [
+                RailForce {
+                    lateral_outward: -on_left[0],
+                    vertical: on_left[1],
+                },
+                RailForce {
+                    lateral_outward: on_right[0],
+                    vertical: on_right[1],
+                },
+            ],
+            lifted,
+        }
     }
 }
 
@@ -522,5 +610,86 @@ mod tests {
         assert_eq!(f.normal[1], 0.0);
         assert_eq!(f.creep[1], CreepForces::default());
         assert!(f.normal[0] > 0.0);
+    }
+
+    /// The wheelsets taken in step give what each gives alone, bit for bit, and the
+    /// creep law's batch what its single calls give: on the LMA/60E1 table with the
+    /// car's creep law, for a centred wheelset, one on its tread, one in flange
+    /// contact (10 mm, contact angle 63°, 63 kN on the flange) and one whose right
+    /// wheel lifts.
+    #[test]
+    fn in_step_equals_one_at_a_time() {
+        let params = crate::vehicle::VehicleParams::crh2_default();
+        let table = crate::car::Car::contact_table(&params).unwrap();
+        let law = crate::car::Car::creep_law(&params);
+        // (y m, ẏ m/s, wheel load N, roll moment N·m, lateral force N)
+        let cases = [
+            (0.0, 0.0, 1.2e5, 0.0, 0.0),
+            (3e-3, 0.02, 1.1e5, 0.0, -1.5e4),
+            (10e-3, 0.0, 1.3e5, 0.0, 4e4),
+            (-2e-3, 0.01, 1.2e5, -4e5, 1e4),
+        ];
+        let kin: Vec<WheelsetKinematics> = cases
+            .iter()
+            .map(|c| WheelsetKinematics::at(table.as_ref(), c.0))
+            .collect();
+        let motion = |c: &(f64, f64, f64, f64, f64)| WheelsetMotion {
+            y: c.0,
+            yaw: 1e-3 * c.1,
+            y_dot: c.1,
+            yaw_dot: -0.5 * c.1,
+        };
+        let supports: Vec<WheelsetSupport> = cases
+            .iter()
+            .map(|c| WheelsetSupport {
+                roll: c.3,
+                lateral: c.4,
+                ..support(c.2)
+            })
+            .collect();
+        let alone: Vec<WheelsetForces> = (0..4)
+            .map(|i| {
+                wheelset_forces(
+                    &kin[i],
+                    &motion(&cases[i]),
+                    80.0,
+                    &supports[i],
+                    law.as_ref(),
+                )
+            })
+            .collect();
+        let problems: [ContactProblem<'_>; 4] = std::array::from_fn(|i| {
+            ContactProblem::new(&kin[i], &motion(&cases[i]), 80.0, &supports[i])
+        });
+        let in_step = wheelset_forces_in_step(problems, law.as_ref());
+        for i in 0..4 {
+            assert_eq!(in_step[i], alone[i], "wheelset {i}");
+        }
+        assert!(
+            alone[2].rail_forces[0].lateral_outward > 3e4,
+            "{:?}",
+            alone[2]
+        );
+        assert_eq!(alone[3].lifted, [false, true], "{:?}", alone[3].normal);
+        // The batch against single calls, wheel by wheel, at the last pass's loads.
+        let contacts: Vec<&WheelContact> = kin
+            .iter()
+            .flat_map(|k| [&k.contact.left, &k.contact.right])
+            .collect();
+        let creepages: Vec<&Creepages> = alone
+            .iter()
+            .flat_map(|f| [&f.creepages[0], &f.creepages[1]])
+            .collect();
+        let normal: Vec<f64> = alone.iter().flat_map(|f| f.normal).collect();
+        let mut batch = vec![CreepForces::default(); 8];
+        law.forces_each(&normal, &contacts, &creepages, &mut batch);
+        for k in 0..8 {
+            assert_eq!(
+                batch[k],
+                law.forces(normal[k], contacts[k], creepages[k]),
+                "wheel {k}"
+            );
+            assert_eq!(batch[k], alone[k / 2].creep[k % 2], "wheel {k}");
+        }
     }
 }

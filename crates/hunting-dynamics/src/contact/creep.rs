@@ -109,7 +109,7 @@ impl KalkerShe {
 }
 
 impl CreepLaw for KalkerShe {
-    #[inline]
+    #[inline(always)]
     fn forces(
         &self,
         normal_force: f64,
@@ -139,6 +139,20 @@ impl CreepLaw for KalkerShe {
         let fy = -f22 * creepages.lateral - f23 * creepages.spin;
         let mz = f23 * creepages.lateral - f33 * creepages.spin;
         saturate(fx, fy, mz, limit)
+    }
+
+    /// One inlined [`forces`](CreepLaw::forces) per contact: no call between the
+    /// contacts, so their chains (cube root, square root, divisions) overlap.
+    fn forces_each(
+        &self,
+        normal_forces: &[f64],
+        contacts: &[&WheelContact],
+        creepages: &[&Creepages],
+        out: &mut [CreepForces],
+    ) {
+        for (k, f) in out.iter_mut().enumerate() {
+            *f = self.forces(normal_forces[k], contacts[k], creepages[k]);
+        }
     }
 }
 
