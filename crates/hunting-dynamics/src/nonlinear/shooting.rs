@@ -119,8 +119,14 @@ pub struct ShootingSettings {
     /// multiplier of the normal form within 2e-8 of 1.
     pub fd_step: f64,
     /// Newton converges when the scaled max-norm residual is below this.
-    /// Scaled: the state by s_x, the period by the start period. Default 1e-8:
-    /// 1e-8 of the orbit size, 100× above the flow's error.
+    /// Scaled: the state by s_x, the period by the start period. Default 1e-7:
+    /// the order of the map's own error against the exact flow (the mesh's
+    /// global error at `integrator.rtol` 1e-7), so that solving Φ(x) = x more
+    /// closely buys nothing; far above the rounding of Φ. Measured on the L49
+    /// study (issue 12), against 1e-8 (with `floquet_residual` 1e-4 against
+    /// 1e-6): shooting's rhs evaluations 86.4 → 80.3 million; every critical
+    /// speed within 0.21 km/h (shooting's sensitivity to its continuation
+    /// path, `refine_by_shooting` docs), the same methods and branches.
     pub newton_tolerance: f64,
     /// Most Newton iterations per point. Default 12.
     pub max_newton_iterations: usize,
@@ -136,7 +142,12 @@ pub struct ShootingSettings {
     /// The monodromy matrix for the Floquet multipliers is rebuilt at the
     /// converged orbit unless the chord Jacobian was built where the scaled
     /// residual was below this (its error in M, hence in the multipliers, is
-    /// of the order of that residual). Default 1e-6.
+    /// of the order of that residual). Default 1e-4: 100× below the distance
+    /// from 1 of the multipliers beside a fold on the car (0.988–0.997 on the
+    /// stable side in the L49 study) and far below `stable_start_margin`. The
+    /// chord method's last build before convergence lies near a residual of
+    /// 1e-5 (L49 case 25, B), which 1e-6 sent to a fresh build for the
+    /// multipliers (measurement at `newton_tolerance`).
     pub floquet_residual: f64,
     /// Newton's matrix is rebuilt on the dominant subspace of the monodromy
     /// matrix when its multipliers above this modulus, with `subspace_guard`
@@ -219,10 +230,10 @@ impl Default for ShootingSettings {
                 ..IntegratorSettings::default()
             },
             fd_step: 1e-7,
-            newton_tolerance: 1e-8,
+            newton_tolerance: 1e-7,
             max_newton_iterations: 12,
             chord_contraction: 0.7,
-            floquet_residual: 1e-6,
+            floquet_residual: 1e-4,
             subspace_threshold: 1e-2,
             subspace_guard: 4,
             subspace_reuse: 10,
