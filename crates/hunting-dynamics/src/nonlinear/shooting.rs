@@ -143,8 +143,9 @@ pub struct ShootingSettings {
     /// converged orbit unless the chord Jacobian was built where the scaled
     /// residual was below this (its error in M, hence in the multipliers, is
     /// of the order of that residual). Default 1e-4: 100× below the distance
-    /// from 1 of the multipliers beside a fold on the car (0.988–0.997 on the
-    /// stable side in the L49 study) and far below `stable_start_margin`. The
+    /// from 1 of the multipliers beside a fold on the car (0.974–0.997 on the
+    /// stable side, L49 cases 10, C and 25, B) and far below
+    /// `stable_start_margin`. The
     /// chord method's last build before convergence lies near a residual of
     /// 1e-5 (L49 case 25, B), which 1e-6 sent to a fresh build for the
     /// multipliers (measurement at `newton_tolerance`).
