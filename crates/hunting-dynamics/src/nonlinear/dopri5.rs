@@ -62,7 +62,7 @@ const E: [f64; 7] = [
     -1.0 / 40.0,
 ];
 /// Dense-output coefficients d_i of stages 1–7 (Hairer's CONTD5).
-const D: [f64; 7] = [
+pub(crate) const D: [f64; 7] = [
     -12715105075.0 / 11282082432.0,
     0.0,
     87487479700.0 / 32700410799.0,

@@ -34,7 +34,7 @@
 use std::ops::ControlFlow;
 
 use super::ParametrisedSystem;
-use super::dopri5::{A2, A3, A4, A5, A6, B};
+use super::dopri5::{A2, A3, A4, A5, A6, B, D};
 use super::integrator::{Work, integrate_recording_steps, largest_component};
 use super::settings::IntegratorSettings;
 use crate::DynamicsError;
@@ -93,6 +93,42 @@ impl Mesh {
     }
 }
 
+/// The extremes of some components along Φ's trajectory: sampled at t = 0, Δ,
+/// 2Δ, … and at the period (Δ = `interval`; the times at which the adaptive
+/// run of `integrator::integrate` with that sample interval delivers its
+/// samples), between the mesh points by each step's dense output (Hairer's
+/// CONTD5 with the coefficients of `dopri5`; Hairer, Nørsett & Wanner I,
+/// §II.6), which costs no right-hand-side evaluation beyond the map's own.
+#[derive(Debug, Clone)]
+pub(crate) struct Extremes<'a> {
+    indices: &'a [usize],
+    interval: f64,
+    /// Smallest and largest sample of each component, in the order of `indices`.
+    pub(crate) lo: Vec<f64>,
+    pub(crate) hi: Vec<f64>,
+    /// Per component: the step's start state, f there and Σ d_i k_i over the
+    /// first six stages (saved before the step overwrites them).
+    start: Vec<[f64; 3]>,
+}
+
+impl<'a> Extremes<'a> {
+    pub(crate) fn new(indices: &'a [usize], interval: f64) -> Self {
+        let n = indices.len();
+        Self {
+            indices,
+            interval,
+            lo: vec![f64::INFINITY; n],
+            hi: vec![f64::NEG_INFINITY; n],
+            start: vec![[0.0; 3]; n],
+        }
+    }
+
+    fn add(&mut self, i: usize, value: f64) {
+        self.lo[i] = self.lo[i].min(value);
+        self.hi[i] = self.hi[i].max(value);
+    }
+}
+
 /// Φ(x0, T, μ) on `mesh` (module docs). `sample` sees the state at every
 /// mesh point, the start included. Returns the end state and the number of
 /// right-hand-side evaluations (1 + 6 per step).
@@ -102,7 +138,38 @@ pub(crate) fn map<S, F>(
     x0: &[f64],
     period: f64,
     mesh: &Mesh,
+    sample: F,
+) -> Result<(Vec<f64>, u64), DynamicsError>
+where
+    S: ParametrisedSystem + ?Sized,
+    F: FnMut(&[f64]),
+{
+    map_inner(system, mu, x0, period, mesh, sample, None)
+}
+
+/// [`map`] that also records the [`Extremes`] of its trajectory.
+pub(crate) fn map_with_extremes<S>(
+    system: &S,
+    mu: f64,
+    x0: &[f64],
+    period: f64,
+    mesh: &Mesh,
+    extremes: &mut Extremes<'_>,
+) -> Result<(Vec<f64>, u64), DynamicsError>
+where
+    S: ParametrisedSystem + ?Sized,
+{
+    map_inner(system, mu, x0, period, mesh, |_| {}, Some(extremes))
+}
+
+fn map_inner<S, F>(
+    system: &S,
+    mu: f64,
+    x0: &[f64],
+    period: f64,
+    mesh: &Mesh,
     mut sample: F,
+    mut extremes: Option<&mut Extremes<'_>>,
 ) -> Result<(Vec<f64>, u64), DynamicsError>
 where
     S: ParametrisedSystem + ?Sized,
@@ -127,6 +194,13 @@ where
         })
     };
     sample(&y);
+    // The next sample time's index (the sample at t = 0 is x0 itself).
+    let mut next_sample: u64 = 1;
+    if let Some(e) = extremes.as_deref_mut() {
+        for (i, &m) in e.indices.iter().enumerate() {
+            e.add(i, y[m]);
+        }
+    }
     rhs(0.0, &y, &mut k[0])?;
     let mut t = 0.0;
     for &s in &mesh.fractions {
@@ -142,6 +216,12 @@ where
                 stage[m] = y[m] + h * acc;
             }
             rhs(t, &stage, &mut k[i + 1])?;
+        }
+        if let Some(e) = extremes.as_deref_mut() {
+            for (i, &m) in e.indices.iter().enumerate() {
+                let partial: f64 = (0..6).map(|j| D[j] * k[j][m]).sum();
+                e.start[i] = [y[m], k[0][m], partial];
+            }
         }
         for m in 0..n {
             let mut acc = 0.0;
@@ -159,9 +239,49 @@ where
             });
         }
         sample(&y);
+        let t_start = t;
         t = t_next;
         // First same as last: f at the new point starts the next step.
         rhs(t, &y, &mut k[0])?;
+        if let Some(e) = extremes.as_deref_mut() {
+            // The dense output of this step (the form of `Dopri5::interpolate`) at the
+            // sample times inside (t_start, t], the period itself at the last step.
+            let last = s >= 1.0;
+            let dt = e.interval;
+            loop {
+                let ts = next_sample as f64 * dt;
+                // A sample within 1e-9 of the end counts as the end (as `integrate`).
+                let at_end = (ts - period).abs() <= 1e-9 * dt.max(period.abs());
+                let ts = match (at_end, last) {
+                    (true, true) => period,
+                    (true, false) => break,
+                    (false, _) if ts > t => break,
+                    (false, _) => ts,
+                };
+                let theta = (ts - t_start) / h;
+                let theta1 = 1.0 - theta;
+                for i in 0..e.indices.len() {
+                    let m = e.indices[i];
+                    let [y0, k1, partial] = e.start[i];
+                    let ydiff = y[m] - y0;
+                    let bspl = h * k1 - ydiff;
+                    let c3 = ydiff - h * k[0][m] - bspl;
+                    let c4 = h * (partial + D[6] * k[0][m]);
+                    let value = y0 + theta * (ydiff + theta1 * (bspl + theta * (c3 + theta1 * c4)));
+                    e.add(i, value);
+                }
+                next_sample += 1;
+                if at_end {
+                    break;
+                }
+            }
+            if last {
+                // The period itself (between two sample times): the end state.
+                for (i, &m) in e.indices.iter().enumerate() {
+                    e.add(i, y[m]);
+                }
+            }
+        }
     }
     Ok((y, evaluations))
 }
@@ -243,5 +363,65 @@ mod tests {
             (end[0] - 1.0).abs() < 1e-7 && end[1].abs() < 1e-7 * omega,
             "{end:?}"
         );
+    }
+
+    /// The extremes from the dense output on the fixed mesh: on x = cos ωt, v =
+    /// −ω sin ωt (ω = 2π, the period 1.3 s, samples every 0.01 s: t = 0.5 s and 1 s
+    /// are sample times, where x = −1 and v has its extremes ∓ω at 0.25 and 0.75 s)
+    /// the exact ±1 and ±ω, to the map's error; on a mesh of 80 equal steps, whose
+    /// points alone miss the extremes by far more.
+    #[test]
+    fn the_extremes_come_from_the_dense_output_between_the_mesh_points() {
+        let system = Oscillator {
+            observables: vec![Observable::new("x", 0), Observable::new("v", 1)],
+        };
+        let (omega, period) = (2.0 * std::f64::consts::PI, 1.3);
+        let steps = 80;
+        let times: Vec<f64> = (1..=steps)
+            .map(|i| period * i as f64 / steps as f64)
+            .collect();
+        let mesh = Mesh::from_times(&times, period);
+        let indices = [0, 1];
+        let mut extremes = Extremes::new(&indices, 0.01);
+        let (end, evaluations) =
+            map_with_extremes(&system, omega, &[1.0, 0.0], period, &mesh, &mut extremes).unwrap();
+        // The same map: the same end state and cost as without the extremes.
+        let (plain, plain_evaluations) =
+            map(&system, omega, &[1.0, 0.0], period, &mesh, |_| {}).unwrap();
+        assert_eq!((end, evaluations), (plain, plain_evaluations));
+        // The extremes carry the map's own global error, not more (measured: 1.4e-8 on
+        // 80 steps, 9.2e-6 on 20, the ratio 4⁵ of the fifth-order map; CONTD5's own
+        // error is of order (ωh)⁵ per step with a small constant, Hairer, Nørsett &
+        // Wanner I, §II.6). The map's error on 80 steps is below e40 / 2⁵ < 3e-8 (the
+        // fifth-order test above), hence 1e-7.
+        let tolerance = 1e-7;
+        assert!(
+            (extremes.hi[0] - 1.0).abs() < tolerance,
+            "{:?}",
+            extremes.hi
+        );
+        assert!(
+            (extremes.lo[0] + 1.0).abs() < tolerance,
+            "{:?}",
+            extremes.lo
+        );
+        assert!(
+            (extremes.hi[1] - omega).abs() < tolerance * omega,
+            "{:?}",
+            extremes.hi
+        );
+        assert!(
+            (extremes.lo[1] + omega).abs() < tolerance * omega,
+            "{:?}",
+            extremes.lo
+        );
+        // The mesh points alone, 16.25 ms apart, miss x's minimum at 0.5 s by 3.75 ms:
+        // 1 − cos(2π · 3.75e-3) = 2.8e-4.
+        let mut lowest = f64::INFINITY;
+        map(&system, omega, &[1.0, 0.0], period, &mesh, |y| {
+            lowest = lowest.min(y[0])
+        })
+        .unwrap();
+        assert!(lowest + 1.0 > 1e-4, "{lowest}");
     }
 }

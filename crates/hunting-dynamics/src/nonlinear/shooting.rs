@@ -545,31 +545,6 @@ impl Scales {
     }
 }
 
-/// Amplitudes (max − min)/2 of the observables over one period, from an
-/// adaptive run sampled at the integrator's `sample_interval`.
-fn amplitudes<S: ParametrisedSystem + ?Sized>(
-    system: &S,
-    mu: f64,
-    x: &[f64],
-    period: f64,
-    settings: &IntegratorSettings,
-    work: &mut Work,
-) -> Result<Vec<f64>, DynamicsError> {
-    check_period(period)?;
-    let observables = system.observables();
-    let mut lo = vec![f64::INFINITY; observables.len()];
-    let mut hi = vec![f64::NEG_INFINITY; observables.len()];
-    let end = integrate(system, &|_| mu, 0.0, x, period, settings, |_, xs| {
-        for (k, o) in observables.iter().enumerate() {
-            lo[k] = lo[k].min(xs[o.index]);
-            hi[k] = hi[k].max(xs[o.index]);
-        }
-        ControlFlow::Continue(())
-    })?;
-    work.add(&end.work);
-    Ok(lo.iter().zip(&hi).map(|(l, h)| (h - l) / 2.0).collect())
-}
-
 /// Newton's method for a periodic orbit from the guess y = (x, T, μ).
 /// Returns the orbit (with its multipliers when `floquet` is set) and the
 /// Newton matrix for the next point's chord start.
@@ -625,7 +600,8 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
     for iteration in 0..=settings.max_newton_iterations {
         check_period(period)?;
         let eq = system.equilibrium(mu)?;
-        let end = run_map(system, mu, &x, period, &mesh, work)?;
+        let (end, amplitudes) =
+            run_map_with_amplitudes(system, mu, &x, period, &mesh, settings, work)?;
         // Residual F = (Φ − x, x_p − x_e,p(μ), closure).
         let mut f = DVector::zeros(n + 2);
         for i in 0..n {
@@ -648,9 +624,8 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             .map(|i| (f[i] * weights[i.min(n - 1)]).abs())
             .fold(f[n + 1].abs(), f64::max);
         if residual < settings.newton_tolerance {
-            // Amplitudes from the adaptive run with dense output (the mesh
-            // points alone are too sparse for the extremes).
-            let amplitudes = amplitudes(system, mu, &x, period, &settings.integrator, work)?;
+            // Amplitudes from this run's dense output (the mesh points alone
+            // are too sparse for the extremes).
             let mut orbit = orbit(mu, period, x, amplitudes, iteration, mesh.steps());
             let final_jacobian = match jacobian {
                 Some(j)
@@ -800,6 +775,37 @@ fn run_map<S: ParametrisedSystem + ?Sized>(
     work.steps_accepted += mesh.steps() as u64;
     work.simulated_time += period;
     Ok(end)
+}
+
+/// Φ on `mesh` as [`run_map`], and the amplitudes (max − min)/2 of the
+/// observables over the period from its dense output, sampled at the
+/// integrator's `sample_interval` (`flow_map::Extremes`: the samples an
+/// adaptive run with that interval takes; the mesh points alone are too
+/// sparse for the extremes). Before issue 12's last step the amplitudes came
+/// from one more, adaptive, run at the converged orbit.
+fn run_map_with_amplitudes<S: ParametrisedSystem + ?Sized>(
+    system: &S,
+    mu: f64,
+    x: &[f64],
+    period: f64,
+    mesh: &Mesh,
+    settings: &ShootingSettings,
+    work: &mut Work,
+) -> Result<(Vec<f64>, Vec<f64>), DynamicsError> {
+    let indices: Vec<usize> = system.observables().iter().map(|o| o.index).collect();
+    let mut extremes = flow_map::Extremes::new(&indices, settings.integrator.sample_interval);
+    let (end, evaluations) =
+        flow_map::map_with_extremes(system, mu, x, period, mesh, &mut extremes)?;
+    work.rhs_evaluations += evaluations;
+    work.steps_accepted += mesh.steps() as u64;
+    work.simulated_time += period;
+    let amplitudes = extremes
+        .lo
+        .iter()
+        .zip(&extremes.hi)
+        .map(|(l, h)| (h - l) / 2.0)
+        .collect();
+    Ok((end, amplitudes))
 }
 
 /// Newton's matrix (module docs) and the monodromy matrix M, by forward
