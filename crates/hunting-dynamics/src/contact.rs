@@ -193,8 +193,21 @@ pub trait CreepLaw: Send + Sync + std::fmt::Debug {
         creepages: &[&Creepages],
         out: &mut [CreepForces],
     ) {
-        for (k, f) in out.iter_mut().enumerate() {
-            *f = self.forces(normal_forces[k], contacts[k], creepages[k]);
-        }
+        forces_one_by_one(self, normal_forces, contacts, creepages, out);
+    }
+}
+
+/// The body of [`CreepLaw::forces_each`]: one `forces` call per contact. A law that
+/// overrides `forces_each` with this gets its own `forces` inlined into the loop (measured
+/// on the car's `rhs`, criterion: 1.065 against 1.10 µs with the default body).
+pub(crate) fn forces_one_by_one<L: CreepLaw + ?Sized>(
+    law: &L,
+    normal_forces: &[f64],
+    contacts: &[&WheelContact],
+    creepages: &[&Creepages],
+    out: &mut [CreepForces],
+) {
+    for (k, f) in out.iter_mut().enumerate() {
+        *f = law.forces(normal_forces[k], contacts[k], creepages[k]);
     }
 }

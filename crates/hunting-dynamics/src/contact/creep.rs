@@ -150,9 +150,7 @@ impl CreepLaw for KalkerShe {
         creepages: &[&Creepages],
         out: &mut [CreepForces],
     ) {
-        for (k, f) in out.iter_mut().enumerate() {
-            *f = self.forces(normal_forces[k], contacts[k], creepages[k]);
-        }
+        crate::contact::forces_one_by_one(self, normal_forces, contacts, creepages, out);
     }
 }
 
