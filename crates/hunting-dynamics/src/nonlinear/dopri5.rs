@@ -246,17 +246,21 @@ impl Dopri5 {
             self.rejected = false;
             // Dense output over this step (Hairer's CONTD5 form).
             for m in 0..n {
-                let ydiff = self.y_new[m] - self.y[m];
-                let bspl = h * self.k[0][m] - ydiff;
                 let mut acc = 0.0;
                 for (j, d) in D.iter().enumerate() {
                     acc += d * self.k[j][m];
                 }
-                self.cont[0][m] = self.y[m];
-                self.cont[1][m] = ydiff;
-                self.cont[2][m] = bspl;
-                self.cont[3][m] = ydiff - h * self.k[6][m] - bspl;
-                self.cont[4][m] = h * acc;
+                let c = dense_coefficients(
+                    h,
+                    self.y[m],
+                    self.y_new[m],
+                    self.k[0][m],
+                    self.k[6][m],
+                    acc,
+                );
+                for (r, cr) in c.into_iter().enumerate() {
+                    self.cont[r][m] = cr;
+                }
             }
             self.t_old = self.t;
             self.h_old = h;
@@ -282,9 +286,8 @@ impl Dopri5 {
         let s = (t - self.t_old) / self.h_old;
         let s1 = 1.0 - s;
         for (m, o) in out.iter_mut().enumerate() {
-            *o = self.cont[0][m]
-                + s * (self.cont[1][m]
-                    + s1 * (self.cont[2][m] + s * (self.cont[3][m] + s1 * self.cont[4][m])));
+            let c = std::array::from_fn(|r| self.cont[r][m]);
+            *o = dense_value(&c, s, s1);
         }
     }
 
@@ -293,6 +296,30 @@ impl Dopri5 {
     pub(crate) fn last_step(&self) -> (f64, f64) {
         (self.t_old, self.t)
     }
+}
+
+/// The coefficients of one component's dense output over a step of size `h` (Hairer's
+/// CONTD5 form): from its values `y0`, `y1` at the step's ends, f there (`f0`, `f1`: the
+/// first and seventh stages) and `d_sum` = Σ d_i k_i over the seven stages.
+#[inline]
+pub(crate) fn dense_coefficients(
+    h: f64,
+    y0: f64,
+    y1: f64,
+    f0: f64,
+    f1: f64,
+    d_sum: f64,
+) -> [f64; 5] {
+    let ydiff = y1 - y0;
+    let bspl = h * f0 - ydiff;
+    [y0, ydiff, bspl, ydiff - h * f1 - bspl, h * d_sum]
+}
+
+/// The dense output at the fraction `s` of the step (`s1` = 1 − s) from
+/// [`dense_coefficients`].
+#[inline]
+pub(crate) fn dense_value(c: &[f64; 5], s: f64, s1: f64) -> f64 {
+    c[0] + s * (c[1] + s1 * (c[2] + s * (c[3] + s1 * c[4])))
 }
 
 #[cfg(test)]

@@ -34,7 +34,7 @@
 use std::ops::ControlFlow;
 
 use super::ParametrisedSystem;
-use super::dopri5::{A2, A3, A4, A5, A6, B, D};
+use super::dopri5::{A2, A3, A4, A5, A6, B, D, dense_coefficients, dense_value};
 use super::integrator::{Work, integrate_recording_steps, largest_component};
 use super::settings::IntegratorSettings;
 use crate::DynamicsError;
@@ -244,8 +244,8 @@ where
         // First same as last: f at the new point starts the next step.
         rhs(t, &y, &mut k[0])?;
         if let Some(e) = extremes.as_deref_mut() {
-            // The dense output of this step (the form of `Dopri5::interpolate`) at the
-            // sample times inside (t_start, t], the period itself at the last step.
+            // The dense output of this step (`dopri5::dense_coefficients`) at the sample
+            // times inside (t_start, t], the period itself at the last step.
             let last = s >= 1.0;
             let dt = e.interval;
             loop {
@@ -262,13 +262,10 @@ where
                 let theta1 = 1.0 - theta;
                 for i in 0..e.indices.len() {
                     let m = e.indices[i];
-                    let [y0, k1, partial] = e.start[i];
-                    let ydiff = y[m] - y0;
-                    let bspl = h * k1 - ydiff;
-                    let c3 = ydiff - h * k[0][m] - bspl;
-                    let c4 = h * (partial + D[6] * k[0][m]);
-                    let value = y0 + theta * (ydiff + theta1 * (bspl + theta * (c3 + theta1 * c4)));
-                    e.add(i, value);
+                    let [y0, f0, partial] = e.start[i];
+                    let f1 = k[0][m];
+                    let c = dense_coefficients(h, y0, y[m], f0, f1, partial + D[6] * f1);
+                    e.add(i, dense_value(&c, theta, theta1));
                 }
                 next_sample += 1;
                 if at_end {
