@@ -1,6 +1,6 @@
 //! Progress display: an indicatif bar on a terminal, plain lines otherwise (logs, CI).
 
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hunting_design::{JobCounts, JobRecord, JobStatus, Progress};
@@ -69,10 +69,13 @@ impl Progress for Reporter {
                     (JobStatus::Failed, Some(e)) => format!("failed: {e}"),
                     _ => "ok".to_string(),
                 };
-                eprintln!(
-                    "[{done}/{total}] {} {what} ({:.2} s, failed {failed})",
+                // One write per line: stderr is unbuffered, and eprintln! would make ~15
+                // system calls of each line (strace: 2374 writes for the 157 linear jobs).
+                let line = format!(
+                    "[{done}/{total}] {} {what} ({:.2} s, failed {failed})\n",
                     record.job_id, record.wall_time_s
                 );
+                let _ = std::io::stderr().write_all(line.as_bytes());
             }
         }
     }

@@ -320,12 +320,18 @@ impl ContactTable {
                 nodes[((x[k] - y0) / step).round() as usize]
             }
         };
+        // The intervals are independent: bisected in parallel (rayon), gathered in interval
+        // order, so the knots do not depend on the threads. Serial, this took about 115 ms of
+        // one thread at the start of every run while the other worker idled (issue 12,
+        // `perf` timeline of the L49 linear half).
+        let extras: Vec<Result<Vec<(f64, WheelsetContact)>, DynamicsError>> = (0..x.len() - 1)
+            .into_par_iter()
+            .map(|k| Self::bisect_fast(solver, x[k], state(k), x[k + 1], state(k + 1)))
+            .collect();
         let mut out_x = vec![x[0]];
         let mut out_v = vec![v[0]];
-        for k in 0..x.len() - 1 {
-            let mut extra = Vec::new();
-            Self::bisect_fast(solver, x[k], state(k), x[k + 1], state(k + 1), &mut extra)?;
-            for (y, s) in extra {
+        for (k, extra) in extras.into_iter().enumerate() {
+            for (y, s) in extra? {
                 out_x.push(y);
                 out_v.push(pack(&s));
             }
@@ -335,22 +341,30 @@ impl ContactTable {
         Ok((out_x, out_v))
     }
 
+    /// The knots that bisection adds inside (ya, yb), in increasing y, until the contact
+    /// moves by at most `KNOT_MOVEMENT` between neighbours. The two halves are independent
+    /// and run in parallel (`rayon::join`), gathered in order, so the knots do not depend
+    /// on the threads; an error is the one serial bisection would meet first.
     fn bisect_fast(
         solver: &ContactSolver,
         ya: f64,
         a: WheelsetContact,
         yb: f64,
         b: WheelsetContact,
-        out: &mut Vec<(f64, WheelsetContact)>,
-    ) -> Result<(), DynamicsError> {
+    ) -> Result<Vec<(f64, WheelsetContact)>, DynamicsError> {
         if movement(&a, &b) <= KNOT_MOVEMENT || yb - ya < 1e-8 {
-            return Ok(());
+            return Ok(Vec::new());
         }
         let ym = 0.5 * (ya + yb);
         let m = solver.solve(ym, 0.5 * (a.roll + b.roll))?;
-        Self::bisect_fast(solver, ya, a, ym, m, out)?;
+        let (below, above) = rayon::join(
+            || Self::bisect_fast(solver, ya, a, ym, m),
+            || Self::bisect_fast(solver, ym, m, yb, b),
+        );
+        let mut out = below?;
         out.push((ym, m));
-        Self::bisect_fast(solver, ym, m, yb, b, out)
+        out.extend(above?);
+        Ok(out)
     }
 
     /// Bisects [ya, yb] for jumps of the contact point (recursively, for several in one interval).

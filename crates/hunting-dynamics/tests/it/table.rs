@@ -66,8 +66,9 @@ fn table_is_mirror_symmetric() {
 
 #[test]
 fn the_table_does_not_depend_on_the_number_of_threads() {
-    // The two sides of the centre and the jump search run in parallel; each side
-    // keeps its serial order, so one and two threads must build the same table.
+    // The two sides of the centre, the jump search and the knot bisections run in
+    // parallel; each keeps its serial order, so one and two threads must build the same
+    // table.
     let build = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
