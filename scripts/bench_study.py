@@ -6,8 +6,8 @@ with the release binary in a temporary folder and prints
   process, from `wait4`);
 - the time per job by analysis and situation, median and max (each job runs on one
   worker thread, so its wall time is its CPU time unless the machine is oversubscribed);
-- the 1- versus 2-thread speed-up of the design's linear half (medians of REPEATS runs
-  each), and whether the tables of 1 and 2 threads are byte-identical.
+- the 1- versus 2-thread speed-up of the design's linear half (from the medians and from
+  the fastest of REPEATS runs each), and whether the tables of 1 and 2 threads are byte-identical.
 
 Measure on an idle machine and say so: other processes inflate every figure here.
 """
@@ -26,7 +26,7 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 BIN = ROOT / "target" / "release" / "hunting"
 # Runs of the linear half on 1 and on 2 threads each.
-REPEATS = 5
+REPEATS = 9
 
 
 def run(args, log: pathlib.Path):
@@ -66,8 +66,9 @@ def main():
         )
         records = jobs(tmp / "results" / name)
         confirm = tmp / "results" / name / "confirm.jsonl"
-        confirmed = len([l for l in confirm.read_text().splitlines() if l.strip()]) \
-            if confirm.exists() else 0
+        confirm_records = [json.loads(l) for l in confirm.read_text().splitlines() if l.strip()] \
+            if confirm.exists() else []
+        confirmed = len(confirm_records)
         print(f"study {design_path.name}: {len(records)} jobs"
               + (f" and {confirmed} confirmation jobs" if confirmed else "")
               + f", {wall:.1f} s wall on 2 threads (report included), peak RSS {rss:.0f} MiB")
@@ -82,8 +83,13 @@ def main():
             print(f"  {analysis:<10} {situation:<9} {len(times):>4} {statistics.median(times):>9.3f} "
                   f"{max(times):>8.3f} {sum(times):>8.1f}")
         cpu = sum(r["wall_time_s"] for r in records)
-        print(f"  job time in total {cpu:.1f} s; wall × 2 threads / job time = "
-              f"{2 * wall / cpu:.2f} (1.00 is perfect packing)")
+        # The packing counts the confirmation jobs too: they run on the same two workers
+        # (before, it left them out and read 1.10 where the packing was 1.00).
+        cpu_all = cpu + sum(r["wall_time_s"] for r in confirm_records)
+        print(f"  job time in total {cpu:.1f} s"
+              + (f", {cpu_all - cpu:.1f} s more in the confirmation jobs" if confirmed else "")
+              + f"; wall × 2 threads / all job time = {2 * wall / cpu_all:.2f}"
+              " (1.00 is perfect packing)")
 
         if "linear" in design["analyses"]:
             linear = dict(design, name=f"{name}-linear", analyses=["linear"])
@@ -91,8 +97,10 @@ def main():
             lin_path.write_text(json.dumps(linear))
             # The linear half takes ~1 s on 2 threads, so one noisy moment on the host moves a
             # single ratio by 0.3 or more (measured: 1.40, 1.74 and 1.80 in three runs of one
-            # build). The runs alternate 1 and 2 threads, REPEATS of each, and the medians
-            # give the speed-up.
+            # build; 1.49-2.01 in nine runs on 2026-12-20). The runs alternate 1 and 2
+            # threads, REPEATS of each. Two estimates: the ratio of the medians, and the
+            # ratio of the fastest runs, which estimates the idle machine (another guest on
+            # the host only ever adds time; the usual rule for compute-bound timings).
             walls = {1: [], 2: []}
             tables = {}
             for k in range(REPEATS):
@@ -104,8 +112,10 @@ def main():
                     tables.setdefault(threads, (out / linear["name"] / "table.csv").read_bytes())
             same = tables[1] == tables[2]
             one, two = statistics.median(walls[1]), statistics.median(walls[2])
+            fast1, fast2 = min(walls[1]), min(walls[2])
             print(f"linear half, median of {REPEATS} runs each: {one:.2f} s on 1 thread, "
-                  f"{two:.2f} s on 2: speed-up {one / two:.2f} (single runs: "
+                  f"{two:.2f} s on 2: speed-up {one / two:.2f}; fastest runs {fast1:.2f} s "
+                  f"and {fast2:.2f} s: speed-up {fast1 / fast2:.2f} (single runs: "
                   + ", ".join(f"{a / b:.2f}" for a, b in zip(walls[1], walls[2]))
                   + f"); tables {'byte-identical' if same else 'DIFFER'}")
     load = os.getloadavg()
