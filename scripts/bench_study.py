@@ -10,6 +10,7 @@ with the release binary in a temporary folder and prints
   the fastest of REPEATS runs each), and whether the tables of 1 and 2 threads are byte-identical.
 
 Measure on an idle machine and say so: other processes inflate every figure here.
+HUNTING_BIN=path runs another binary instead of this checkout's release build.
 """
 
 import csv
@@ -24,7 +25,9 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-BIN = ROOT / "target" / "release" / "hunting"
+# HUNTING_BIN=path times another build (an A/B against an older commit's binary) and skips
+# the `cargo build`.
+BIN = pathlib.Path(os.environ.get("HUNTING_BIN", ROOT / "target" / "release" / "hunting"))
 # Runs of the linear half on 1 and on 2 threads each.
 REPEATS = 9
 
@@ -52,9 +55,10 @@ def jobs(results: pathlib.Path):
 
 def main():
     design_path = pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else ROOT / "designs" / "l49.json")
-    subprocess.run(
-        ["cargo", "build", "--release", "-q", "-p", "hunting-cli"], cwd=ROOT, check=True
-    )
+    if "HUNTING_BIN" not in os.environ:
+        subprocess.run(
+            ["cargo", "build", "--release", "-q", "-p", "hunting-cli"], cwd=ROOT, check=True
+        )
     design = json.loads(design_path.read_text())
     name = design["name"]
     with tempfile.TemporaryDirectory(prefix="hunting-bench-") as tmp:
