@@ -88,7 +88,7 @@ def main():
                   f"{max(times):>8.3f} {sum(times):>8.1f}")
         cpu = sum(r["wall_time_s"] for r in records)
         # The packing counts the confirmation jobs too: they run on the same two workers
-        # (before, it left them out and read 1.10 where the packing was 1.00).
+        # (before, it left them out and read 1.10 where the packing was 1.01, L49 12-20).
         cpu_all = cpu + sum(r["wall_time_s"] for r in confirm_records)
         print(f"  job time in total {cpu:.1f} s"
               + (f", {cpu_all - cpu:.1f} s more in the confirmation jobs" if confirmed else "")
