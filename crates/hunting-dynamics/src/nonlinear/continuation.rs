@@ -33,7 +33,16 @@
 //! 1.012), and the branch then fell 0.44 km/h further to its fold at
 //! 453.80 km/h, past which the orbits are stable (0.89, 0.75). Such a turn is
 //! not the fold: when a point after it lies below it, the turn is dropped and
-//! the continuation goes on to the next one. The fold reported is then the
+//! the continuation goes on to the next one. It stops only when the last
+//! `points_after_fold` points past the turn all rise, each above the one
+//! before: a branch that turns down again may still fall below the turn. Measured
+//! on the L49 study (issue 12): in 4 of the 147 jobs the three points after a turn
+//! rose and fell again without falling below it, and the branch then fell further
+//! (case 6, B: the turn at 399.11 km/h, the points after it 399.116, 399.142 and
+//! 399.127 km/h with multipliers 0.985, 1.0002 and 1.019, then the fold at
+//! 398.83 km/h, past which the multipliers are 0.748): their folds are now
+//! 0.03–0.27 km/h lower (cases 6, 17 and 28 in B, 43 in C), the other 143 the
+//! same, and shooting's rhs evaluations grew by 0.6 %. The fold reported is then the
 //! lowest speed of the branch's stable cycles, as the safety criterion asks,
 //! not the first turn. The Floquet
 //! multipliers tell the branches apart: above the fold the stable cycle has
@@ -96,7 +105,7 @@ use crate::numerics::finite_difference_jacobian;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum BranchEnd {
-    /// `points_after_fold` points past the fold were computed.
+    /// `points_after_fold` points past the fold were computed, each above the one before.
     PastFold,
     /// The parameter fell below `min_parameter`.
     MinParameter,
@@ -263,8 +272,14 @@ fn run_branch<S: ParametrisedSystem + ?Sized>(
     let mut step_cap = settings.max_step;
     let end = loop {
         let k = branch.len();
+        // Past the fold once `points_after_fold` points rise after it, each above the
+        // one before: a branch that turns down again may still fall below the turn (a
+        // wiggle, module docs), so the continuation goes on while it does.
         if let Some(i) = fold_index
             && k - 1 - i >= settings.points_after_fold
+            && branch[k - 1 - settings.points_after_fold..]
+                .windows(2)
+                .all(|w| w[1].parameter > w[0].parameter)
         {
             break BranchEnd::PastFold;
         }

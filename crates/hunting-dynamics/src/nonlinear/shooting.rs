@@ -200,7 +200,8 @@ pub struct ShootingSettings {
     pub step_growth: f64,
     /// Most points on the branch. Default 200.
     pub max_points: usize,
-    /// Points computed past the fold (on the unstable branch). Default 10.
+    /// Points past the fold that must rise, each above the one before, before the
+    /// continuation stops (continuation docs, "Wiggles"). Default 3.
     pub points_after_fold: usize,
     /// Continuation stops below this parameter (m/s for the car). Default −∞.
     pub min_parameter: f64,

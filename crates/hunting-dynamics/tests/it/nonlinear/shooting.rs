@@ -290,3 +290,30 @@ fn shooting_rejects_a_start_of_the_wrong_length_and_bad_settings() {
         })
     ));
 }
+
+#[test]
+fn a_wiggle_is_not_taken_for_the_fold_when_the_branch_turns_down_within_the_points_after_it() {
+    // The wiggle form with fewer points after the fold than the default test's 40. With
+    // these settings the branch rises for 14 points past its first turn (−0.17061, to
+    // −0.15784 at r = 0.538) and falls below that turn 7 points later. Stopping after
+    // `points_after_fold` points, whatever they did, reports −0.1706 (the unsafe side)
+    // for any count up to 20; the continuation goes on while the last
+    // `points_after_fold` points do not all rise, so from 15 points on (a window longer
+    // than the rise) it sees the branch turn down, follows it below the turn and finds
+    // the lowest fold, −1/4 (normal_form docs). The tolerance is the default test's.
+    let system = NormalForm::shifted(Kind::Wiggle);
+    let gain = system.observable_gain(0);
+    for points_after_fold in 15..=20 {
+        let settings = ShootingSettings {
+            points_after_fold,
+            ..settings()
+        };
+        let result = fold_from_hopf(&system, 0.0, 0.05 * gain, &settings).expect("shooting");
+        let fold = result.fold.expect("a fold");
+        assert!(
+            (fold.parameter + 0.25).abs() < 1e-3,
+            "{points_after_fold} points after the fold: fold at {}",
+            fold.parameter
+        );
+    }
+}
