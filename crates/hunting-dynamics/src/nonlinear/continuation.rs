@@ -587,9 +587,21 @@ fn settle_stability<S: ParametrisedSystem + ?Sized>(
     if let Some(f) = fold_index {
         must.extend([f.saturating_sub(1), f, (f + 1).min(last)]);
     }
+    // Every build here uses the continuation's last subspace; where that was spent
+    // (`subspace_reuse`), the first build here is made column by column and its fresh
+    // subspace serves the others. Before, each of them took the n + 1 columns then
+    // (L49 case 39, B: five column builds, 221 k of shooting's 541 k rhs evaluations).
+    let mut basis = basis.cloned();
+    let mut multipliers = |orbit: &mut Orbit, work: &mut Work| -> Result<(), DynamicsError> {
+        let (next, _) = compute_multipliers(system, orbit, scales, settings, basis.as_ref(), work)?;
+        if basis.is_none() {
+            basis = next;
+        }
+        Ok(())
+    };
     for i in must {
         if !branch[i].multipliers_computed {
-            compute_multipliers(system, &mut branch[i], scales, settings, basis, work)?;
+            multipliers(&mut branch[i], work)?;
         }
     }
     loop {
@@ -603,7 +615,7 @@ fn settle_stability<S: ParametrisedSystem + ?Sized>(
             break;
         };
         let middle = (w[0] + w[1]) / 2;
-        compute_multipliers(system, &mut branch[middle], scales, settings, basis, work)?;
+        multipliers(&mut branch[middle], work)?;
     }
     let mut previous = 0;
     for i in 1..=last {

@@ -169,8 +169,12 @@ pub struct ShootingSettings {
     /// basis is invariant to this: ‖MV − V(VᵀMV)‖_F / ‖MV‖_F (the Ritz
     /// values' error is of this order, Saad, *Numerical Methods for Large
     /// Eigenvalue Problems*, 2nd ed., §4.3); else the matrix is built column
-    /// by column. Default 1e-3: below the trivial multiplier's distance from
-    /// 1 on cycles over the contact table's kinks (0.04, `TRIVIAL_WINDOW`).
+    /// by column. Default 3e-2: measured against the column-by-column matrix at
+    /// the same orbits, the subspace build's multipliers lie within 4e-4 of its
+    /// ones up to a residual of 2.5e-2 (module docs, "Subspace builds"), far
+    /// below the trivial multiplier's distance from 1 on cycles over the
+    /// contact table's kinks (0.04, `TRIVIAL_WINDOW`). (This said 1e-3 before
+    /// issue 12's last stop; the value has been 3e-2 since the subspace builds.)
     pub subspace_residual: f64,
     /// Along a continuation the Floquet multipliers are computed at every
     /// `floquet_every`-th point, at the first and last points and at the three
@@ -1175,7 +1179,11 @@ fn set_multipliers<S: ParametrisedSystem + ?Sized>(
 
 /// Computes the multipliers of an orbit solved earlier (without them): the
 /// mesh adapted at it, then the finite-difference monodromy matrix of the
-/// fixed-mesh map, as at the end of `correct`.
+/// fixed-mesh map, as at the end of `correct`. Returns the subspace the next
+/// build may use (as [`Jacobian::basis`]: the same one used once more, or the
+/// dominant subspace of a matrix built column by column, `None` when spent), and
+/// whether `basis` served (false: none was given, or the build on it was not
+/// invariant enough and the matrix was built column by column).
 pub(crate) fn compute_multipliers<S: ParametrisedSystem + ?Sized>(
     system: &S,
     orbit: &mut Orbit,
@@ -1183,7 +1191,7 @@ pub(crate) fn compute_multipliers<S: ParametrisedSystem + ?Sized>(
     settings: &ShootingSettings,
     basis: Option<&Subspace>,
     work: &mut Work,
-) -> Result<(), DynamicsError> {
+) -> Result<(Option<Subspace>, bool), DynamicsError> {
     let (mu, period) = (orbit.parameter, orbit.period);
     let mesh = Mesh::adapt(system, mu, &orbit.state, period, &settings.integrator, work)?;
     let end = run_map(system, mu, &orbit.state, period, &mesh, work)?;
@@ -1198,7 +1206,8 @@ pub(crate) fn compute_multipliers<S: ParametrisedSystem + ?Sized>(
         basis,
         work,
     )?;
-    set_multipliers(system, orbit, &j.monodromy)
+    set_multipliers(system, orbit, &j.monodromy)?;
+    Ok((j.basis, j.subspace))
 }
 
 /// Newton's matrix at the orbit (x, T, μ) for its Floquet multipliers: on `basis` when
