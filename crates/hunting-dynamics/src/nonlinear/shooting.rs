@@ -686,8 +686,16 @@ pub(crate) fn correct<S: ParametrisedSystem + ?Sized>(
             // with the matrix built column by column where it was built (going on from
             // the worse iterate let Newton wander to another orbit, measured on L49
             // case 30, C: from a start 0.1 % above the fold onto a branch 1.4 % below
-            // it); a fresh column-by-column matrix that failed means divergence.
-            match (jacobian.as_ref().is_some_and(|j| j.subspace), undo.take()) {
+            // it); a fresh column-by-column matrix that failed means divergence. So does
+            // a failed subspace matrix whose basis was invariant to `subspace_residual`:
+            // its step is the columns' step to a few digits, and so is its failure
+            // (measured on 15 L49 jobs: in all 10 such retries the columns' step left
+            // the residual within 0.3 % of the subspace step's, 0.9 to 536 times the one
+            // before, and the correction diverged; each retry cost n + 2 integrations).
+            let poor_subspace = jacobian
+                .as_ref()
+                .is_some_and(|j| j.subspace && j.invariance > settings.subspace_residual);
+            match (poor_subspace, undo.take()) {
                 (true, Some((x0, t0, m0))) => {
                     (x, period, mu) = (x0, t0, m0);
                     jacobian = None;
