@@ -64,6 +64,15 @@
 //! stability changes twice between two computed orbits (an interval of
 //! instability, or of stability, shorter than `floquet_every` continuation
 //! steps), which the inference cannot see; `floquet_every = 1` rules that out.
+//! The steps are counted at the coarse cap: one taken at the fine cap near the
+//! fold counts as `fold_step / max_step` of one, so the computed orbits lie as
+//! far apart in arclength there as on the way to it (before issue 12's last
+//! stop every 4th fine point had its multipliers, ten times as densely).
+//! Measured on the L49 study: shooting's rhs evaluations 74.17 → 70.61 million,
+//! every fold within 7e-4 km/h, the same methods, branches and cross-check
+//! verdicts; in 12 of the 147 jobs 1 or 2 orbits beside a fold, where the
+//! multipliers alternate about 1 (the wiggles above), are now inferred
+//! unstable or stable from their neighbours instead of computed.
 //!
 //! Two starts: a cycle found by time integration ([`fold_by_shooting`]), or
 //! the Hopf point itself ([`fold_from_hopf`]), from which the branch of the
@@ -270,6 +279,8 @@ fn run_branch<S: ParametrisedSystem + ?Sized>(
     // with a larger step (the branch is then recomputed from the point before
     // the fold, so the three points around it are close).
     let mut step_cap = settings.max_step;
+    // The index from which the points are computed at the fine cap.
+    let mut fine_from: Option<usize> = None;
     let end = loop {
         let k = branch.len();
         // Past the fold once `points_after_fold` points rise after it, each above the
@@ -303,7 +314,18 @@ fn run_branch<S: ParametrisedSystem + ?Sized>(
         let mut accepted = None;
         let mut last_error = None;
         let last_computed = branch.iter().rposition(|o| o.multipliers_computed);
-        let floquet = last_computed.is_none_or(|i| k - i >= settings.floquet_every);
+        // Points since the last one with multipliers, each step at the fine cap counted
+        // as fold_step / max_step of one (`ShootingSettings::floquet_every`).
+        let steps_since = |i: usize| -> f64 {
+            (i + 1..=k)
+                .map(|j| match fine_from {
+                    Some(f) if j >= f => settings.fold_step / settings.max_step,
+                    _ => 1.0,
+                })
+                .sum()
+        };
+        let floquet = settings.floquet_every == 1
+            || last_computed.is_none_or(|i| steps_since(i) >= settings.floquet_every as f64 - 1e-9);
         while ds >= settings.min_step {
             if work.rhs_evaluations > settings.max_rhs_evaluations {
                 return Err(DynamicsError::ShootingBudget {
@@ -385,6 +407,7 @@ fn run_branch<S: ParametrisedSystem + ?Sized>(
             if step_cap > settings.fold_step && k >= 3 {
                 // Back to the point before the fold, finer steps.
                 branch.truncate(k - 1);
+                fine_from = Some(k - 1);
                 step_cap = settings.fold_step.max(settings.min_step);
                 ds = ds.min(step_cap);
             } else {

@@ -186,7 +186,9 @@ pub struct ShootingSettings {
     /// million rhs evaluations against 1.46/1.35/1.72 at 1 (multipliers at
     /// every point) and 0.83/0.73/1.23 at 8; the folds agree to 0.06 km/h
     /// (377.36/368.42/351.38 against 377.36/368.42/351.44 km/h at 1). 1
-    /// computes them at every point.
+    /// computes them at every point. The points are counted at the coarse
+    /// cap: one at the fine cap near a fold counts as `fold_step / max_step`
+    /// of one (continuation docs, "Floquet multipliers").
     pub floquet_every: usize,
     /// Scale of the parameter in the arclength, in its unit (m/s for the car).
     /// Default `None`: `DEFAULT_PARAMETER_SCALE` × max(|μ_start|, 1).

@@ -136,11 +136,21 @@ fn shooting_finds_the_fold_and_both_branches_of_the_subcritical_normal_form() {
         );
     }
     assert!(unstable >= 10, "{unstable} unstable points");
-    // First, last, the three around the fold and every 4th (default settings).
-    let expected_computed = 5.max(result.branch.len() / 4);
+    // First, last, the three around the fold, and every 4th point (default settings),
+    // a point at the fine cap near the fold counting as fold_step / max_step of one: so
+    // no more than 4 × max_step / fold_step − 1 points in a row go without.
+    let s = settings();
+    assert!(computed >= 5, "{computed} orbits with multipliers");
+    let longest_gap = result
+        .branch
+        .split(|o| o.multipliers_computed)
+        .map(|gap| gap.len())
+        .max()
+        .unwrap_or(0);
+    let allowed = (s.floquet_every as f64 * s.max_step / s.fold_step).round() as usize - 1;
     assert!(
-        computed >= expected_computed,
-        "{computed} of {} orbits with multipliers",
+        longest_gap <= allowed,
+        "{longest_gap} orbits in a row without multipliers (at most {allowed}), {computed} of {}",
         result.branch.len()
     );
 }
