@@ -315,7 +315,8 @@ fn run_branch<S: ParametrisedSystem + ?Sized>(
         let mut last_error = None;
         let last_computed = branch.iter().rposition(|o| o.multipliers_computed);
         // Points since the last one with multipliers, each step at the fine cap counted
-        // as fold_step / max_step of one (`ShootingSettings::floquet_every`).
+        // as fold_step / max_step of one (`ShootingSettings::floquet_every`). The count
+        // is compared with 1e-9 to spare: ten fine steps of 0.1 sum to 1 − 1e-16.
         let steps_since = |i: usize| -> f64 {
             (i + 1..=k)
                 .map(|j| match fine_from {
@@ -616,7 +617,7 @@ fn settle_stability<S: ParametrisedSystem + ?Sized>(
     // (L49 case 39, B: five column builds, 221 k of shooting's 541 k rhs evaluations).
     let mut basis = basis.cloned();
     let mut multipliers = |orbit: &mut Orbit, work: &mut Work| -> Result<(), DynamicsError> {
-        let (next, _) = compute_multipliers(system, orbit, scales, settings, basis.as_ref(), work)?;
+        let next = compute_multipliers(system, orbit, scales, settings, basis.as_ref(), work)?;
         if basis.is_none() {
             basis = next;
         }

@@ -1191,9 +1191,7 @@ fn set_multipliers<S: ParametrisedSystem + ?Sized>(
 /// mesh adapted at it, then the finite-difference monodromy matrix of the
 /// fixed-mesh map, as at the end of `correct`. Returns the subspace the next
 /// build may use (as [`Jacobian::basis`]: the same one used once more, or the
-/// dominant subspace of a matrix built column by column, `None` when spent), and
-/// whether `basis` served (false: none was given, or the build on it was not
-/// invariant enough and the matrix was built column by column).
+/// dominant subspace of a matrix built column by column, `None` when spent).
 pub(crate) fn compute_multipliers<S: ParametrisedSystem + ?Sized>(
     system: &S,
     orbit: &mut Orbit,
@@ -1201,7 +1199,7 @@ pub(crate) fn compute_multipliers<S: ParametrisedSystem + ?Sized>(
     settings: &ShootingSettings,
     basis: Option<&Subspace>,
     work: &mut Work,
-) -> Result<(Option<Subspace>, bool), DynamicsError> {
+) -> Result<Option<Subspace>, DynamicsError> {
     let (mu, period) = (orbit.parameter, orbit.period);
     let mesh = Mesh::adapt(system, mu, &orbit.state, period, &settings.integrator, work)?;
     let end = run_map(system, mu, &orbit.state, period, &mesh, work)?;
@@ -1217,7 +1215,7 @@ pub(crate) fn compute_multipliers<S: ParametrisedSystem + ?Sized>(
         work,
     )?;
     set_multipliers(system, orbit, &j.monodromy)?;
-    Ok((j.basis, j.subspace))
+    Ok(j.basis)
 }
 
 /// Newton's matrix at the orbit (x, T, μ) for its Floquet multipliers: on `basis` when
