@@ -21,6 +21,21 @@ fn benches(c: &mut Criterion) {
     c.bench_function("rhs", |b| {
         b.iter(|| windy.rhs(black_box(v), black_box(&x), &mut dx).unwrap())
     });
+    // States of a large hunting cycle, where the study spends its time: the wheelsets
+    // at 7 mm (flange contact on the LMA/60E1 pair, beyond ~6 mm) and 2 Hz, the creep
+    // law saturating at the flange, 64 phases evaluated in turn so that the branches
+    // (saturation, flange) vary as they do along an orbit.
+    let cycle = hunting_cycle_states(&windy.equilibrium(v).unwrap());
+    let mut group = c.benchmark_group("rhs_on_a_hunting_cycle");
+    group.throughput(criterion::Throughput::Elements(cycle.len() as u64));
+    group.bench_function("64 phases, 7 mm, 2 Hz (C, 300 km/h)", |b| {
+        b.iter(|| {
+            for x in &cycle {
+                windy.rhs(black_box(v), black_box(x), &mut dx).unwrap();
+            }
+        })
+    });
+    group.finish();
     let xe = windy.equilibrium(v).unwrap();
     c.bench_function("jacobian (C, 300 km/h)", |b| {
         b.iter(|| windy.jacobian(black_box(v), black_box(&xe)).unwrap())
@@ -57,6 +72,36 @@ fn benches(c: &mut Criterion) {
     c.bench_function("rhs after a linear analysis", |b| {
         b.iter(|| windy.rhs(black_box(v), black_box(&x), &mut dx).unwrap())
     });
+}
+
+/// A synthetic hunting cycle about the equilibrium `xe`: every wheelset at 7 mm and
+/// 2 Hz (yaw 2 mrad, a quarter period ahead; the rear bogie's wheelsets half a period
+/// behind), the bogies at half the wheelsets' lateral amplitude. Not an orbit of the
+/// car, only states of the kind its orbits pass through.
+fn hunting_cycle_states(xe: &[f64]) -> Vec<Vec<f64>> {
+    use hunting_dynamics::car::state;
+    let omega = 2.0 * std::f64::consts::PI * 2.0;
+    (0..64)
+        .map(|k| {
+            let theta = 2.0 * std::f64::consts::PI * k as f64 / 64.0;
+            let mut x = xe.to_vec();
+            for w in 0..4 {
+                let ph = theta + if w < 2 { 0.0 } else { std::f64::consts::PI } + 0.3 * w as f64;
+                let (s, c) = ph.sin_cos();
+                x[state::wheelset_lateral(w)] += 7e-3 * s;
+                x[state::wheelset_yaw(w)] += 2e-3 * c;
+                x[state::velocity(state::wheelset_lateral(w))] += 7e-3 * omega * c;
+                x[state::velocity(state::wheelset_yaw(w))] -= 2e-3 * omega * s;
+            }
+            for b in 0..2 {
+                let ph = theta + if b == 0 { 0.0 } else { std::f64::consts::PI };
+                let (s, c) = ph.sin_cos();
+                x[state::bogie(b) + state::LATERAL] += 3.5e-3 * s;
+                x[state::velocity(state::bogie(b) + state::LATERAL)] += 3.5e-3 * omega * c;
+            }
+            x
+        })
+        .collect()
 }
 
 criterion_group!(linear, benches);

@@ -195,6 +195,50 @@ pub trait CreepLaw: Send + Sync + std::fmt::Debug {
     ) {
         forces_one_by_one(self, normal_forces, contacts, creepages, out);
     }
+
+    /// Creep forces at contacts whose normal forces depend on them, by `passes` rounds:
+    /// the forces at `normal_forces` ([`forces_each`](Self::forces_each)), then
+    /// `update(forces, normal_forces)` sets the normal forces for those forces, and so on;
+    /// `out` ends with the forces at the last normal forces. A law may take what does
+    /// not depend on the normal forces once for all rounds (the car's passes between
+    /// normal and creep forces, issue 12); the values are those of the rounds one by one.
+    fn forces_in_passes(
+        &self,
+        contacts: &[&WheelContact],
+        creepages: &[&Creepages],
+        normal_forces: &mut [f64],
+        passes: usize,
+        update: &mut dyn FnMut(&[CreepForces], &mut [f64]),
+        out: &mut [CreepForces],
+    ) {
+        forces_in_passes_each(
+            self,
+            contacts,
+            creepages,
+            normal_forces,
+            passes,
+            update,
+            out,
+        );
+    }
+}
+
+/// The body of [`CreepLaw::forces_in_passes`]: one `forces_each` call per round.
+pub(crate) fn forces_in_passes_each<L: CreepLaw + ?Sized>(
+    law: &L,
+    contacts: &[&WheelContact],
+    creepages: &[&Creepages],
+    normal_forces: &mut [f64],
+    passes: usize,
+    update: &mut dyn FnMut(&[CreepForces], &mut [f64]),
+    out: &mut [CreepForces],
+) {
+    for pass in 0..=passes {
+        law.forces_each(normal_forces, contacts, creepages, out);
+        if pass < passes {
+            update(out, normal_forces);
+        }
+    }
 }
 
 /// The body of [`CreepLaw::forces_each`]: one `forces` call per contact. A law that

@@ -212,20 +212,20 @@ pub(crate) fn wheelset_forces_in_step<const K: usize>(
         std::array::from_fn(|k| [&problems[k].contact.left, &problems[k].contact.right]);
     let creepages: [[&Creepages; 2]; K] =
         std::array::from_fn(|k| [&problems[k].xi[0], &problems[k].xi[1]]);
-    for pass in 0..=NORMAL_FORCE_PASSES {
-        let normal_forces: [[f64; 2]; K] = std::array::from_fn(|k| normal[k].0);
-        creep_law.forces_each(
-            normal_forces.as_flattened(),
-            contacts.as_flattened(),
-            creepages.as_flattened(),
-            creep.as_flattened_mut(),
-        );
-        if pass < NORMAL_FORCE_PASSES {
+    let mut normal_forces: [[f64; 2]; K] = std::array::from_fn(|k| normal[k].0);
+    creep_law.forces_in_passes(
+        contacts.as_flattened(),
+        creepages.as_flattened(),
+        normal_forces.as_flattened_mut(),
+        NORMAL_FORCE_PASSES,
+        &mut |creep: &[CreepForces], normal_forces: &mut [f64]| {
             for k in 0..K {
-                normal[k] = problems[k].solve(creep[k][0].lateral, creep[k][1].lateral);
+                normal[k] = problems[k].solve(creep[2 * k].lateral, creep[2 * k + 1].lateral);
+                normal_forces[2 * k..2 * k + 2].copy_from_slice(&normal[k].0);
             }
-        }
-    }
+        },
+        creep.as_flattened_mut(),
+    );
     std::array::from_fn(|k| problems[k].resultants(normal[k], creep[k]))
 }
 

@@ -1,6 +1,6 @@
 //! Creep forces: Kalker's linear theory (seed Eqs. (4)–(5)) saturated by Shen–Hedrick–Elkins (seed Eqs. (6)–(9)).
 
-use super::kalker::KalkerTable;
+use super::kalker::{KalkerCoefficients, KalkerTable};
 use super::track::ContactMaterial;
 use crate::contact::{CreepForces, CreepLaw, Creepages, WheelContact};
 
@@ -82,7 +82,7 @@ impl KalkerShe {
         let fy = -f22 * creepages.lateral - f23 * creepages.spin;
         let mz = f23 * creepages.lateral - f33 * creepages.spin;
         let limit = self.material.friction * normal_force;
-        saturate(fx, fy, mz, limit)
+        saturate(fx, fy, mz, limit, 1.0 / limit)
     }
 
     /// Linear (unsaturated) Kalker forces, for comparison and for linear stability analysis.
@@ -108,6 +108,135 @@ impl KalkerShe {
     }
 }
 
+/// Most contacts that one pass of [`KalkerShe::forces_each`] evaluates side by side: the
+/// car's eight wheels.
+const LANES: usize = 8;
+
+impl KalkerShe {
+    /// The creep forces of [`CreepLaw::forces`] from the contact's Hertz coefficients
+    /// `m`, `n`, Kalker's coefficients `k` at m/n and the cube root `c` of the Hertz
+    /// bracket, for N > 0: without branches, so that [`CreepLaw::forces_each`]'s loop
+    /// over the wheels runs as vector arithmetic, each lane with the operations of the
+    /// scalar call (bit-identical, test `a_batch_equals_one_call_per_contact`).
+    #[inline(always)]
+    fn forces_from_root(
+        &self,
+        normal_force: f64,
+        (m, n): (f64, f64),
+        k: KalkerCoefficients,
+        c: f64,
+        creepages: &Creepages,
+    ) -> CreepForces {
+        // The formulas of `forces_on_ellipse`, re-associated so that little waits on the
+        // cube root (the longest chain of the right-hand side, issue 12): a/b = m/n and
+        // √(ab) = √(mn)·c do not depend on c = ∛(…), so the table lookup and the square
+        // root run beside it; ab = mn·c². Equal to `forces_on_ellipse` to rounding (test
+        // `the_short_chain_equals_the_ellipse_form`).
+        let mn = m * n;
+        let root_mn = mn.sqrt();
+        let limit = self.material.friction * normal_force;
+        // 1/(fN) does not wait on anything: only multiplications are left on the chain
+        // from N through the cube root to the saturation.
+        let inv_limit = 1.0 / limit;
+        let gab = self.shear_modulus * mn * (c * c);
+        let f11 = gab * k.c11;
+        let f22 = gab * k.c22;
+        let f23 = gab * (root_mn * c) * k.c23;
+        let f33 = gab * (mn * (c * c)) * k.c33;
+        let fx = -f11 * creepages.longitudinal;
+        let fy = -f22 * creepages.lateral - f23 * creepages.spin;
+        let mz = f23 * creepages.lateral - f33 * creepages.spin;
+        saturate(fx, fy, mz, limit, inv_limit)
+    }
+
+    /// The Hertz bracket 3 N (1 − ν²) / (2 E (A + B)), m³/m³ (c³ of the ellipse's
+    /// semi-axes a = m c, b = n c); the division by A + B does not wait on N.
+    #[inline(always)]
+    fn hertz_bracket(&self, normal_force: f64, contact: &WheelContact) -> f64 {
+        normal_force * (self.hertz_factor / contact.curvature_sum)
+    }
+
+    /// The part of the law that does not depend on the normal forces, for at most
+    /// [`LANES`] contacts, one array per quantity; unused lanes hold a harmless contact.
+    #[inline(always)]
+    fn shapes(&self, contacts: &[&WheelContact], creepages: &[&Creepages]) -> Shapes {
+        let mut shapes = Shapes {
+            len: contacts.len(),
+            m: [1.0; LANES],
+            n: [1.0; LANES],
+            bracket_per_load: [1e-12; LANES],
+            kalker: [KalkerCoefficients::default(); LANES],
+            xi: [Creepages::default(); LANES],
+        };
+        debug_assert!(shapes.len <= LANES);
+        for k in 0..shapes.len {
+            shapes.m[k] = contacts[k].hertz_rolling;
+            shapes.n[k] = contacts[k].hertz_lateral;
+            shapes.bracket_per_load[k] = self.hertz_factor / contacts[k].curvature_sum;
+            shapes.xi[k] = *creepages[k];
+        }
+        for k in 0..LANES {
+            shapes.kalker[k] = self.kalker.at(shapes.m[k], shapes.n[k]);
+        }
+        shapes
+    }
+
+    /// The forces of [`CreepLaw::forces`] for the contacts of `shapes` at `normal_forces`:
+    /// every lane computed without branches, then the lanes that the scalar call treats
+    /// apart (no load, no curvature, a Hertz bracket outside the cube root's fast range)
+    /// taken from it.
+    #[inline(always)]
+    fn forces_of_shapes(
+        &self,
+        shapes: &Shapes,
+        normal_forces: &[f64],
+        contacts: &[&WheelContact],
+        creepages: &[&Creepages],
+        out: &mut [CreepForces],
+    ) {
+        let len = shapes.len;
+        let mut load = [1.0; LANES];
+        load[..len].copy_from_slice(&normal_forces[..len]);
+        let mut bracket = [0.0; LANES];
+        let mut root = [0.0; LANES];
+        let mut forces = [CreepForces::default(); LANES];
+        for k in 0..LANES {
+            // `hertz_bracket`'s arithmetic.
+            bracket[k] = load[k] * shapes.bracket_per_load[k];
+            root[k] = super::hertz::cube_root_in_range(bracket[k]);
+            forces[k] = self.forces_from_root(
+                load[k],
+                (shapes.m[k], shapes.n[k]),
+                shapes.kalker[k],
+                root[k],
+                &shapes.xi[k],
+            );
+        }
+        for k in 0..len {
+            let usual = load[k] > 0.0
+                && contacts[k].curvature_sum > 0.0
+                && super::hertz::in_fast_range(bracket[k]);
+            out[k] = if usual {
+                forces[k]
+            } else {
+                self.forces(normal_forces[k], contacts[k], creepages[k])
+            };
+        }
+    }
+}
+
+/// What [`KalkerShe::forces_of_shapes`] needs of at most [`LANES`] contacts besides the
+/// normal forces: Hertz coefficients, 3 (1 − ν²) / (2 E (A + B)), Kalker's coefficients
+/// at m/n, creepages.
+struct Shapes {
+    len: usize,
+    m: [f64; LANES],
+    n: [f64; LANES],
+    bracket_per_load: [f64; LANES],
+    kalker: [KalkerCoefficients; LANES],
+    xi: [Creepages; LANES],
+}
+
 impl CreepLaw for KalkerShe {
     #[inline(always)]
     fn forces(
@@ -119,30 +248,16 @@ impl CreepLaw for KalkerShe {
         if normal_force <= 0.0 || contact.curvature_sum <= 0.0 {
             return CreepForces::default();
         }
-        // The formulas of `forces_on_ellipse`, re-associated so that little waits on the
-        // cube root (the longest chain of the right-hand side, issue 12): a/b = m/n and
-        // √(ab) = √(mn)·c do not depend on c = ∛(…), so the table lookup and the square
-        // root run beside it; ab = mn·c². Equal to `forces_on_ellipse` to rounding (test
-        // `the_short_chain_equals_the_ellipse_form`).
         let (m, n) = (contact.hertz_rolling, contact.hertz_lateral);
         let k = self.kalker.at(m, n); // scale-free: at(m c, n c) = at(m, n)
-        let mn = m * n;
-        let root_mn = mn.sqrt();
-        let limit = self.material.friction * normal_force;
-        let c = super::hertz::cube_root(self.hertz_factor * normal_force / contact.curvature_sum);
-        let gab = self.shear_modulus * mn * (c * c);
-        let f11 = gab * k.c11;
-        let f22 = gab * k.c22;
-        let f23 = gab * (root_mn * c) * k.c23;
-        let f33 = gab * (mn * (c * c)) * k.c33;
-        let fx = -f11 * creepages.longitudinal;
-        let fy = -f22 * creepages.lateral - f23 * creepages.spin;
-        let mz = f23 * creepages.lateral - f33 * creepages.spin;
-        saturate(fx, fy, mz, limit)
+        let c = super::hertz::cube_root(self.hertz_bracket(normal_force, contact));
+        self.forces_from_root(normal_force, (m, n), k, c, creepages)
     }
 
-    /// One inlined [`forces`](CreepLaw::forces) per contact: no call between the
-    /// contacts, so their chains (cube root, square root, divisions) overlap.
+    /// The contacts side by side, [`LANES`] at a time, as vector arithmetic (issue 12:
+    /// each wheel's chain from its normal force through the cube root to the saturation
+    /// is long, and one wheel after the other the processor waited on it). The same
+    /// values as one `forces` call each.
     fn forces_each(
         &self,
         normal_forces: &[f64],
@@ -150,25 +265,77 @@ impl CreepLaw for KalkerShe {
         creepages: &[&Creepages],
         out: &mut [CreepForces],
     ) {
-        crate::contact::forces_one_by_one(self, normal_forces, contacts, creepages, out);
+        let len = out.len();
+        let mut start = 0;
+        while start < len {
+            let end = (start + LANES).min(len);
+            let shapes = self.shapes(&contacts[start..end], &creepages[start..end]);
+            self.forces_of_shapes(
+                &shapes,
+                &normal_forces[start..end],
+                &contacts[start..end],
+                &creepages[start..end],
+                &mut out[start..end],
+            );
+            start = end;
+        }
+    }
+
+    /// [`forces_each`](CreepLaw::forces_each)'s lanes, with what does not depend on the
+    /// normal forces (Kalker's coefficients, the Hertz bracket's 1/(A + B)) taken once
+    /// for all passes.
+    fn forces_in_passes(
+        &self,
+        contacts: &[&WheelContact],
+        creepages: &[&Creepages],
+        normal_forces: &mut [f64],
+        passes: usize,
+        update: &mut dyn FnMut(&[CreepForces], &mut [f64]),
+        out: &mut [CreepForces],
+    ) {
+        if out.len() > LANES {
+            return super::forces_in_passes_each(
+                self,
+                contacts,
+                creepages,
+                normal_forces,
+                passes,
+                update,
+                out,
+            );
+        }
+        let shapes = self.shapes(contacts, creepages);
+        for pass in 0..=passes {
+            self.forces_of_shapes(&shapes, normal_forces, contacts, creepages, out);
+            if pass < passes {
+                update(out, normal_forces);
+            }
+        }
     }
 }
 
 /// The Shen–Hedrick–Elkins saturation (seed Eqs. (6)–(9)) of the linear forces (fx, fy) and
 /// spin moment mz, limit = f N: with F = |(fx, fy)| and u = F/(fN), F' = fN (u − u²/3 + u³/27)
 /// for u ≤ 3, fN beyond; all three scaled by F'/F. For u ≤ 3, F'/F = 1 − u/3 + u²/27
-/// (F = fN u), which needs no division by F.
+/// (F = fN u), which needs no division by F. `inv_limit` is 1/limit, computed by the
+/// caller where it does not wait on the creep forces (u = F · (1/fN) and the polynomial's
+/// two fused multiply-adds: no division on the chain; equal to the divided form to a few
+/// ulp, test `the_short_chain_equals_the_ellipse_form`).
 #[inline]
-fn saturate(fx: f64, fy: f64, mz: f64, limit: f64) -> CreepForces {
+fn saturate(fx: f64, fy: f64, mz: f64, limit: f64, inv_limit: f64) -> CreepForces {
+    const THIRD: f64 = 1.0 / 3.0;
+    const TWENTY_SEVENTH: f64 = 1.0 / 27.0;
     let resultant = (fx * fx + fy * fy).sqrt();
-    let u = resultant / limit;
-    let scale = if u <= 3.0 {
-        1.0 + u * (u / 27.0 - 1.0 / 3.0)
-    } else if resultant > 0.0 {
+    let u = resultant * inv_limit;
+    // Both sides computed and one selected, so that a batch of contacts runs without
+    // branches (`KalkerShe::forces_lanes`).
+    let polynomial = u.mul_add(u.mul_add(TWENTY_SEVENTH, -THIRD), 1.0);
+    let coulomb = if resultant > 0.0 {
         limit / resultant
     } else {
         1.0 // no friction (limit 0) and no creep force
     };
+    let scale = if u <= 3.0 { polynomial } else { coulomb };
     CreepForces {
         longitudinal: scale * fx,
         lateral: scale * fy,
@@ -193,6 +360,93 @@ mod tests {
             curvature_sum: a_curv + b_curv,
             ..WheelContact::default()
         }
+    }
+
+    /// The batches (`forces_each`, `forces_in_passes`: every lane computed without
+    /// branches, the unusual lanes from `forces`) give exactly the values of one `forces`
+    /// call per contact and of the passes one by one, for batches of 1 to 19 contacts
+    /// (one, two and three chunks of lanes) that mix tread and flange-root shapes, no
+    /// curvature, no load, a pull, a load too small for the cube root's fast range, and
+    /// creep far below and far above saturation.
+    #[test]
+    fn a_batch_equals_one_call_per_contact() {
+        let law = KalkerShe::new(ContactMaterial::default());
+        let tread = tread_contact();
+        // Flange root: wheel r = 0.45 m, rail gauge corner R13, wheel flange root R15 (concave).
+        let (a_curv, b_curv) = (0.5 / 0.45, 0.5 * (1.0 / 0.013 - 1.0 / 0.015));
+        let shape = hertz_shape(a_curv, b_curv);
+        let root = WheelContact {
+            rolling_radius: 0.45,
+            hertz_rolling: shape.rolling,
+            hertz_lateral: shape.lateral,
+            curvature_sum: a_curv + b_curv,
+            ..WheelContact::default()
+        };
+        let flat = WheelContact {
+            curvature_sum: 0.0,
+            ..tread
+        };
+        let shapes = [tread, root, tread, flat, root];
+        let loads = [60e3, 1e3, 0.0, 150e3, -5.0, 1e-25, 80e3];
+        let slips = [
+            (1e-5, -2e-5, 1e-4),
+            (2e-2, 1e-2, -0.5),
+            (0.0, 0.0, 0.0),
+            (-1e-3, 3e-3, 0.05),
+        ];
+        let contacts: Vec<WheelContact> = (0..19).map(|k| shapes[k % shapes.len()]).collect();
+        let creepages: Vec<Creepages> = (0..19)
+            .map(|k| {
+                let (x, y, phi) = slips[k % slips.len()];
+                Creepages {
+                    longitudinal: x,
+                    lateral: y,
+                    spin: phi,
+                }
+            })
+            .collect();
+        let loads: Vec<f64> = (0..19).map(|k| loads[k % loads.len()]).collect();
+        for len in 1..=19 {
+            let c: Vec<&WheelContact> = contacts[..len].iter().collect();
+            let xi: Vec<&Creepages> = creepages[..len].iter().collect();
+            let mut batch = vec![CreepForces::default(); len];
+            law.forces_each(&loads[..len], &c, &xi, &mut batch);
+            for k in 0..len {
+                assert_eq!(
+                    batch[k],
+                    law.forces(loads[k], c[k], xi[k]),
+                    "{len} contacts, contact {k}"
+                );
+            }
+            // Passes: the normal forces follow the lateral creep forces.
+            let mut update = |f: &[CreepForces], n: &mut [f64]| {
+                for k in 0..f.len() {
+                    n[k] = loads[k] + 0.5 * (k as f64 + 1.0) * f[k].lateral;
+                }
+            };
+            let (mut n_batch, mut n_each) = (loads[..len].to_vec(), loads[..len].to_vec());
+            let mut each = vec![CreepForces::default(); len];
+            law.forces_in_passes(&c, &xi, &mut n_batch, 2, &mut update, &mut batch);
+            crate::contact::forces_in_passes_each(
+                &law,
+                &c,
+                &xi,
+                &mut n_each,
+                2,
+                &mut update,
+                &mut each,
+            );
+            assert_eq!(batch, each, "{len} contacts, passes");
+            assert_eq!(n_batch, n_each, "{len} contacts, passes");
+        }
+        // The inputs reach both sides of the saturation and the cube root's slow path.
+        let f = |k: usize| law.forces(loads[k], &contacts[k], &creepages[k]);
+        let u = |k: usize| f(k).longitudinal.hypot(f(k).lateral) / (0.3 * loads[k]);
+        assert!(u(0) < 0.1 && (u(1) - 1.0).abs() < 1e-9, "{} {}", u(0), u(1));
+        assert!(!super::super::hertz::in_fast_range(
+            law.hertz_bracket(loads[5], &contacts[5])
+        ));
+        assert!(f(5).longitudinal != 0.0);
     }
 
     /// In the small-creepage limit the saturated law equals Kalker's linear theory (u − u²/3 + … → u).

@@ -36,29 +36,62 @@ pub struct HertzShape {
     pub axis_ratio: f64,
 }
 
-/// The real cube root, by arithmetic only: an initial guess from the
-/// exponent bits (the exponent divided by 3, Kahan's "magic constant"
-/// 0x2A9F7893782DA1CE, relative error < 3.2 %) and three Halley steps
-/// y ← y (y³ + 2a) / (2y³ + a), each cubing the relative error
-/// (0.032 → 3e-5 → 3e-14 → rounding).
+/// The real cube root, by multiplications only: an initial guess of a^(−1/3) from
+/// the bits of a as an `f32` (0x54A2_3276 − bits/3, the inverse-cube-root form of
+/// Kahan's "magic constant" trick; relative error < 3.5 %, fitted over the three
+/// binades that repeat; `f32` because a vector unit divides 32-bit integers by 3 and
+/// not 64-bit ones), two fourth-order Householder steps on the inverse root,
+/// y ← y (1 + e/3 + 2e²/9 + 14e³/81) with e = 1 − a y³ (the series of (1 − e)^(−1/3),
+/// cut after e³: each step takes the relative error ε to ≈ 0.144 (3ε)⁴,
+/// 0.035 → 2e-5 → 1e-18), then c = a y² and one Newton step on c whose derivative
+/// 1/(3c²) is y²/3, c ← c + (a − c³) y²/3, which leaves ~1 ulp.
 ///
 /// Why not `f64::cbrt` or `powf(1/3)`: measured with `perf` on `hunting
 /// nonlinear` (default car, A), the libm calls for the Hertz ellipse's cube
 /// roots (24 per right-hand side) took 40–55 % of the whole run, far more
 /// than the ≈ 12 ns per call they take in isolation; this version has no
-/// calls and no data-dependent slow paths. Zero, negative, subnormal and
-/// non-finite arguments go to `f64::cbrt`. The test compares with `cbrt`.
+/// calls and no data-dependent slow paths. Why no division (the Halley steps
+/// y ← y (y³ + 2a)/(2y³ + a) used before, issue 12): each cube root lies on the chain
+/// from a wheel's normal force to its creep forces, three times per right-hand side,
+/// and its three divisions were a third of that chain's latency. Arguments outside
+/// 1e-30..=1e30 (zero, negative, tiny, huge, non-finite) go to `f64::cbrt`. The test compares with `cbrt`.
 #[inline]
 pub fn cube_root(a: f64) -> f64 {
-    if !(a.is_normal() && a > 0.0) {
-        return a.cbrt();
+    if in_fast_range(a) {
+        cube_root_in_range(a)
+    } else {
+        a.cbrt()
     }
-    let mut y = f64::from_bits(a.to_bits() / 3 + 0x2A9F_7893_782D_A1CE);
-    for _ in 0..3 {
-        let y3 = y * y * y;
-        y *= (y3 + 2.0 * a) / (2.0 * y3 + a);
+}
+
+/// Whether [`cube_root`] takes `a` by arithmetic: 1e-30 ≤ a ≤ 1e30, far inside the
+/// normal numbers of `f32`, whose bits give the first guess. (The Hertz bracket of a
+/// wheel is ~1e-7 m³/m³.) False for NaN.
+#[inline(always)]
+pub(crate) fn in_fast_range(a: f64) -> bool {
+    (1e-30..=1e30).contains(&a)
+}
+
+/// [`cube_root`] for `a` [`in_fast_range`], without the test (meaningless for any
+/// other `a`): the creep law's batch computes it for every lane and takes the few others
+/// from [`cube_root`].
+#[inline(always)]
+pub(crate) fn cube_root_in_range(a: f64) -> f64 {
+    const C1: f64 = 1.0 / 3.0;
+    const C2: f64 = 2.0 / 9.0;
+    const C3: f64 = 14.0 / 81.0;
+    // Wrapping: for an `a` outside the range the lane's value is meaningless, not a panic.
+    let guess = f32::from_bits(0x54A2_3276_u32.wrapping_sub((a as f32).to_bits() / 3));
+    let mut y = f64::from(guess);
+    for _ in 0..2 {
+        let e = (-a * y).mul_add(y * y, 1.0);
+        let p = e.mul_add(C3, C2).mul_add(e, C1);
+        y = (y * e).mul_add(p, y);
     }
-    y
+    let y2 = y * y;
+    let c = a * y2;
+    let r = (-c * c).mul_add(c, a);
+    r.mul_add(y2 * C1, c)
 }
 
 /// m, n for the angle θ with cos θ = |B − A| / (A + B) (major axis coefficient m ≥ 1 ≥ n).

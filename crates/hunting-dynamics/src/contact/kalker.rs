@@ -181,8 +181,11 @@ impl KalkerTable {
             19.0 - 10.0 * b / a
         };
         let x = x.clamp(0.0, 18.0);
-        let i = (x as usize).min(17);
-        let t = x - i as f64;
+        // The row below x (the last interval for x = 18), by floor and a conversion of a
+        // whole number in 0..=17, which runs as vector arithmetic in the creep law's batch.
+        let below = x.floor().min(17.0);
+        let i = below as i64 as usize;
+        let t = x - below;
         let (p, q) = (&self.rows[i], &self.rows[i + 1]);
         KalkerCoefficients {
             c11: p.c11 + t * (q.c11 - p.c11),
