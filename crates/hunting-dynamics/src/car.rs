@@ -61,6 +61,42 @@ pub struct Car {
     /// Lateral range of the contact geometry, m; beyond it a wheel has climbed
     /// past the tabulated flange: derailment.
     lateral_range: Option<(f64, f64)>,
+    /// Reciprocals of the masses, inertias and series dampings, taken once: the
+    /// right-hand side multiplies by them (its divisions queue on one unit, issue 12).
+    inverse: Inverses,
+}
+
+/// 1/m, 1/I and 1/c of [`Car`]'s bodies and series dampers (kg⁻¹, kg⁻¹·m⁻², s/(N·m)).
+#[derive(Debug, Clone, Copy)]
+struct Inverses {
+    lateral_damping: f64,
+    yaw_damping: f64,
+    wheelset_mass: f64,
+    wheelset_yaw_inertia: f64,
+    /// Bogie and car body: 1/m, 1/I_roll, 1/I_yaw, 1/I_pitch.
+    bogie: [f64; 4],
+    car_body: [f64; 4],
+}
+
+impl Inverses {
+    fn of(p: &VehicleParams) -> Self {
+        let body = |b: &crate::vehicle::BodyParams| {
+            [
+                1.0 / b.mass,
+                1.0 / b.roll_inertia,
+                1.0 / b.yaw_inertia,
+                1.0 / b.pitch_inertia,
+            ]
+        };
+        Self {
+            lateral_damping: 1.0 / p.lateral_damper.damping,
+            yaw_damping: 1.0 / p.yaw_damper.damping,
+            wheelset_mass: 1.0 / p.wheelset.mass,
+            wheelset_yaw_inertia: 1.0 / p.wheelset.yaw_inertia,
+            bogie: body(&p.bogie),
+            car_body: body(&p.car_body),
+        }
+    }
 }
 
 /// Intermediate results of one evaluation that callers other than `rhs` want.
@@ -157,6 +193,7 @@ impl Car {
             axle_dx: [lt, -lt],
             rolling_radius,
             lateral_range,
+            inverse: Inverses::of(params),
         })
     }
 
@@ -420,7 +457,7 @@ impl Car {
             let f = ld.series_stiffness * (pose[6].point(r_c)[1] - u);
             load[bg].apply(r_b, [0.0, f, 0.0]);
             load[6].apply(r_c, [0.0, -f, 0.0]);
-            dx[n] = rate[bg].point(r_b)[1] + f / ld.damping;
+            dx[n] = rate[bg].point(r_b)[1] + f * self.inverse.lateral_damping;
 
             for (s, left) in [(1.0, true), (-1.0, false)] {
                 let r_b = [0.0, s * yd.lateral_half_spacing, yd.height - ht];
@@ -430,7 +467,7 @@ impl Car {
                 let f = yd.series_stiffness * (pose[6].point(r_c)[0] - u);
                 load[bg].apply(r_b, [f, 0.0, 0.0]);
                 load[6].apply(r_c, [-f, 0.0, 0.0]);
-                dx[n] = rate[bg].point(r_b)[0] + f / yd.damping;
+                dx[n] = rate[bg].point(r_b)[0] + f * self.inverse.yaw_damping;
             }
         }
 
@@ -471,26 +508,27 @@ impl Car {
             let f = &extras.forces[i];
             dx[wheelset_lateral(i)] = vel[wheelset_lateral(i)];
             dx[wheelset_yaw(i)] = vel[wheelset_yaw(i)];
-            dx[velocity(wheelset_lateral(i))] = (load[i].force[1] + f.lateral) / ws.mass;
+            dx[velocity(wheelset_lateral(i))] =
+                (load[i].force[1] + f.lateral) * self.inverse.wheelset_mass;
             // Yaw with the gyroscopic moment of the spinning wheelset: I_wz ψ̈ + I_wy Ω φ̇_w = M_z.
             dx[velocity(wheelset_yaw(i))] = (load[i].moment[2] + f.yaw
                 - ws.spin_inertia * omega * rate[i].roll)
-                / ws.yaw_inertia;
+                * self.inverse.wheelset_yaw_inertia;
         }
 
         // Bogies and car body: gravity at the CG, balanced in the reference by the preloads.
-        for (body, start, bp) in [
-            (4, bogie(0), &p.bogie),
-            (5, bogie(1), &p.bogie),
-            (6, CAR_BODY, &p.car_body),
+        for (body, start, bp, inv) in [
+            (4, bogie(0), &p.bogie, &self.inverse.bogie),
+            (5, bogie(1), &p.bogie, &self.inverse.bogie),
+            (6, CAR_BODY, &p.car_body, &self.inverse.car_body),
         ] {
             let l = &load[body];
             let acc = [
-                l.force[1] / bp.mass,
-                (l.force[2] - bp.mass * g) / bp.mass,
-                l.moment[0] / bp.roll_inertia,
-                l.moment[2] / bp.yaw_inertia,
-                l.moment[1] / bp.pitch_inertia,
+                l.force[1] * inv[0],
+                (l.force[2] - bp.mass * g) * inv[0],
+                l.moment[0] * inv[1],
+                l.moment[2] * inv[2],
+                l.moment[1] * inv[3],
             ];
             for k in 0..5 {
                 dx[start + k] = vel[start + k];

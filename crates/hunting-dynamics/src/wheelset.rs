@@ -258,9 +258,9 @@ impl<'a> ContactProblem<'a> {
         let c = &kinematics.contact;
         let phi = c.roll;
         let phi_dot = kinematics.roll_slope * motion.y_dot;
-        let (sin_phi, cos_phi) = phi.sin_cos();
+        let (sin_phi, cos_phi) = libm::sincos(phi);
         let frame = |lateral_position: f64, radius: f64, theta: f64| {
-            let (sin, cos) = theta.sin_cos();
+            let (sin, cos) = libm::sincos(theta);
             ContactFrame {
                 sin,
                 cos,
@@ -281,11 +281,14 @@ impl<'a> ContactProblem<'a> {
         let r0 = support.rolling_radius;
         let omega = speed / r0;
 
-        // Creepages, Garg & Dukkipati (1984) ch. 5.
+        // Creepages, Garg & Dukkipati (1984) ch. 5. Multiplied by 1/V, 1/r0 (one division
+        // each for the wheelset, not one per creepage: the right-hand side's divisions
+        // queue on one unit, issue 12).
+        let (inv_speed, inv_r0) = (1.0 / speed, 1.0 / r0);
         let creepage = |f: &ContactFrame, radius: f64, spin_sign: f64| Creepages {
-            longitudinal: (speed * (1.0 - radius / r0) - f.py * motion.yaw_dot) / speed,
-            lateral: (motion.y_dot - f.pz * phi_dot - speed * motion.yaw) / (speed * f.cos),
-            spin: (motion.yaw_dot * f.cos + spin_sign * omega * f.sin) / speed,
+            longitudinal: (speed * (1.0 - radius * inv_r0) - f.py * motion.yaw_dot) * inv_speed,
+            lateral: (motion.y_dot - f.pz * phi_dot - speed * motion.yaw) * inv_speed / f.cos,
+            spin: (motion.yaw_dot * f.cos + spin_sign * omega * f.sin) * inv_speed,
         };
         let xi = [
             creepage(&left, c.left.rolling_radius, -1.0),
