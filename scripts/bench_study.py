@@ -6,8 +6,9 @@ with the release binary in a temporary folder and prints
   process, from `wait4`);
 - the time per job by analysis and situation, median and max (each job runs on one
   worker thread, so its wall time is its CPU time unless the machine is oversubscribed);
-- the 1- versus 2-thread speed-up of the design's linear half (from the medians and from
-  the fastest of REPEATS runs each), and whether the tables of 1 and 2 threads are byte-identical.
+- the 1- versus 2-thread speed-up of the whole study (one run on 1 thread right after the
+  run on 2) and of the design's linear half (from the medians and from the fastest of
+  REPEATS runs each), and whether the tables of 1 and 2 threads are byte-identical.
 
 Measure on an idle machine and say so: other processes inflate every figure here.
 HUNTING_BIN=path runs another binary instead of this checkout's release build.
@@ -94,6 +95,20 @@ def main():
               + (f", {cpu_all - cpu:.1f} s more in the confirmation jobs" if confirmed else "")
               + f"; wall × 2 threads / all job time = {2 * wall / cpu_all:.2f}"
               " (1.00 is perfect packing)")
+
+        # The whole study once more on 1 thread, right after: its speed-up is the one an
+        # engineer sees. The jobs' own time barely grows when two run at once (L49,
+        # 12-20: 168.6 s of job time on 1 thread, 170.3 s on 2), so what it measures is
+        # the packing and the serial parts (the contact table, the report).
+        wall1, _ = run(
+            ["run", str(design_path), "--threads", "1", "--results", str(tmp / "results1"),
+             "--report", str(tmp / "reports1")],
+            tmp / "study1.log",
+        )
+        same = (tmp / "results" / name / "table.csv").read_bytes() == \
+            (tmp / "results1" / name / "table.csv").read_bytes()
+        print(f"whole study on 1 thread: {wall1:.1f} s; speed-up 1 -> 2 threads {wall1 / wall:.2f}; "
+              f"tables {'byte-identical' if same else 'DIFFER'}")
 
         if "linear" in design["analyses"]:
             linear = dict(design, name=f"{name}-linear", analyses=["linear"])

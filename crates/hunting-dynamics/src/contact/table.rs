@@ -69,7 +69,17 @@ struct CellPiece {
     from: f64,
     /// Origin of the local polynomial variable, m.
     origin: f64,
-    coefficients: [[f64; 4]; Q],
+    /// The cubics' coefficients by power: `coefficients[p][i]` multiplies tᵖ in quantity
+    /// i (the layout that lets `evaluate` run the 22 cubics as vector arithmetic).
+    coefficients: [[f64; Q]; 4],
+}
+
+impl CellPiece {
+    /// The four coefficients of quantity `i`, constant term first.
+    #[inline]
+    fn cubic(&self, i: usize) -> [f64; 4] {
+        [0, 1, 2, 3].map(|p| self.coefficients[p][i])
+    }
 }
 
 /// Tabulated rigid contact geometry of a wheel/rail pair (implements [`ContactGeometry`]).
@@ -276,7 +286,7 @@ impl ContactTable {
                     pieces.push(CellPiece {
                         from: start.max(lo),
                         origin: *start,
-                        coefficients: *c,
+                        coefficients: [0, 1, 2, 3].map(|p| c.map(|q| q[p])),
                     });
                 }
                 k += 1;
@@ -427,9 +437,10 @@ impl ContactTable {
 /// The 22 cubics of `piece` at local variable `t`.
 #[inline]
 fn evaluate(piece: &CellPiece, t: f64) -> WheelsetContact {
+    let [c0, c1, c2, c3] = &piece.coefficients;
     let mut q = [0.0; Q];
-    for (v, c) in q.iter_mut().zip(piece.coefficients.iter()) {
-        *v = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+    for i in 0..Q {
+        q[i] = c0[i] + t * (c1[i] + t * (c2[i] + t * c3[i]));
     }
     WheelsetContact {
         left: unpack_wheel(&q, 0),
@@ -470,8 +481,8 @@ impl ContactGeometry for ContactTable {
                 0.0
             }
         };
-        let vertical = slope(&piece.coefficients[21]);
-        let roll = slope(&piece.coefficients[20]);
+        let vertical = slope(&piece.cubic(21));
+        let roll = slope(&piece.cubic(20));
         (evaluate(piece, t), vertical, roll)
     }
 
@@ -486,7 +497,7 @@ impl ContactGeometry for ContactTable {
     fn on_flange(&self, y: f64) -> [bool; 2] {
         let (piece, t, _) = self.piece(y);
         [1, 11].map(|i| {
-            let c = &piece.coefficients[i];
+            let c = piece.cubic(i);
             c[0] + t * (c[1] + t * (c[2] + t * c[3])) > std::f64::consts::FRAC_PI_4
         })
     }
