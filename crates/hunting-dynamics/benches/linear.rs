@@ -22,13 +22,14 @@ fn benches(c: &mut Criterion) {
         b.iter(|| windy.rhs(black_box(v), black_box(&x), &mut dx).unwrap())
     });
     // States of a large hunting cycle, where the study spends its time: the wheelsets
-    // at 7 mm (flange contact on the LMA/60E1 pair, beyond ~6 mm) and 2 Hz, the creep
-    // law saturating at the flange, 64 phases evaluated in turn so that the branches
-    // (saturation, flange) vary as they do along an orbit.
+    // up to 9.3 mm and 2 Hz (LMA on 60E1, `hunting contact`: the contact jumps toward
+    // the flange root at 7.01 mm, its angle passes 45° near 9.2 mm), so the peaks are in
+    // flange contact with the creep law saturated; 64 phases evaluated in turn so that
+    // the branches (saturation, flange) vary as they do along an orbit.
     let cycle = hunting_cycle_states(&windy.equilibrium(v).unwrap());
     let mut group = c.benchmark_group("rhs_on_a_hunting_cycle");
     group.throughput(criterion::Throughput::Elements(cycle.len() as u64));
-    group.bench_function("64 phases, 7 mm, 2 Hz (C, 300 km/h)", |b| {
+    group.bench_function("64 phases, 9.3 mm, 2 Hz (C, 300 km/h)", |b| {
         b.iter(|| {
             for x in &cycle {
                 windy.rhs(black_box(v), black_box(x), &mut dx).unwrap();
@@ -74,10 +75,10 @@ fn benches(c: &mut Criterion) {
     });
 }
 
-/// A synthetic hunting cycle about the equilibrium `xe`: every wheelset at 7 mm and
+/// A synthetic hunting cycle about the equilibrium `xe`: every wheelset at 9.3 mm and
 /// 2 Hz (yaw 2 mrad, a quarter period ahead; the rear bogie's wheelsets half a period
-/// behind), the bogies at half the wheelsets' lateral amplitude. Not an orbit of the
-/// car, only states of the kind its orbits pass through.
+/// behind, and each wheelset 0.3 rad behind the one before), the bogies at 3.5 mm. Not
+/// an orbit of the car, only states of the kind its orbits pass through.
 fn hunting_cycle_states(xe: &[f64]) -> Vec<Vec<f64>> {
     use hunting_dynamics::car::state;
     let omega = 2.0 * std::f64::consts::PI * 2.0;
@@ -88,9 +89,9 @@ fn hunting_cycle_states(xe: &[f64]) -> Vec<Vec<f64>> {
             for w in 0..4 {
                 let ph = theta + if w < 2 { 0.0 } else { std::f64::consts::PI } + 0.3 * w as f64;
                 let (s, c) = ph.sin_cos();
-                x[state::wheelset_lateral(w)] += 7e-3 * s;
+                x[state::wheelset_lateral(w)] += 9.3e-3 * s;
                 x[state::wheelset_yaw(w)] += 2e-3 * c;
-                x[state::velocity(state::wheelset_lateral(w))] += 7e-3 * omega * c;
+                x[state::velocity(state::wheelset_lateral(w))] += 9.3e-3 * omega * c;
                 x[state::velocity(state::wheelset_yaw(w))] -= 2e-3 * omega * s;
             }
             for b in 0..2 {

@@ -193,7 +193,9 @@ pub trait CreepLaw: Send + Sync + std::fmt::Debug {
         creepages: &[&Creepages],
         out: &mut [CreepForces],
     ) {
-        forces_one_by_one(self, normal_forces, contacts, creepages, out);
+        for (k, f) in out.iter_mut().enumerate() {
+            *f = self.forces(normal_forces[k], contacts[k], creepages[k]);
+        }
     }
 
     /// Creep forces at contacts whose normal forces depend on them, by `passes` rounds:
@@ -211,47 +213,25 @@ pub trait CreepLaw: Send + Sync + std::fmt::Debug {
         update: &mut dyn FnMut(&[CreepForces], &mut [f64]),
         out: &mut [CreepForces],
     ) {
-        forces_in_passes_each(
-            self,
-            contacts,
-            creepages,
-            normal_forces,
-            passes,
-            update,
-            out,
-        );
+        in_passes(normal_forces, passes, update, out, |n, out| {
+            self.forces_each(n, contacts, creepages, out)
+        });
     }
 }
 
-/// The body of [`CreepLaw::forces_in_passes`]: one `forces_each` call per round.
-pub(crate) fn forces_in_passes_each<L: CreepLaw + ?Sized>(
-    law: &L,
-    contacts: &[&WheelContact],
-    creepages: &[&Creepages],
+/// The rounds of [`CreepLaw::forces_in_passes`]: `forces(normal_forces, out)`, then
+/// `update(out, normal_forces)`, `passes` times, and the forces once more.
+pub(crate) fn in_passes(
     normal_forces: &mut [f64],
     passes: usize,
     update: &mut dyn FnMut(&[CreepForces], &mut [f64]),
     out: &mut [CreepForces],
+    mut forces: impl FnMut(&[f64], &mut [CreepForces]),
 ) {
     for pass in 0..=passes {
-        law.forces_each(normal_forces, contacts, creepages, out);
+        forces(normal_forces, out);
         if pass < passes {
             update(out, normal_forces);
         }
-    }
-}
-
-/// The body of [`CreepLaw::forces_each`]: one `forces` call per contact. A law that
-/// overrides `forces_each` with this gets its own `forces` inlined into the loop (measured
-/// on the car's `rhs`, criterion: 1.065 against 1.10 µs with the default body).
-pub(crate) fn forces_one_by_one<L: CreepLaw + ?Sized>(
-    law: &L,
-    normal_forces: &[f64],
-    contacts: &[&WheelContact],
-    creepages: &[&Creepages],
-    out: &mut [CreepForces],
-) {
-    for (k, f) in out.iter_mut().enumerate() {
-        *f = law.forces(normal_forces[k], contacts[k], creepages[k]);
     }
 }

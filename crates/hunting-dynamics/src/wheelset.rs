@@ -286,7 +286,8 @@ impl<'a> ContactProblem<'a> {
         // queue on one unit, issue 12).
         let (inv_speed, inv_r0) = (1.0 / speed, 1.0 / r0);
         let creepage = |f: &ContactFrame, radius: f64, spin_sign: f64| Creepages {
-            longitudinal: (speed * (1.0 - radius * inv_r0) - f.py * motion.yaw_dot) * inv_speed,
+            // (r0 − r)/r0: exactly zero for a wheel on the centred radius.
+            longitudinal: (speed * ((r0 - radius) * inv_r0) - f.py * motion.yaw_dot) * inv_speed,
             lateral: (motion.y_dot - f.pz * phi_dot - speed * motion.yaw) * inv_speed / f.cos,
             spin: (motion.yaw_dot * f.cos + spin_sign * omega * f.sin) * inv_speed,
         };

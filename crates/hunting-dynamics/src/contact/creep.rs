@@ -294,16 +294,12 @@ impl CreepLaw for KalkerShe {
         out: &mut [CreepForces],
     ) {
         if out.len() > LANES {
-            return super::forces_in_passes_each(
-                self,
-                contacts,
-                creepages,
-                normal_forces,
-                passes,
-                update,
-                out,
-            );
+            return super::in_passes(normal_forces, passes, update, out, |n, out| {
+                self.forces_each(n, contacts, creepages, out)
+            });
         }
+        // The rounds of `in_passes`, written out: through its closure the lanes ran 5–10 %
+        // slower (a probe timing the rhs on hunting-cycle states, the two binaries in turn).
         let shapes = self.shapes(contacts, creepages);
         for pass in 0..=passes {
             self.forces_of_shapes(&shapes, normal_forces, contacts, creepages, out);
@@ -328,7 +324,7 @@ fn saturate(fx: f64, fy: f64, mz: f64, limit: f64, inv_limit: f64) -> CreepForce
     let resultant = (fx * fx + fy * fy).sqrt();
     let u = resultant * inv_limit;
     // Both sides computed and one selected, so that a batch of contacts runs without
-    // branches (`KalkerShe::forces_lanes`).
+    // branches (`KalkerShe::forces_of_shapes`).
     let polynomial = u.mul_add(u.mul_add(TWENTY_SEVENTH, -THIRD), 1.0);
     let coulomb = if resultant > 0.0 {
         limit / resultant
@@ -425,17 +421,17 @@ mod tests {
                 }
             };
             let (mut n_batch, mut n_each) = (loads[..len].to_vec(), loads[..len].to_vec());
-            let mut each = vec![CreepForces::default(); len];
             law.forces_in_passes(&c, &xi, &mut n_batch, 2, &mut update, &mut batch);
-            crate::contact::forces_in_passes_each(
-                &law,
-                &c,
-                &xi,
-                &mut n_each,
-                2,
-                &mut update,
-                &mut each,
-            );
+            // The same three rounds, one `forces` call per contact.
+            let mut each = vec![CreepForces::default(); len];
+            for pass in 0..=2 {
+                for k in 0..len {
+                    each[k] = law.forces(n_each[k], c[k], xi[k]);
+                }
+                if pass < 2 {
+                    update(&each, &mut n_each);
+                }
+            }
             assert_eq!(batch, each, "{len} contacts, passes");
             assert_eq!(n_batch, n_each, "{len} contacts, passes");
         }

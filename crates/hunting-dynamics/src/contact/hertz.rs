@@ -54,7 +54,8 @@ pub struct HertzShape {
 /// y ← y (y³ + 2a)/(2y³ + a) used before, issue 12): each cube root lies on the chain
 /// from a wheel's normal force to its creep forces, three times per right-hand side,
 /// and its three divisions were a third of that chain's latency. Arguments outside
-/// 1e-30..=1e30 (zero, negative, tiny, huge, non-finite) go to `f64::cbrt`. The test compares with `cbrt`.
+/// 1e-30..=1e30 (zero, negative, tiny, huge, non-finite) go to `f64::cbrt`. The test
+/// compares with `cbrt`.
 #[inline]
 pub fn cube_root(a: f64) -> f64 {
     if in_fast_range(a) {
