@@ -55,6 +55,12 @@ pub enum Command {
     Nonlinear(crate::commands::car::CarArgs),
     /// A time history at one speed from an initial disturbance.
     Simulate(crate::commands::car::SimulateArgs),
+    /// Track irregularities from a spectrum (German low/high, Chinese high-speed) or a
+    /// measured file: the realisation, its spectrum, its rms against the spectrum's.
+    Track(crate::commands::track::TrackArgs),
+    /// The EN 14363-type on-track assessment: the car over irregular track at given speeds,
+    /// ΣY and bogie-frame acceleration (sliding rms, f0 ± 2 Hz) and Y/Q against their limits.
+    Assess(crate::commands::track::AssessArgs),
 }
 
 #[derive(Debug, clap::Args)]

@@ -11,6 +11,7 @@ pub mod contact;
 mod report;
 mod run;
 mod run_task;
+pub mod track;
 mod validate;
 
 pub use collect::collect_into;
@@ -36,6 +37,8 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Linear(args) => car::linear(&mut out, &args),
         Command::Nonlinear(args) => car::nonlinear(&mut out, &args),
         Command::Simulate(args) => car::simulate_cmd(&mut out, &args),
+        Command::Track(args) => track::track(&mut out, &args),
+        Command::Assess(args) => track::assess_cmd(&mut out, &args),
         Command::Report(args) => report::report(&mut out, &args.results, &args.reports),
     }
 }

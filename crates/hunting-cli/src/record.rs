@@ -6,16 +6,17 @@
 use hunting_dynamics::linear::RootLocus;
 use hunting_dynamics::nonlinear::{
     AttractorKind as DynAttractorKind, BranchPoint, CheckRun as DynCheckRun, CriticalMethod,
-    MotionState, NonlinearAnalysis, NonlinearSettings, Outcome, SearchResult,
+    CrossCheck, MotionState, NonlinearAnalysis, NonlinearSettings, Outcome, Resolution,
+    SearchResult,
 };
 use hunting_dynamics::{LinearOutcome as DynLinearOutcome, LinearResult, LinearSettings};
 use hunting_results::linear::BodyShare;
 use hunting_results::{
     AdoptedBranch, Attractor, AttractorKind, BifurcationPoint, BranchState, CheckRun,
-    CrossCheckRecord, CycleBranch, Detail, FailureKind, JobFailure, JobOutput, JobResult,
-    LinearDetail, LinearOutcome, LinearRecord, MaxRealPart, NonlinearDetail, NonlinearMethod,
-    NonlinearOutcome, NonlinearRecord, SearchBranch, SearchSummary, ShootingCandidateRecord,
-    ShootingOrbit, ShootingSummary,
+    CrossCheckRecord, CycleBranch, DescentRecord, Detail, FailureKind, FoldBoundsRecord,
+    JobFailure, JobOutput, JobResult, LinearDetail, LinearOutcome, LinearRecord, MaxRealPart,
+    NonlinearDetail, NonlinearMethod, NonlinearOutcome, NonlinearRecord, SearchBranch,
+    SearchSummary, ShootingCandidateRecord, ShootingOrbit, ShootingSummary,
 };
 use serde::Serialize;
 use serde_json::Value;
@@ -207,20 +208,7 @@ pub fn nonlinear_output(
     match &analysis.cross_check {
         None => {}
         Some(Err(e)) => record.cross_check_error = Some(e.clone()),
-        Some(Ok(c)) => {
-            let run = |r: &DynCheckRun| CheckRun {
-                speed_kmh: r.parameter / KMH,
-                first_amplitude_mm: r.first_amplitude * 1e3,
-                last_amplitude_mm: r.last_amplitude * 1e3,
-                oscillating: r.oscillating,
-                derailment: r.derailment.as_ref().map(diagnostic),
-            };
-            record.cross_check = Some(CrossCheckRecord {
-                above: run(&c.above),
-                below: run(&c.below),
-                agrees: c.agrees,
-            });
-        }
+        Some(Ok(c)) => record.cross_check = Some(cross_check_record(c)),
     }
     match &analysis.shooting {
         None => {}
@@ -265,6 +253,76 @@ pub fn nonlinear_output(
         record.amplitude_at_fold_mm = Some(fold.amplitude * 1e3);
         record.frequency_hz = nearest.map(|o| 1.0 / o.period);
     }
+    // Below a disagreeing cross-check (issue 33): the descents, and the adopted speed and
+    // method are the last descent's when it found a fold.
+    record.descents = analysis
+        .descents
+        .iter()
+        .map(|d| DescentRecord {
+            from_kmh: d.from_parameter / KMH,
+            below_kmh: d.above_critical / KMH,
+            fold_kmh: d.critical().map(|(v, _)| v / KMH),
+            method: d.critical().map(|(_, m)| method_record(m)),
+            outcome: match &d.path.outcome {
+                Outcome::Critical { .. } => "critical",
+                Outcome::NoLimitCycle { .. } => "no_limit_cycle",
+                Outcome::CycleBelowRange { .. } => "cycle_below_range",
+                Outcome::Failed { .. } => "failed",
+            }
+            .to_owned(),
+            shooting_error: match &d.shooting {
+                Some(Err(e)) => Some(e.clone()),
+                _ => None,
+            },
+            cross_check: match &d.cross_check {
+                Some(Ok(c)) => Some(cross_check_record(c)),
+                _ => None,
+            },
+        })
+        .collect();
+    if let Some(d) = analysis
+        .descents
+        .iter()
+        .rev()
+        .find(|d| d.critical().is_some())
+        && let Some((vn, method)) = analysis.critical()
+    {
+        record.critical_speed_kmh = Some(vn / KMH);
+        record.method = Some(method_record(method));
+        let fold = match &d.shooting {
+            Some(Ok(r)) => r.result.fold.map(|f| f.amplitude),
+            _ => None,
+        };
+        match (fold, &d.path.outcome) {
+            (Some(amplitude), _) => record.amplitude_at_fold_mm = Some(amplitude * 1e3),
+            (
+                None,
+                Outcome::Critical {
+                    amplitude,
+                    frequency,
+                    ..
+                },
+            ) => {
+                record.amplitude_at_fold_mm = Some(amplitude * 1e3);
+                record.frequency_hz = *frequency;
+            }
+            _ => {}
+        }
+    }
+    if let Resolution::Unresolved { fold, lowest_cycle } = analysis.resolution() {
+        record.outcome = NonlinearOutcome::Unresolved;
+        record.unresolved_kmh = Some([lowest_cycle / KMH, fold / KMH]);
+        if let Some((vn, method)) = analysis.critical() {
+            record.critical_speed_kmh = Some(vn / KMH);
+            record.method = Some(method_record(method));
+        }
+    }
+    record.bounds = analysis.bounds().map(|b| FoldBoundsRecord {
+        decayed_kmh: b.decayed.map(|(v, _)| v / KMH),
+        decayed_by: b.decayed.map(|(_, r)| r.as_str().to_owned()),
+        cycle_kmh: b.cycle.map(|(v, _)| v / KMH),
+        cycle_by: b.cycle.map(|(_, r)| r.as_str().to_owned()),
+    });
     Ok(JobOutput {
         result: JobResult::Nonlinear(record),
         detail: Some(Detail::Nonlinear(Box::new(nonlinear_detail(
@@ -272,6 +330,31 @@ pub fn nonlinear_output(
         )))),
         stats,
     })
+}
+
+/// The contract's word for the method that gave a nonlinear critical speed.
+fn method_record(method: CriticalMethod) -> NonlinearMethod {
+    match method {
+        CriticalMethod::PathFollowing => NonlinearMethod::PathFollowing,
+        CriticalMethod::Shooting => NonlinearMethod::Shooting,
+        CriticalMethod::CrossCheck => NonlinearMethod::CrossCheck,
+    }
+}
+
+/// A cross-check in km/h and mm.
+fn cross_check_record(c: &CrossCheck) -> CrossCheckRecord {
+    let run = |r: &DynCheckRun| CheckRun {
+        speed_kmh: r.parameter / KMH,
+        first_amplitude_mm: r.first_amplitude * 1e3,
+        last_amplitude_mm: r.last_amplitude * 1e3,
+        oscillating: r.oscillating,
+        derailment: r.derailment.as_ref().map(diagnostic),
+    };
+    CrossCheckRecord {
+        above: run(&c.above),
+        below: run(&c.below),
+        agrees: c.agrees,
+    }
 }
 
 /// The search in brief: the start speeds, the runs by what they ended on, and each branch's
@@ -478,6 +561,7 @@ mod tests {
         let analysis = NonlinearAnalysis {
             search: None,
             cross_check: None,
+            descents: Vec::new(),
             path: path(true),
             shooting: Some(Ok(CarShooting {
                 result: shooting(305.0),
@@ -515,6 +599,7 @@ mod tests {
         let analysis = NonlinearAnalysis {
             search: None,
             cross_check: None,
+            descents: Vec::new(),
             path: path(true),
             shooting: Some(Err("continuation stalled".into())),
         };
@@ -535,6 +620,7 @@ mod tests {
         let analysis = NonlinearAnalysis {
             search: None,
             cross_check: None,
+            descents: Vec::new(),
             path: p,
             shooting: None,
         };

@@ -34,6 +34,7 @@ use crate::contact::{
 };
 use crate::error::DynamicsError;
 use crate::numerics::{NewtonSettings, finite_difference_jacobian, newton};
+use crate::track::RailsUnder;
 use crate::vehicle::VehicleParams;
 use crate::wheelset::{
     ContactProblem, WheelsetForces, WheelsetKinematics, WheelsetMotion, WheelsetSupport,
@@ -61,6 +62,9 @@ pub struct Car {
     /// Lateral range of the contact geometry, m; beyond it a wheel has climbed
     /// past the tabulated flange: derailment.
     lateral_range: Option<(f64, f64)>,
+    /// Half the distance between the centred wheelset's contact points, m: b0 of the
+    /// track's roll angle c / (2 b0) on irregular track.
+    half_contact_distance: f64,
     /// Reciprocals of the masses, inertias and series dampings, taken once: the
     /// right-hand side multiplies by them (its divisions queue on one unit, issue 12).
     inverse: Inverses,
@@ -184,6 +188,16 @@ impl Car {
             });
         }
         let lateral_range = geometry.lateral_range();
+        let centred = geometry.at(0.0);
+        let half_contact_distance =
+            0.5 * (centred.left.lateral_position - centred.right.lateral_position).abs();
+        if !(half_contact_distance.is_finite() && half_contact_distance > 0.0) {
+            return Err(DynamicsError::InvalidParameter {
+                name: "wheel_rail (centred contact points)".to_owned(),
+                value: half_contact_distance,
+                expected: "contact points on both sides of the centred wheelset",
+            });
+        }
         Ok(Car {
             params: params.clone(),
             aero,
@@ -193,6 +207,7 @@ impl Car {
             axle_dx: [lt, -lt],
             rolling_radius,
             lateral_range,
+            half_contact_distance,
             inverse: Inverses::of(params),
         })
     }
@@ -231,7 +246,47 @@ impl Car {
     /// its flange). A lifted wheel is not an error: it carries no force
     /// (`wheelset` module docs). Does not allocate.
     pub fn rhs(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<(), DynamicsError> {
-        self.evaluate(speed, x, dx).map(|_| ())
+        self.evaluate(speed, x, dx, None).map(|_| ())
+    }
+
+    /// dx = f(x) on irregular track: `rails` are the rails under each wheelset (leading
+    /// first), [`crate::track::TrackInput::under`] at its position along the track. The
+    /// contact geometry is taken at the wheelset's displacement relative to the track's
+    /// centre line, and each wheel's at its displacement relative to its own rail (the
+    /// gauge deviation); the wheelset's vertical position and roll follow the rails
+    /// (Pombo & Ambrósio-type rail-following wheelsets; Iwnicki (ed.), *Handbook of Railway
+    /// Vehicle Dynamics*, 2nd ed. 2019, the track-input chapter). Module docs of `track`
+    /// for the sign conventions; `evaluate_on` for what is approximated.
+    pub fn rhs_on_track(
+        &self,
+        speed: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        rails: &[RailsUnder; 4],
+    ) -> Result<(), DynamicsError> {
+        self.evaluate(speed, x, dx, Some(rails)).map(|_| ())
+    }
+
+    /// The contact forces of each wheelset on irregular track (as [`Self::rhs_on_track`]).
+    pub fn wheelset_forces_on_track(
+        &self,
+        speed: f64,
+        x: &[f64],
+        rails: &[RailsUnder; 4],
+    ) -> Result<[WheelsetForces; 4], DynamicsError> {
+        let mut dx = [0.0; state::STATES];
+        Ok(self.evaluate(speed, x, &mut dx, Some(rails))?.forces)
+    }
+
+    /// Longitudinal positions of the wheelsets from the car's centre, m (leading first,
+    /// positive forward): where along the track each one runs.
+    pub fn wheelset_positions(&self) -> [f64; 4] {
+        [
+            self.bogie_x[0] + self.axle_dx[0],
+            self.bogie_x[0] + self.axle_dx[1],
+            self.bogie_x[1] + self.axle_dx[0],
+            self.bogie_x[1] + self.axle_dx[1],
+        ]
     }
 
     /// Wheel/rail normal forces [wheelset][left, right], N, in state `x`.
@@ -247,7 +302,7 @@ impl Car {
         x: &[f64],
     ) -> Result<[WheelsetForces; 4], DynamicsError> {
         let mut dx = [0.0; state::STATES];
-        Ok(self.evaluate(speed, x, &mut dx)?.forces)
+        Ok(self.evaluate(speed, x, &mut dx, None)?.forces)
     }
 
     /// Rolling radius of the centred wheelset, m (the spin reference).
@@ -317,7 +372,34 @@ impl Car {
         Ok((full, iterations))
     }
 
-    fn evaluate(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<Extras, DynamicsError> {
+    /// The right-hand side and the contact forces; `rails`: irregular track
+    /// ([`Self::rhs_on_track`]), `None`: perfect straight track (the path every analysis
+    /// but the on-track assessment takes, unchanged by the track terms).
+    ///
+    /// On irregular track, with a, g, v, c the alignment, gauge deviation, vertical and cross
+    /// level under a wheelset and φ_t = c / (2 b0) the track's roll (b0 the half distance of
+    /// the centred contact points):
+    /// - the wheelset's displacement relative to the track y_r = y − a; lateral velocity
+    ///   relative to it ẏ − V a′; yaw relative to it ψ − a′ and yaw rate ψ̇ − V a″, so the
+    ///   creepages are those in the track frame (the lateral one ẏ/V − ψ is unchanged, the
+    ///   longitudinal one gains the curvature term ∓ b0 a″ of a curve of radius 1/a″);
+    /// - the left wheel's geometry at y_r − g/2, the right wheel's at y_r + g/2, the
+    ///   wheelset's roll and rise at y_r (to first order in g);
+    /// - the wheelset's vertical position v + z(y_r), roll φ_t + φ(y_r), their rates with
+    ///   V v′, V φ_t′, and the track's vertical and roll accelerations V² v″, V² φ_t″ in the
+    ///   normal-force equations (the wheelset moves with the rails);
+    /// - the rail forces' lateral component in the inertial frame: f_y − φ_t (Q_L + Q_R),
+    ///   the normal reactions tilted with the track (first order in φ_t). Neglected: the
+    ///   same tilt in the loads the normal-force equations see (second order in their
+    ///   distribution) and the longitudinal creep forces' lateral component from a′
+    ///   (≈ 1e-3 of them).
+    fn evaluate(
+        &self,
+        speed: f64,
+        x: &[f64],
+        dx: &mut [f64],
+        rails: Option<&[RailsUnder; 4]>,
+    ) -> Result<Extras, DynamicsError> {
         use state::*;
         if x.len() != STATES {
             return Err(DynamicsError::StateLength {
@@ -341,9 +423,11 @@ impl Car {
         let g = p.gravity;
         let r0 = self.rolling_radius;
         let (pos, rest) = x.split_at(POSITIONS);
+        // Relative to the track: y_r = y − a (zero offset on perfect track).
+        let offset = |i: usize| rails.map_or(0.0, |r| r[i].lateral[0]);
         if let Some((lo, hi)) = self.lateral_range {
             for i in 0..4 {
-                let y = pos[wheelset_lateral(i)];
+                let y = pos[wheelset_lateral(i)] - offset(i);
                 if !(lo..=hi).contains(&y) {
                     return Err(DynamicsError::Derailment {
                         wheelset: i + 1,
@@ -356,9 +440,21 @@ impl Car {
         let (vel, nodes) = rest.split_at(POSITIONS);
 
         // Poses: wheelsets (roll and vertical from the contact geometry), bogies, car body.
-        let ws_kin: [WheelsetKinematics; 4] = std::array::from_fn(|i| {
-            WheelsetKinematics::at(self.geometry.as_ref(), pos[wheelset_lateral(i)])
-        });
+        let ws_kin: [WheelsetKinematics; 4] = match rails {
+            None => std::array::from_fn(|i| {
+                WheelsetKinematics::at(self.geometry.as_ref(), pos[wheelset_lateral(i)])
+            }),
+            Some(r) => std::array::from_fn(|i| {
+                let y_r = pos[wheelset_lateral(i)] - r[i].lateral[0];
+                let g = r[i].gauge;
+                let mut k = WheelsetKinematics::at(self.geometry.as_ref(), y_r);
+                if g != 0.0 {
+                    k.contact.left = self.geometry.at(y_r - 0.5 * g).left;
+                    k.contact.right = self.geometry.at(y_r + 0.5 * g).right;
+                }
+                k
+            }),
+        };
         let mut pose = [Pose::default(); 7];
         let mut rate = [Pose::default(); 7];
         for i in 0..4 {
@@ -378,6 +474,14 @@ impl Car {
                 yaw: vel[wheelset_yaw(i)],
                 pitch: 0.0,
             };
+            if let Some(r) = rails {
+                let (t, half) = (&r[i], self.half_contact_distance);
+                let yd_r = yd - speed * t.lateral[1];
+                pose[i].z += t.vertical[0];
+                pose[i].roll += t.cross_level[0] / (2.0 * half);
+                rate[i].z = k.vertical_slope * yd_r + speed * t.vertical[1];
+                rate[i].roll = k.roll_slope * yd_r + speed * t.cross_level[1] / (2.0 * half);
+            }
         }
         for b in 0..2 {
             pose[4 + b] = Pose::from_block(&pos[bogie(b)..bogie(b) + 5]);
@@ -486,16 +590,27 @@ impl Car {
         // The four wheelsets' contact problems are solved in step
         // (`wheelset_forces_in_step`: bit-identical to one at a time, faster).
         let problems: [ContactProblem<'_>; 4] = std::array::from_fn(|i| {
-            let motion = WheelsetMotion {
+            let mut motion = WheelsetMotion {
                 y: pose[i].y,
                 yaw: pose[i].yaw,
                 y_dot: rate[i].y,
                 yaw_dot: rate[i].yaw,
             };
+            // The track's own vertical and roll accelerations, moved to the loads side.
+            let (mut z_tt, mut roll_tt) = (0.0, 0.0);
+            if let Some(r) = rails {
+                let t = &r[i];
+                motion.y -= t.lateral[0];
+                motion.yaw -= t.lateral[1];
+                motion.y_dot -= speed * t.lateral[1];
+                motion.yaw_dot -= speed * t.lateral[2];
+                z_tt = speed * speed * t.vertical[2];
+                roll_tt = speed * speed * t.cross_level[2] / (2.0 * self.half_contact_distance);
+            }
             let support = WheelsetSupport {
                 lateral: load[i].force[1],
-                vertical: load[i].force[2] - ws.mass * g,
-                roll: load[i].moment[0],
+                vertical: load[i].force[2] - ws.mass * g - ws.mass * z_tt,
+                roll: load[i].moment[0] - ws.roll_inertia * roll_tt,
                 rolling_radius: r0,
                 spin_inertia: ws.spin_inertia,
                 mass: ws.mass,
@@ -508,8 +623,13 @@ impl Car {
             let f = &extras.forces[i];
             dx[wheelset_lateral(i)] = vel[wheelset_lateral(i)];
             dx[wheelset_yaw(i)] = vel[wheelset_yaw(i)];
+            // On irregular track the normal reactions tilt with the track's roll φ_t.
+            let tilt = rails.map_or(0.0, |r| {
+                -r[i].cross_level[0] / (2.0 * self.half_contact_distance)
+                    * (f.rail_forces[0].vertical + f.rail_forces[1].vertical)
+            });
             dx[velocity(wheelset_lateral(i))] =
-                (load[i].force[1] + f.lateral) * self.inverse.wheelset_mass;
+                (load[i].force[1] + f.lateral + tilt) * self.inverse.wheelset_mass;
             // Yaw with the gyroscopic moment of the spinning wheelset: I_wz ψ̈ + I_wy Ω φ̇_w = M_z.
             dx[velocity(wheelset_yaw(i))] = (load[i].moment[2] + f.yaw
                 - ws.spin_inertia * omega * rate[i].roll)

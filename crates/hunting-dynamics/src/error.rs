@@ -143,6 +143,19 @@ pub enum DynamicsError {
     )]
     InvalidConicityInput { points: usize, amplitude: f64 },
 
+    /// A line of a measured track-irregularity file that cannot be used.
+    #[error("{}:{line}: column {column}: {expected}", path.display())]
+    TrackLine {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        expected: String,
+    },
+
+    /// A measured track-irregularity file that is not usable as a whole.
+    #[error("{}: {expected}", path.display())]
+    TrackFormat { path: PathBuf, expected: String },
+
     /// A line of an RSGEO contact table (DYTSI format) that cannot be used.
     #[error("{}:{line}: field `{field}`: {expected}", path.display())]
     RsgeoLine {

@@ -36,6 +36,7 @@ pub use vehicle::VehicleParams;
 pub use vehicle::linear_creep::LinearCreep;
 
 pub mod aero;
+pub mod assessment;
 pub mod car;
 pub mod contact;
 pub mod cooperrider;
@@ -45,5 +46,6 @@ pub mod model;
 pub mod nonlinear;
 pub mod numerics;
 pub mod parameters;
+pub mod track;
 pub mod vehicle;
 pub mod wheelset;

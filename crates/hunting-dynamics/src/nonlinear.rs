@@ -90,7 +90,8 @@ pub use classify::MotionState;
 pub use continuation::{BranchEnd, Fold, ShootingResult, fold_by_shooting, fold_from_hopf};
 pub use cooperrider::CooperriderSystem;
 pub use critical::{
-    CriticalMethod, CriticalSpeedSettings, NonlinearAnalysis, Refine, critical_speed,
+    BoundingRun, CriticalMethod, CriticalSpeedSettings, Descent, FoldBounds, MAX_DESCENTS,
+    NonlinearAnalysis, Refine, Resolution, critical_speed,
 };
 pub use model::HuntingModel;
 pub use path_following::follow_branch;

@@ -35,8 +35,9 @@ pub use journal::{Journal, read_journal};
 pub use linear::{LinearOutcome, LinearRecord};
 pub use manifest::{JobCounts, Manifest};
 pub use nonlinear::{
-    AdoptedBranch, CheckRun, CrossCheckRecord, NonlinearMethod, NonlinearOutcome, NonlinearRecord,
-    SearchBranch, SearchSummary, ShootingCandidateRecord, ShootingSummary,
+    AdoptedBranch, CheckRun, CrossCheckRecord, DescentRecord, FoldBoundsRecord, NonlinearMethod,
+    NonlinearOutcome, NonlinearRecord, SearchBranch, SearchSummary, ShootingCandidateRecord,
+    ShootingSummary,
 };
 pub use record::{
     Analysis, FailureKind, JobFailure, JobMeta, JobOutput, JobRecord, JobResult, JobStatus,

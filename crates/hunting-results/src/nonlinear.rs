@@ -14,14 +14,19 @@ pub enum NonlinearOutcome {
     Critical,
     /// No limit cycle at the start speed while the linear analysis was stable to its limit.
     StableToLimit,
+    /// The cross-check still disagrees after the descents below it (issue 33):
+    /// `critical_speed_kmh` is the lower of the fold and the lowest speed at which a
+    /// cross-check run kept its cycle, and `unresolved_kmh` gives both.
+    Unresolved,
 }
 
 impl NonlinearOutcome {
-    /// `critical` or `stable_to_limit`.
+    /// `critical`, `stable_to_limit` or `unresolved`.
     pub fn as_str(self) -> &'static str {
         match self {
             NonlinearOutcome::Critical => "critical",
             NonlinearOutcome::StableToLimit => "stable_to_limit",
+            NonlinearOutcome::Unresolved => "unresolved",
         }
     }
 }
@@ -34,14 +39,17 @@ pub enum NonlinearMethod {
     PathFollowing,
     /// Shooting and pseudo-arclength continuation of the periodic orbit to its fold.
     Shooting,
+    /// An unresolved job: the lowest speed at which a cross-check run kept its cycle.
+    CrossCheck,
 }
 
 impl NonlinearMethod {
-    /// `path_following` or `shooting`.
+    /// `path_following`, `shooting` or `cross_check`.
     pub fn as_str(self) -> &'static str {
         match self {
             NonlinearMethod::PathFollowing => "path_following",
             NonlinearMethod::Shooting => "shooting",
+            NonlinearMethod::CrossCheck => "cross_check",
         }
     }
 }
@@ -99,6 +107,53 @@ pub struct NonlinearRecord {
     /// Why the cross-check could not run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cross_check_error: Option<String>,
+    /// The descents below a cross-check that kept its cycle where it had to decay, in order
+    /// (issue 33); absent when the first cross-check agreed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub descents: Vec<DescentRecord>,
+    /// The runs next to the adopted speed: why it is where it is.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bounds: Option<FoldBoundsRecord>,
+    /// When unresolved: `[lowest speed at which a cross-check kept its cycle, fold]`, km/h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub unresolved_kmh: Option<[f64; 2]>,
+}
+
+/// One descent below a disagreeing cross-check.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DescentRecord {
+    /// Speed of the cross-check run that kept its cycle, where the descent started, km/h.
+    pub from_kmh: f64,
+    /// The nonlinear critical speed it went below, km/h.
+    pub below_kmh: f64,
+    /// The descent's fold, km/h (`None`: the cycle decayed when classified in full, or
+    /// held to the lowest speed, or a run failed: `outcome` says which).
+    pub fold_kmh: Option<f64>,
+    /// Which method gave `fold_kmh`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<NonlinearMethod>,
+    /// How its path following ended (`critical`, `no_limit_cycle`, `cycle_below_range`,
+    /// `failed`).
+    pub outcome: String,
+    /// Why shooting on it failed, when it was tried.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shooting_error: Option<String>,
+    /// The cross-check at its fold.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cross_check: Option<CrossCheckRecord>,
+}
+
+/// The runs next to the adopted speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FoldBoundsRecord {
+    /// The highest speed at or below it at which a run decayed, km/h.
+    pub decayed_kmh: Option<f64>,
+    /// That run's kind (`path_following`, `cross_check`).
+    pub decayed_by: Option<String>,
+    /// The lowest speed at or above it at which a run kept a settled cycle, km/h.
+    pub cycle_kmh: Option<f64>,
+    /// That run's kind (`path_following`, `shooting`, `cross_check`).
+    pub cycle_by: Option<String>,
 }
 
 impl NonlinearRecord {
@@ -122,6 +177,9 @@ impl NonlinearRecord {
             shooting_error: None,
             cross_check: None,
             cross_check_error: None,
+            descents: Vec::new(),
+            bounds: None,
+            unresolved_kmh: None,
         }
     }
 }

@@ -135,7 +135,11 @@ impl JobResult {
     fn is_critical(&self) -> bool {
         match self {
             JobResult::Linear(r) => r.outcome == LinearOutcome::Critical,
-            JobResult::Nonlinear(r) => r.outcome == NonlinearOutcome::Critical,
+            // An unresolved job carries the safe-side speed (`NonlinearOutcome::Unresolved`).
+            JobResult::Nonlinear(r) => matches!(
+                r.outcome,
+                NonlinearOutcome::Critical | NonlinearOutcome::Unresolved
+            ),
         }
     }
 

@@ -7,8 +7,8 @@ use std::process::ExitCode;
 
 use anyhow::{Context, bail};
 use hunting_dynamics::nonlinear::{
-    InitialState, IntegratorSettings, MotionState, Outcome, critical_speed, running_safety,
-    simulate,
+    CrossCheck, InitialState, IntegratorSettings, MotionState, Outcome, Resolution, critical_speed,
+    running_safety, simulate,
 };
 use hunting_dynamics::{
     Car, CooperriderCar, HuntingModel, LinearOutcome, VehicleParams, VehicleSpec,
@@ -62,7 +62,7 @@ pub struct CarArgs {
 }
 
 impl CarArgs {
-    fn spec(&self) -> anyhow::Result<SolverSpec> {
+    pub(crate) fn spec(&self) -> anyhow::Result<SolverSpec> {
         let mut spec = match &self.settings {
             None => SolverSpec::default(),
             Some(path) => {
@@ -96,7 +96,7 @@ impl CarArgs {
             .collect()
     }
 
-    fn params(&self, spec: &SolverSpec) -> anyhow::Result<VehicleSpec> {
+    pub(crate) fn params(&self, spec: &SolverSpec) -> anyhow::Result<VehicleSpec> {
         let mut params = spec.base_vehicle()?;
         for (name, value) in self.overrides()? {
             params
@@ -107,7 +107,7 @@ impl CarArgs {
         Ok(params)
     }
 
-    fn car(&self, spec: &VehicleSpec) -> anyhow::Result<BuiltCar> {
+    pub(crate) fn car(&self, spec: &VehicleSpec) -> anyhow::Result<BuiltCar> {
         match spec {
             VehicleSpec::Crh2(params) => Car::new(params, aerodynamics(self.crosswind))
                 .map(|car| BuiltCar::Crh2(Box::new(car)))
@@ -123,14 +123,14 @@ impl CarArgs {
         }
     }
 
-    fn situation(&self) -> String {
+    pub(crate) fn situation(&self) -> String {
         match self.crosswind {
             None => "no aerodynamic load".to_string(),
             Some(u) => format!("crosswind {u} m/s"),
         }
     }
 
-    fn out_dir(&self) -> anyhow::Result<&std::path::Path> {
+    pub(crate) fn out_dir(&self) -> anyhow::Result<&std::path::Path> {
         std::fs::create_dir_all(&self.out)
             .with_context(|| format!("creating {}", self.out.display()))?;
         Ok(&self.out)
@@ -536,6 +536,33 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             if p.flange_contact { "yes" } else { "no" }
         )?;
     }
+    write_cross_check(out, &analysis.cross_check)?;
+    for d in &analysis.descents {
+        writeln!(
+            out,
+            "descent from the cycle kept at {:.1} km/h (below {:.1} km/h): {}",
+            d.from_parameter / KMH,
+            d.above_critical / KMH,
+            match (&d.path.outcome, d.critical()) {
+                (_, Some((v, m))) => format!("fold at {:.1} km/h ({})", v / KMH, m.as_str()),
+                (Outcome::NoLimitCycle { .. }, None) => {
+                    "the cycle decays when classified in full (a slow transient)".to_string()
+                }
+                (Outcome::CycleBelowRange { lowest_parameter }, None) => format!(
+                    "the cycle holds down to {:.1} km/h, the lowest speed tried",
+                    lowest_parameter / KMH
+                ),
+                (Outcome::Failed { parameter, error }, None) => {
+                    format!("failed at {:.1} km/h: {error}", parameter / KMH)
+                }
+                (Outcome::Critical { .. }, None) => "no fold".to_string(),
+            }
+        )?;
+        if let Some(Err(e)) = &d.shooting {
+            writeln!(out, "  shooting failed: {e}")?;
+        }
+        write_cross_check(out, &d.cross_check)?;
+    }
     if let Some((v, method)) = analysis.critical() {
         writeln!(
             out,
@@ -544,30 +571,31 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             method.as_str()
         )?;
     }
-    match &analysis.cross_check {
-        None => {}
-        Some(Err(e)) => writeln!(out, "cross-check failed: {e}")?,
-        Some(Ok(c)) => {
-            for (r, want) in [(&c.above, "oscillates"), (&c.below, "decays")] {
-                writeln!(
-                    out,
-                    "cross-check at {:.1} km/h (must {want}): amplitude {:.2} → {:.2} mm, {}",
-                    r.parameter / KMH,
-                    r.first_amplitude * 1e3,
-                    r.last_amplitude * 1e3,
-                    if r.oscillating {
-                        "oscillating"
-                    } else {
-                        "decayed"
-                    }
-                )?;
-            }
-            writeln!(
-                out,
-                "cross-check {}",
-                if c.agrees { "agrees" } else { "DISAGREES" }
-            )?;
-        }
+    if let Some(b) = analysis.bounds() {
+        let side = |x: Option<(f64, hunting_dynamics::nonlinear::BoundingRun)>| {
+            x.map_or("none".to_string(), |(v, r)| {
+                format!("{:.1} km/h ({})", v / KMH, r.as_str())
+            })
+        };
+        writeln!(
+            out,
+            "bounded by: the highest run that decayed {}, the lowest that kept a settled cycle {}",
+            side(b.decayed),
+            side(b.cycle)
+        )?;
+    }
+    if let BuiltCar::Crh2(crh2) = &built {
+        write_branch_safety(out, crh2, &analysis)?;
+    }
+    if let Resolution::Unresolved { fold, lowest_cycle } = analysis.resolution() {
+        writeln!(
+            out,
+            "UNRESOLVED: the fold at {:.1} km/h and a cycle kept at {:.1} km/h disagree after \
+             {} descents; the lower speed is reported",
+            fold / KMH,
+            lowest_cycle / KMH,
+            analysis.descents.len()
+        )?;
     }
     let dir = args.out_dir()?;
     let mut pts: Vec<_> = r.bifurcation.iter().collect();
@@ -860,5 +888,149 @@ fn cooperrider_safety(
         None => writeln!(out, "flange contact: none")?,
     }
     write_derailment(out, h.derailment.as_ref())?;
+    Ok(())
+}
+
+/// The cross-check's two runs and its verdict, one line each.
+fn write_cross_check(
+    out: &mut impl std::io::Write,
+    check: &Option<Result<CrossCheck, String>>,
+) -> std::io::Result<()> {
+    match check {
+        None => {}
+        Some(Err(e)) => writeln!(out, "cross-check failed: {e}")?,
+        Some(Ok(c)) => {
+            for (r, want) in [(&c.above, "oscillate"), (&c.below, "decay")] {
+                writeln!(
+                    out,
+                    "cross-check at {:.1} km/h (must {want}): amplitude {:.2} → {:.2} mm, {}",
+                    r.parameter / KMH,
+                    r.first_amplitude * 1e3,
+                    r.last_amplitude * 1e3,
+                    if r.oscillating {
+                        "oscillating"
+                    } else {
+                        "decayed"
+                    }
+                )?;
+            }
+            writeln!(
+                out,
+                "cross-check {}",
+                if c.agrees { "agrees" } else { "DISAGREES" }
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The guiding forces of every stable cycle the analysis kept (issue 28: the safety of every
+/// branch): ΣY and frame acceleration rms on the cycle against the EN 14363 limits, and the
+/// lowest speed at which a stable cycle exceeds the ΣY limit.
+fn write_branch_safety(
+    out: &mut impl Write,
+    car: &Car,
+    analysis: &hunting_dynamics::nonlinear::NonlinearAnalysis,
+) -> anyhow::Result<()> {
+    use hunting_dynamics::assessment::{AssessmentSettings, cycle_forces};
+    let settings = AssessmentSettings::default();
+    let mut paths: Vec<(String, &hunting_dynamics::nonlinear::NonlinearResult)> = Vec::new();
+    match &analysis.search {
+        Some(search) => {
+            for (k, b) in search.branches.iter().enumerate() {
+                paths.push((format!("branch {k}"), &b.path));
+            }
+        }
+        None => paths.push(("path".to_string(), &analysis.path)),
+    }
+    for (k, d) in analysis.descents.iter().enumerate() {
+        paths.push((format!("descent {}", k + 1), &d.path));
+    }
+    writeln!(
+        out,
+        "safety of the stable cycles (on perfect track, band-passed at the cycle's frequency ± 2 Hz; \
+         per branch its lowest cycle and its largest ΣY ratio):"
+    )?;
+    let line = |name: &str, f: &hunting_dynamics::assessment::CycleForces, amplitude: f64| {
+        format!(
+            "  {name} at {:>6.1} km/h: amplitude {:.2} mm, {:.2} Hz; ΣY rms {:>6.2} kN of {:.2} \
+             (ratio {:.3}); ÿ+ rms {:.2} m/s² of {:.2} (ratio {:.3}); Y/Q max {:.2}; flange {}",
+            f.speed / KMH,
+            amplitude * 1e3,
+            f.frequency,
+            f.sum_y_rms * 1e-3,
+            f.sum_y_limit * 1e-3,
+            f.sum_y_ratio,
+            f.frame_rms,
+            f.frame_limit,
+            f.frame_ratio,
+            f.max_quotient,
+            if f.flange_contact { "yes" } else { "no" }
+        )
+    };
+    let mut first_sum_y: Option<(f64, String)> = None;
+    let mut first_frame: Option<(f64, String)> = None;
+    let mut worst: Option<(f64, f64, String)> = None;
+    let mut count = 0;
+    for (name, path) in paths {
+        let mut points: Vec<_> = path
+            .bifurcation
+            .iter()
+            .filter(|p| p.state == MotionState::LimitCycle && p.final_state.len() == Car::STATES)
+            .collect();
+        points.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+        let mut assessed = Vec::new();
+        for p in points {
+            match cycle_forces(car, p.parameter, &p.final_state, &settings) {
+                Ok(f) => assessed.push((f, p.amplitudes.first().copied().unwrap_or(0.0))),
+                Err(e) => writeln!(out, "  {name} at {:.1} km/h: {e}", p.parameter / KMH)?,
+            }
+        }
+        count += assessed.len();
+        for (f, _) in &assessed {
+            let v = f.speed;
+            if f.sum_y_ratio > 1.0 && first_sum_y.as_ref().is_none_or(|(w, _)| v < *w) {
+                first_sum_y = Some((v, name.clone()));
+            }
+            if f.frame_ratio > 1.0 && first_frame.as_ref().is_none_or(|(w, _)| v < *w) {
+                first_frame = Some((v, name.clone()));
+            }
+            if worst.as_ref().is_none_or(|(r, _, _)| f.sum_y_ratio > *r) {
+                worst = Some((f.sum_y_ratio, v, name.clone()));
+            }
+        }
+        let largest = assessed
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.0.sum_y_ratio.total_cmp(&b.1.0.sum_y_ratio))
+            .map(|(k, _)| k);
+        for (k, (f, amplitude)) in assessed.iter().enumerate() {
+            if k == 0 || Some(k) == largest {
+                writeln!(out, "{}", line(&name, f, *amplitude))?;
+            }
+        }
+    }
+    match (first_sum_y, worst) {
+        (Some((v, name)), _) => writeln!(
+            out,
+            "lowest speed at which a stable cycle exceeds the ΣY limit: {:.1} km/h ({name})",
+            v / KMH
+        )?,
+        (None, Some((r, v, name))) => writeln!(
+            out,
+            "no stable cycle found exceeds the ΣY limit ({count} cycles; the largest ratio {r:.3} \
+             at {:.1} km/h, {name})",
+            v / KMH
+        )?,
+        (None, None) => writeln!(out, "no stable cycle to assess")?,
+    }
+    if let Some((v, name)) = first_frame {
+        writeln!(
+            out,
+            "lowest speed at which a stable cycle exceeds the frame-acceleration limit: {:.1} km/h \
+             ({name})",
+            v / KMH
+        )?;
+    }
     Ok(())
 }

@@ -25,6 +25,25 @@
 //!    threshold, or if the amplitude is growing, it is a limit cycle;
 //!    otherwise (accelerating fall, the passage past a fold) it has decayed.
 //!
+//! 4. **A flat amplitude is not a decay** (issue 33). Rule 3's trend may read
+//!    small accelerating wiggles of a flat amplitude as "an accelerating fall".
+//!    Its decay verdict therefore needs evidence: the last window's amplitude
+//!    below [`DECAY_EVIDENCE_RATIO`] (0.9) of the largest window amplitude of
+//!    the run, i.e. a fall by at least 10 %. Without it the run is undecided
+//!    and is **extended** from where it stopped by [`EXTENSION_FACTOR`] × (the
+//!    time already run) at most, judged window by window by rules 1 and 2 as
+//!    before; at the end of the extension rule 3 with this evidence decides
+//!    once more, and an amplitude that is still flat is a sustained motion (a
+//!    limit cycle, flagged `decided_by_trend`). The safe side: a run that never
+//!    showed a fall is never the decayed end of a fold's bracket.
+//!    Why 10 %: the cross-check's sustained ratio is the same 0.9
+//!    (`search::SUSTAINED_RATIO`, measured: a run 2 km/h below a fold loses
+//!    24 % in 30 s), and a steady cycle moves by `steady_tolerance` (2e-3) per
+//!    window, so 10 % over the run is far outside a steady cycle's wobble.
+//!    Why an extension of 2× (300 s in all at the defaults): in the fold's
+//!    bottleneck the passage time goes as 1/sqrt(δμ) (below), so tripling the
+//!    time resolves a fold nine times closer to the bracket's end.
+//!
 //! Why not the initial disturbance as the first run's `A_ref`: with crosswind
 //! the cycle at the start (5 % above the linear critical speed) can be much
 //! smaller than the 8 mm disturbance. Measured in the L49 study, cases 29 and
@@ -149,6 +168,23 @@ impl Window {
     }
 }
 
+/// Rule 4: the trend rule may call a run decayed only when its last window's
+/// amplitude is below this fraction of the run's largest window amplitude, -.
+pub(crate) const DECAY_EVIDENCE_RATIO: f64 = 0.9;
+
+/// Rule 4: an undecided run is extended by at most this factor of the time it
+/// has already run, -.
+pub(crate) const EXTENSION_FACTOR: f64 = 2.0;
+
+/// What rule 3 (with rule 4's evidence) says when the time is up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Trend {
+    /// The trend decides.
+    Verdict(MotionState),
+    /// The trend reads a fall, but the amplitude has not fallen by the stated factor.
+    Flat,
+}
+
 /// The window-by-window decision of the module docs.
 #[derive(Debug, Clone)]
 pub(crate) struct Classifier {
@@ -196,8 +232,34 @@ impl Classifier {
         ControlFlow::Continue(())
     }
 
-    /// Rule 3, when the time is up.
+    /// Rules 3 and 4 when the time is up: a decay verdict needs the amplitude to
+    /// have fallen below `DECAY_EVIDENCE_RATIO` of the run's largest window.
+    pub(crate) fn trend(&self) -> Trend {
+        match self.trend_rule() {
+            MotionState::Decayed if !self.fell() => Trend::Flat,
+            state => Trend::Verdict(state),
+        }
+    }
+
+    /// The final verdict after an extension: a still flat amplitude is sustained.
     pub(crate) fn final_verdict(&self) -> MotionState {
+        match self.trend() {
+            Trend::Verdict(state) => state,
+            Trend::Flat => MotionState::LimitCycle,
+        }
+    }
+
+    /// Whether the last window's amplitude lies below `DECAY_EVIDENCE_RATIO` of the
+    /// largest window amplitude of the run.
+    fn fell(&self) -> bool {
+        let largest = self.history.iter().copied().fold(0.0, f64::max);
+        self.history
+            .last()
+            .is_some_and(|&last| last < DECAY_EVIDENCE_RATIO * largest)
+    }
+
+    /// Rule 3, when the time is up.
+    fn trend_rule(&self) -> MotionState {
         let n = self.history.len();
         if n >= 6 {
             let third = n / 3;
@@ -281,11 +343,35 @@ mod tests {
         assert_eq!(converging.final_verdict(), MotionState::LimitCycle);
 
         let mut escaping = Classifier::new(&settings(), Some(1.0));
-        // Changes -0.01, -0.05: accelerating, the escape past a fold.
-        for a in [0.7, 0.69, 0.64] {
+        // Changes -0.04, -0.11: accelerating, the escape past a fold; the last window
+        // (0.55) is below 0.9 of the largest (0.7), so the fall is evidence (rule 4).
+        for a in [0.7, 0.66, 0.55] {
             let _ = escaping.judge(a);
         }
+        assert_eq!(escaping.trend(), Trend::Verdict(MotionState::Decayed));
         assert_eq!(escaping.final_verdict(), MotionState::Decayed);
+    }
+
+    #[test]
+    fn a_flat_amplitude_is_never_a_decay() {
+        // Issue 33: 0.29 → 0.29 mm with wiggles that accelerate (changes +1e-4, −3e-4):
+        // rule 3 alone reads an accelerating fall; rule 4 finds no fall, so the run is
+        // undecided (extended), and after the extension it is sustained.
+        let mut flat = Classifier::new(&settings(), Some(0.29));
+        for a in [0.2901, 0.2902, 0.2899] {
+            let _ = flat.judge(a);
+        }
+        assert_eq!(flat.trend_rule(), MotionState::Decayed);
+        assert_eq!(flat.trend(), Trend::Flat);
+        assert_eq!(flat.final_verdict(), MotionState::LimitCycle);
+        // A constant amplitude over many windows: never decayed, by any rule.
+        let mut constant = Classifier::new(&settings(), None);
+        for _ in 0..40 {
+            let verdict = constant.judge(0.29);
+            assert_ne!(verdict, ControlFlow::Break(MotionState::Decayed));
+        }
+        assert_ne!(constant.final_verdict(), MotionState::Decayed);
+        assert_ne!(constant.trend(), Trend::Verdict(MotionState::Decayed));
     }
 
     #[test]

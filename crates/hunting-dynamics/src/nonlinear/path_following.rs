@@ -5,8 +5,8 @@
 use std::ops::ControlFlow;
 use std::time::Instant;
 
-use super::classify::{Classifier, MotionState, Window};
-use super::integrator::integrate;
+use super::classify::{Classifier, EXTENSION_FACTOR, MotionState, Trend, Window};
+use super::integrator::{RunEnd, integrate};
 use super::{
     BranchPoint, NonlinearResult, NonlinearSettings, Outcome, ParametrisedSystem, RunStats,
 };
@@ -22,6 +22,41 @@ pub(crate) struct Classified {
 impl Classified {
     fn primary_amplitude(&self) -> f64 {
         self.point.amplitudes.first().copied().unwrap_or(0.0)
+    }
+}
+
+/// The windows of one classified run and the classifier that judges them.
+struct Judging {
+    window: Window,
+    judged: Window,
+    classifier: Classifier,
+    verdict: Option<MotionState>,
+    /// End of the window being filled, s.
+    window_end: f64,
+    slack: f64,
+    settle_time: f64,
+    /// Length of one window, s.
+    length: f64,
+}
+
+impl Judging {
+    /// One sample: added to the window, which is judged when it is full.
+    fn observe(&mut self, t: f64, x: &[f64], flange_contact: bool) -> ControlFlow<()> {
+        if t >= self.settle_time - self.slack {
+            self.window.add(t, x, flange_contact);
+        }
+        if t >= self.window_end - self.slack {
+            let decision = self.classifier.judge(self.window.primary_amplitude());
+            self.judged = self.window.clone();
+            self.window.restart();
+            self.window.add(t, x, flange_contact);
+            self.window_end += self.length;
+            if let ControlFlow::Break(state) = decision {
+                self.verdict = Some(state);
+                return ControlFlow::Break(());
+            }
+        }
+        ControlFlow::Continue(())
     }
 }
 
@@ -45,43 +80,59 @@ pub(crate) fn classify_run<S: ParametrisedSystem + ?Sized>(
         });
     }
     let observables = system.observables();
-    let mut window = Window::new(observables, &x0);
-    let mut judged = window.clone();
-    let mut classifier = Classifier::new(c, reference);
-    let mut verdict = None;
-    let mut window_end = c.settle_time + c.window;
-    // Half a sample of slack so that rounding of the sample grid never skips a window end.
-    let slack = 0.5 * settings.integrator.sample_interval;
-
-    let end = integrate(
+    let mut judging = Judging {
+        window: Window::new(observables, &x0),
+        judged: Window::new(observables, &x0),
+        classifier: Classifier::new(c, reference),
+        verdict: None,
+        window_end: c.settle_time + c.window,
+        // Half a sample of slack so that rounding of the sample grid never skips a window end.
+        slack: 0.5 * settings.integrator.sample_interval,
+        settle_time: c.settle_time,
+        length: c.window,
+    };
+    let mut end = integrate(
         system,
         &|_| mu,
         0.0,
         start,
         c.max_time,
         &settings.integrator,
-        |t, x| {
-            if t >= c.settle_time - slack {
-                window.add(t, x, system.flange_contact(x));
-            }
-            if t >= window_end - slack {
-                let decision = classifier.judge(window.primary_amplitude());
-                judged = window.clone();
-                window.restart();
-                window.add(t, x, system.flange_contact(x));
-                window_end += c.window;
-                if let ControlFlow::Break(state) = decision {
-                    verdict = Some(state);
-                    return ControlFlow::Break(());
+        |t, x| judging.observe(t, x, system.flange_contact(x)),
+    )?;
+    let (state, decided_by_trend) = match judging.verdict {
+        Some(state) => (state, false),
+        None => match judging.classifier.trend() {
+            Trend::Verdict(state) => (state, true),
+            // Rule 4 (`classify` docs): no fall yet, so the run goes on from where it
+            // stopped, judged window by window as before, for at most
+            // `EXTENSION_FACTOR` × the time run.
+            Trend::Flat => {
+                // No verdict: the run reached `max_time`.
+                let t0 = c.max_time;
+                let more = integrate(
+                    system,
+                    &|_| mu,
+                    t0,
+                    &end.state,
+                    t0 + EXTENSION_FACTOR * t0,
+                    &settings.integrator,
+                    |t, x| judging.observe(t, x, system.flange_contact(x)),
+                )?;
+                let mut work = end.work;
+                work.add(&more.work);
+                end = RunEnd {
+                    state: more.state,
+                    work,
+                };
+                match judging.verdict {
+                    Some(state) => (state, false),
+                    None => (judging.classifier.final_verdict(), true),
                 }
             }
-            ControlFlow::Continue(())
         },
-    )?;
-    let (state, decided_by_trend) = match verdict {
-        Some(state) => (state, false),
-        None => (classifier.final_verdict(), true),
     };
+    let judged = judging.judged;
     let point = BranchPoint {
         parameter: mu,
         state,

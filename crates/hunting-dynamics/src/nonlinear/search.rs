@@ -543,6 +543,10 @@ pub struct CheckRun {
     pub oscillating: bool,
     /// Set when the run derailed.
     pub derailment: Option<DerailmentEvent>,
+    /// The state at the end of the run (where a descent below a disagreeing check starts,
+    /// `nonlinear::critical`); not written to results.
+    #[serde(skip)]
+    pub final_state: Vec<f64>,
 }
 
 /// Both cross-check runs and whether they agree with the critical parameter.
@@ -599,6 +603,7 @@ pub fn cross_check<S: ParametrisedSystem + ?Sized>(
             oscillating: history.derailment.is_some()
                 || last_amplitude >= SUSTAINED_RATIO * first_amplitude,
             derailment: history.derailment,
+            final_state: history.states.last().cloned().unwrap_or_default(),
         })
     };
     let above = run(critical + search.cross_check_offset)?;

@@ -2,6 +2,7 @@
 //! reference data (files in `tests/data/`), the car's invariants, the analytic oracle, and
 //! the file parsers fuzzed.
 
+mod assessment;
 mod car_invariants;
 mod common;
 mod conicity;

@@ -1,6 +1,7 @@
 //! Path following, ramps and time integration against systems with known answers.
 
 mod car;
+mod critical;
 mod errors;
 mod fold;
 mod normal_form;

@@ -89,6 +89,10 @@ struct MethodCounts {
     trend: usize,
     shot: usize,
     failed: usize,
+    /// Jobs whose first cross-check disagreed, that went lower (issue 33), that stayed unresolved.
+    disagreed: usize,
+    descended: usize,
+    unresolved: usize,
     /// Shooting − path following, km/h.
     deltas: Vec<f64>,
 }
@@ -101,6 +105,7 @@ pub(super) fn methods_section(results: &Results) -> Markup {
         return html! {};
     }
     let mut failures = Vec::new();
+    let mut unresolved = Vec::new();
     let mut rows = Vec::new();
     for s in &d.situations {
         let mut m = MethodCounts::default();
@@ -136,6 +141,21 @@ pub(super) fn methods_section(results: &Results) -> Markup {
                 m.failed += 1;
                 failures.push(format!("case {}, situation {}: {e}", c.case, s.name));
             }
+            if r.cross_check.as_ref().is_some_and(|c| !c.agrees) {
+                m.disagreed += 1;
+            }
+            if !r.descents.is_empty() {
+                m.descended += 1;
+            }
+            if r.outcome == hunting_results::NonlinearOutcome::Unresolved {
+                m.unresolved += 1;
+                let [cycle, fold] = r.unresolved_kmh.unwrap_or([f64::NAN; 2]);
+                unresolved.push(format!(
+                    "case {}, situation {}: fold {fold:.1} km/h, yet a cross-check run kept \
+                     its cycle at {cycle:.1} km/h; {v:.1} km/h reported",
+                    c.case, s.name
+                ));
+            }
         }
         rows.push((s.name.as_str(), m));
     }
@@ -149,6 +169,7 @@ pub(super) fn methods_section(results: &Results) -> Markup {
                 tr {
                     th { "Situation" } th { "Jobs with a speed" } th { "Path following" } th { "By trend" }
                     th { "Refined by shooting" } th { "Shooting failed" } th { "Δ mean" } th { "Δ min" } th { "Δ max" }
+                    th { "Cross-check disagreed" } th { "Went lower" } th { "Unresolved" }
                 }
                 @for (s, m) in &rows {
                     @let n = m.deltas.len();
@@ -157,8 +178,16 @@ pub(super) fn methods_section(results: &Results) -> Markup {
                         td { (fmt_opt((n > 0).then(|| m.deltas.iter().sum::<f64>() / n as f64), 2)) }
                         td { (fmt_opt(m.deltas.iter().copied().reduce(f64::min), 2)) }
                         td { (fmt_opt(m.deltas.iter().copied().reduce(f64::max), 2)) }
+                        td { (m.disagreed) } td { (m.descended) } td { (m.unresolved) }
                     }
                 }
+            }
+            p {
+                "The cross-check runs 2 km/h either side of each answer from the cycle at its fold: above it the cycle must be kept, below it the motion must decay. Where the run below kept its cycle, the analysis went lower (path following down from that cycle, shooting where by trend, and the check again). An answer that still disagrees is “unresolved”: the lower of the two speeds is reported."
+            }
+            @if !unresolved.is_empty() {
+                h3 .warning { "Unresolved answers (" (unresolved.len()) ")" }
+                ul { @for u in &unresolved { li { (u) } } }
             }
             @if !failures.is_empty() {
                 h3 { "Shooting failures (" (failures.len()) "): path following stands" }

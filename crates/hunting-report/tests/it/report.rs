@@ -101,12 +101,12 @@ fn methods_section_counts_refined_jobs_and_the_shooting_shift() {
     // whose shooting failed stays path following; 47 shifted by exactly the fixture's Δ.
     let d = format!("{:.2}", fixture::SHOOTING_DELTA_KMH);
     let row = format!(
-        "<tr><td>C</td><td>48</td><td>1</td><td>48</td><td>47</td><td>1</td><td>{d}</td><td>{d}</td><td>{d}</td></tr>"
+        "<tr><td>C</td><td>48</td><td>1</td><td>48</td><td>47</td><td>1</td><td>{d}</td><td>{d}</td><td>{d}</td><td>0</td><td>0</td><td>0</td></tr>"
     );
     assert!(section.contains(&row), "{section}");
     // A: nothing refined (the fixture gives no method there).
     assert!(
-        section.contains("<tr><td>A</td><td>49</td><td>49</td><td>0</td><td>0</td><td>0</td><td>—</td><td>—</td><td>—</td></tr>"),
+        section.contains("<tr><td>A</td><td>49</td><td>49</td><td>0</td><td>0</td><td>0</td><td>—</td><td>—</td><td>—</td><td>0</td><td>0</td><td>0</td></tr>"),
         "{section}"
     );
     assert!(section.contains(&format!(

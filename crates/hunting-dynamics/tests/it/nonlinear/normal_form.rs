@@ -68,6 +68,10 @@ pub struct NormalForm {
     pub domain: f64,
     /// μc where the transverse multiplier crosses 1 (module docs), if any.
     pub transverse_crossing: Option<f64>,
+    /// ε of the slow variant: r' = ε r g(μ, r²) (1 for the forms above). The cycles and
+    /// their folds are those of ε = 1; every radial Floquet exponent is ε times as large,
+    /// so near a fold the transients are 1/ε times as slow.
+    pub radial_rate: f64,
 }
 
 /// Product of Givens rotations in the planes (0,2), (1,3), (0,1), (2,3): orthogonal by construction.
@@ -101,6 +105,7 @@ impl NormalForm {
             ],
             domain: f64::INFINITY,
             transverse_crossing: None,
+            radial_rate: 1.0,
         }
     }
 
@@ -166,7 +171,7 @@ impl ParametrisedSystem for NormalForm {
             Kind::Supercritical => mu - r2,
             Kind::ThreeFolds => mu - three_fold_p(r2),
             Kind::Wiggle => mu + r2 - r2 * r2 - wiggle_bump(r2),
-        };
+        } * self.radial_rate;
         let fz = [
             g * z[0] - self.omega * z[1],
             g * z[1] + self.omega * z[0],

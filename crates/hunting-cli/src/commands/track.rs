@@ -1,0 +1,419 @@
+//! `hunting track` (a track-irregularity realisation and its spectrum) and `hunting assess`
+//! (the EN 14363-type on-track assessment of one car at one or more speeds).
+
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{Context, bail};
+use hunting_dynamics::assessment::{Assessment, AssessmentSettings, assess, run_on_track};
+use hunting_dynamics::track::{Band, Component, Spectrum, TrackIrregularity, realise, welch};
+
+use super::car::{BuiltCar, CarArgs};
+use crate::charts;
+
+/// km/h → m/s.
+const KMH: f64 = 1.0 / 3.6;
+
+/// Sample spacing of a realisation, m: 12 samples per 3 m, the shortest default wavelength.
+const TRACK_DX: f64 = 0.25;
+
+/// Where the track irregularities come from.
+#[derive(Debug, clap::Args)]
+pub struct TrackSource {
+    /// A spectrum: german-low, german-high, chinese-high-speed; or a measured file (distance
+    /// in m and alignment, vertical, cross level, gauge in mm, or the two rails with a
+    /// header; see `hunting_dynamics::track::measured`).
+    #[arg(long, value_name = "SPECTRUM|FILE")]
+    pub track: String,
+    /// Length of a realisation, km.
+    #[arg(long, default_value_t = 5.0)]
+    pub length_km: f64,
+    /// Seed of the random phases.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Wavelength band of a realisation, m: shortest,longest.
+    #[arg(long, value_name = "MIN,MAX", default_value = "3,150")]
+    pub band: String,
+}
+
+impl TrackSource {
+    fn band(&self) -> anyhow::Result<Band> {
+        let parts: Vec<&str> = self.band.split(',').collect();
+        let parse = |s: &str| -> anyhow::Result<f64> {
+            s.trim()
+                .parse::<f64>()
+                .with_context(|| format!("--band {}: expected MIN,MAX in m", self.band))
+        };
+        match parts.as_slice() {
+            [a, b] => Ok(Band {
+                lambda_min: parse(a)?,
+                lambda_max: parse(b)?,
+            }),
+            _ => bail!("--band {}: expected MIN,MAX in m, e.g. 3,150", self.band),
+        }
+    }
+
+    /// The irregularity: a realisation of the named spectrum, or the measured file.
+    pub fn irregularity(&self) -> anyhow::Result<(TrackIrregularity, Option<(Spectrum, Band)>)> {
+        if let Some(spectrum) = Spectrum::from_name(&self.track) {
+            let band = self.band()?;
+            if !(self.length_km.is_finite() && self.length_km > 0.0) {
+                bail!("--length-km {}: expected a positive length", self.length_km);
+            }
+            let track = realise(spectrum, band, self.length_km * 1e3, TRACK_DX, self.seed)
+                .with_context(|| format!("--track {}", self.track))?;
+            return Ok((track, Some((spectrum, band))));
+        }
+        let path = PathBuf::from(&self.track);
+        if !path.exists() {
+            bail!(
+                "--track {}: neither a spectrum ({}) nor a file",
+                self.track,
+                Spectrum::ALL.map(|s| s.as_str()).join(", ")
+            );
+        }
+        Ok((TrackIrregularity::from_file(&path)?, None))
+    }
+}
+
+/// `hunting track`.
+#[derive(Debug, clap::Args)]
+pub struct TrackArgs {
+    #[command(flatten)]
+    pub source: TrackSource,
+    /// Output folder for the realisation (CSV) and its spectrum chart.
+    #[arg(long, value_name = "DIR", default_value = "reports/track")]
+    pub out: PathBuf,
+}
+
+/// Writes the realisation and its spectrum, and prints each quantity's rms against the
+/// spectrum's integral over the band.
+pub fn track(out: &mut impl Write, args: &TrackArgs) -> anyhow::Result<ExitCode> {
+    let (track, spectrum) = args.source.irregularity()?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    writeln!(
+        out,
+        "track: {}, {:.3} km, every {} m",
+        track.source,
+        track.length() * 1e-3,
+        track.dx
+    )?;
+    writeln!(
+        out,
+        "{:<12} {:>10} {:>16}",
+        "quantity", "rms (mm)", "spectrum (mm)"
+    )?;
+    for c in Component::ALL {
+        let v = track.component(c);
+        let rms = (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+        let want = spectrum
+            .map(|(s, b)| {
+                format!(
+                    "{:.3}",
+                    s.band_variance(c, b.lambda_min, b.lambda_max).sqrt() * 1e3
+                )
+            })
+            .unwrap_or_else(|| "-".to_string());
+        writeln!(out, "{:<12} {:>10.3} {:>16}", c.as_str(), rms * 1e3, want)?;
+    }
+    let distance: Vec<f64> = (0..track.values[0].len())
+        .map(|k| k as f64 * track.dx)
+        .collect();
+    let mm: Vec<Vec<f64>> = Component::ALL
+        .iter()
+        .map(|&c| track.component(c).iter().map(|v| v * 1e3).collect())
+        .collect();
+    let csv = args.out.join("track.csv");
+    charts::write_csv(
+        &csv,
+        &[
+            "distance_m",
+            "alignment_mm",
+            "vertical_mm",
+            "cross_level_mm",
+            "gauge_mm",
+        ],
+        &[&distance, &mm[0], &mm[1], &mm[2], &mm[3]],
+    )?;
+    // Spectrum: Welch estimate against the target, log10 of both (segments of 1024 m).
+    let segment = (1024.0 / track.dx) as usize;
+    let mut series = Vec::new();
+    for c in Component::ALL {
+        let est = welch(
+            track.component(c),
+            track.dx,
+            segment.min(track.values[0].len()),
+        );
+        let (x, y): (Vec<f64>, Vec<f64>) = est
+            .iter()
+            .filter(|(w, s)| *w > 0.0 && *s > 0.0)
+            .map(|(w, s)| (w.log10(), (s * 1e6).log10()))
+            .unzip();
+        series.push(charts::line(&format!("{} (Welch)", c.as_str()), &x, &y));
+        if let Some((s, b)) = spectrum {
+            let omegas: Vec<f64> = est
+                .iter()
+                .map(|(w, _)| *w)
+                .filter(|w| {
+                    *w >= 2.0 * std::f64::consts::PI / b.lambda_max
+                        && *w <= 2.0 * std::f64::consts::PI / b.lambda_min
+                })
+                .collect();
+            let x: Vec<f64> = omegas.iter().map(|w| w.log10()).collect();
+            let y: Vec<f64> = omegas
+                .iter()
+                .map(|w| (s.psd(c, *w) * 1e6).log10())
+                .collect();
+            series.push(charts::line(
+                &format!("{} ({})", c.as_str(), s.as_str()),
+                &x,
+                &y,
+            ));
+        }
+    }
+    let chart = charts::write(
+        &args.out,
+        "spectrum",
+        &format!("Track irregularity spectra: {}", track.source),
+        "log10 Ω (rad/m)",
+        "log10 S (mm²/(rad/m))",
+        series,
+        Vec::new(),
+    )?;
+    let lines: Vec<_> = Component::ALL
+        .iter()
+        .zip(&mm)
+        .map(|(c, v)| charts::line(c.as_str(), &distance, v))
+        .collect();
+    let realisation = charts::write(
+        &args.out,
+        "track",
+        &format!("Track irregularities: {}", track.source),
+        "distance (m)",
+        "irregularity (mm)",
+        lines,
+        Vec::new(),
+    )?;
+    writeln!(out, "wrote {}, {chart}, {realisation}", csv.display())?;
+    Ok(ExitCode::SUCCESS)
+}
+
+/// `hunting assess`.
+#[derive(Debug, clap::Args)]
+pub struct AssessArgs {
+    #[command(flatten)]
+    pub car: CarArgs,
+    #[command(flatten)]
+    pub source: TrackSource,
+    /// Running speeds, km/h (comma-separated, e.g. 300,330,350,385).
+    #[arg(long, value_name = "V[,V…]", value_delimiter = ',', required = true)]
+    pub speed_kmh: Vec<f64>,
+    /// The instability frequency f0, Hz (default: the peak of the run's own ΣY spectrum).
+    #[arg(long, value_name = "HZ")]
+    pub f0_hz: Option<f64>,
+}
+
+/// Runs the car over the track at each speed and prints the EN 14363-type assessment.
+pub fn assess_cmd(out: &mut impl Write, args: &AssessArgs) -> anyhow::Result<ExitCode> {
+    let spec = args.car.spec()?;
+    let params = args.car.params(&spec)?;
+    let BuiltCar::Crh2(car) = args.car.car(&params)? else {
+        bail!(
+            "hunting assess: the on-track assessment runs the CRH2-type car only (the cooperrider car has no track inputs)"
+        );
+    };
+    let (track, _) = args.source.irregularity()?;
+    let settings = AssessmentSettings {
+        f0: args.f0_hz,
+        ..AssessmentSettings::default()
+    };
+    let dir = args.car.out_dir()?;
+    writeln!(out, "car: {}; {}", params.kind(), args.car.situation())?;
+    writeln!(
+        out,
+        "track: {}, {:.3} km",
+        track.source,
+        track.length() * 1e-3
+    )?;
+    let mut all_stable = true;
+    let mut results: Vec<Assessment> = Vec::new();
+    for &v in &args.speed_kmh {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("--speed-kmh {v}: expected a positive speed");
+        }
+        let started = std::time::Instant::now();
+        let run = run_on_track(&car, v * KMH, &track, &settings)
+            .with_context(|| format!("the run at {v} km/h"))?;
+        let a = assess(&car, &run, &settings);
+        {
+            let kn: Vec<Vec<f64>> = run
+                .sum_y
+                .iter()
+                .map(|v| v.iter().map(|f| f * 1e-3).collect())
+                .collect();
+            let mm: Vec<Vec<f64>> = run
+                .lateral
+                .iter()
+                .map(|v| v.iter().map(|y| y * 1e3).collect())
+                .collect();
+            charts::write_csv(
+                &dir.join(format!("assess_{v:.0}kmh_signals.csv")),
+                &[
+                    "car_distance_m",
+                    "sum_y1_kn",
+                    "sum_y2_kn",
+                    "sum_y3_kn",
+                    "sum_y4_kn",
+                    "y1_rel_mm",
+                    "y2_rel_mm",
+                    "y3_rel_mm",
+                    "y4_rel_mm",
+                ],
+                &[
+                    &run.distance,
+                    &kn[0],
+                    &kn[1],
+                    &kn[2],
+                    &kn[3],
+                    &mm[0],
+                    &mm[1],
+                    &mm[2],
+                    &mm[3],
+                ],
+            )?;
+        }
+        let wall = started.elapsed().as_secs_f64();
+        writeln!(
+            out,
+            "\nat {v:.1} km/h ({wall:.2} s): f0 = {:.2} Hz ({})",
+            a.f0,
+            if a.f0_given {
+                "given"
+            } else {
+                "from the ΣY spectrum"
+            }
+        )?;
+        writeln!(
+            out,
+            "  ΣY rms (f0 ± 2 Hz, 100 m):     {:>7.2} kN against {:>6.2} kN (2Q0 = {:.1} kN): ratio {:.3} at {}, {:.0} m",
+            a.sum_y.max * 1e-3,
+            a.sum_y.limit * 1e-3,
+            a.axle_load * 1e-3,
+            a.sum_y.ratio,
+            a.sum_y.at,
+            a.sum_y.distance
+        )?;
+        writeln!(
+            out,
+            "  frame ÿ+ rms (f0 ± 2 Hz, 100 m): {:>5.2} m/s² against {:>5.2} m/s² (m+ = {:.1} t): ratio {:.3} at {}, {:.0} m",
+            a.frame_acceleration.max,
+            a.frame_acceleration.limit,
+            a.bogie_mass * 1e-3,
+            a.frame_acceleration.ratio,
+            a.frame_acceleration.at,
+            a.frame_acceleration.distance
+        )?;
+        writeln!(
+            out,
+            "  Y/Q (2 m mean):                {:>7.3}    against {:>6.2}: ratio {:.3} at {}, {:.0} m",
+            a.quotient.max, a.quotient.limit, a.quotient.ratio, a.quotient.at, a.quotient.distance
+        )?;
+        writeln!(
+            out,
+            "  largest wheelset displacement relative to the track: {:.2} mm",
+            a.max_lateral * 1e3
+        )?;
+        if let Some(d) = &a.derailment {
+            writeln!(
+                out,
+                "  DERAILED at {:.2} s: {} ({})",
+                d.time, d.criterion, d.detail
+            )?;
+        }
+        writeln!(
+            out,
+            "  verdict: {}",
+            if a.stable {
+                "stable (ΣY and ÿ+ within their limits)"
+            } else {
+                "NOT STABLE"
+            }
+        )?;
+        all_stable &= a.stable;
+        let stem = format!("assess_{:.0}kmh", v);
+        for (name, q, unit, scale) in [
+            ("sum_y", &a.sum_y, "kN", 1e-3),
+            ("frame_acceleration", &a.frame_acceleration, "m/s²", 1.0),
+            ("y_over_q", &a.quotient, "-", 1.0),
+        ] {
+            let mut series: Vec<_> = q
+                .series
+                .iter()
+                .enumerate()
+                .map(|(i, s)| {
+                    let label = if q.series.len() == 8 {
+                        format!(
+                            "wheelset {} {}",
+                            i / 2 + 1,
+                            if i % 2 == 0 { "left" } else { "right" }
+                        )
+                    } else {
+                        format!("wheelset {}", i + 1)
+                    };
+                    let (x, y): (Vec<f64>, Vec<f64>) =
+                        s.iter().map(|(d, v)| (*d, v * scale)).unzip();
+                    charts::line(&label, &x, &y)
+                })
+                .collect();
+            series.push(charts::line(
+                "limit",
+                &[0.0, track.length()],
+                &[q.limit * scale; 2],
+            ));
+            charts::write(
+                dir,
+                &format!("{stem}_{name}"),
+                &format!("{name} at {v:.0} km/h ({})", track.source),
+                "distance (m)",
+                unit,
+                series,
+                Vec::new(),
+            )?;
+        }
+        results.push(a);
+    }
+    let json = dir.join("assessment.json");
+    let text = serde_json::to_string_pretty(&results).context("assessment as JSON")?;
+    std::fs::write(&json, text).with_context(|| format!("writing {}", json.display()))?;
+    if args.speed_kmh.len() > 1 {
+        writeln!(
+            out,
+            "\n{:>8} {:>8} {:>8} {:>8}  verdict",
+            "km/h", "ΣY", "ÿ+", "Y/Q"
+        )?;
+        for a in &results {
+            writeln!(
+                out,
+                "{:>8.1} {:>8.3} {:>8.3} {:>8.3}  {}",
+                a.speed / KMH,
+                a.sum_y.ratio,
+                a.frame_acceleration.ratio,
+                a.quotient.ratio,
+                if a.stable { "stable" } else { "NOT STABLE" }
+            )?;
+        }
+    }
+    writeln!(
+        out,
+        "wrote charts and {} in {}",
+        json.display(),
+        dir.display()
+    )?;
+    Ok(if all_stable {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}

@@ -1,0 +1,107 @@
+//! The on-track assessment (issue 28) against physical invariants of the default car: no
+//! force on perfect track, forces proportional to a small irregularity, mirrored forces on a
+//! mirrored track.
+
+use hunting_dynamics::assessment::{AssessmentSettings, assess, run_on_track};
+use hunting_dynamics::track::{Band, Spectrum, TrackIrregularity, realise};
+use hunting_dynamics::{Aerodynamics, Car, VehicleParams};
+
+const KMH: f64 = 1.0 / 3.6;
+
+fn car() -> Car {
+    Car::new(&VehicleParams::crh2_default(), Aerodynamics::None).expect("default car")
+}
+
+fn track(length: f64) -> TrackIrregularity {
+    realise(Spectrum::GermanLow, Band::default(), length, 0.25, 11).expect("realisation")
+}
+
+/// The centred car on perfect track carries no creepage and no guiding force.
+#[test]
+fn on_perfect_track_the_centred_car_has_no_guiding_force() {
+    let car = car();
+    let settings = AssessmentSettings::default();
+    let run = run_on_track(
+        &car,
+        300.0 * KMH,
+        &TrackIrregularity::perfect(500.0, 0.25),
+        &settings,
+    )
+    .expect("run");
+    let largest = run
+        .sum_y
+        .iter()
+        .flat_map(|v| v.iter())
+        .fold(0.0f64, |m, f| m.max(f.abs()));
+    // The equilibrium's residual (Newton to 1e-10 relative of ~1e5 N loads) bounds it.
+    assert!(largest < 1e-3, "ΣY {largest} N on perfect track");
+    let a = assess(&car, &run, &settings);
+    assert!(a.stable);
+}
+
+/// Below the nonlinear critical speed (377 km/h, default car) the response to a small
+/// irregularity is linear: the track at half its amplitude (the spectrum times ¼) halves
+/// the ΣY rms within 10 % (issue 28). 200 km/h, 1.5 km, with f0 fixed so that both runs are
+/// filtered alike.
+#[test]
+fn halving_the_irregularity_halves_the_guiding_forces() {
+    let car = car();
+    let settings = AssessmentSettings {
+        f0: Some(2.0),
+        ..AssessmentSettings::default()
+    };
+    let full = track(1500.0);
+    let v = 200.0 * KMH;
+    let a = assess(
+        &car,
+        &run_on_track(&car, v, &full, &settings).unwrap(),
+        &settings,
+    );
+    let b = assess(
+        &car,
+        &run_on_track(&car, v, &full.scaled(0.5), &settings).unwrap(),
+        &settings,
+    );
+    let ratio = b.sum_y.max / a.sum_y.max;
+    assert!(
+        (ratio - 0.5).abs() < 0.05,
+        "ΣY {} → {} N: ratio {ratio}",
+        a.sum_y.max,
+        b.sum_y.max
+    );
+}
+
+/// The car is mirror symmetric without crosswind: on the mirrored track every wheelset's ΣY
+/// is the negative of the original, sample by sample. Measured: within 1.6e-4 of the largest
+/// force at rtol 1e-8 (1.2e-3 at the assessment's default 1e-5, falling with the tolerance:
+/// the two runs take differently rounded steps through a lightly damped car); bound 1e-3.
+#[test]
+fn mirroring_the_track_mirrors_the_guiding_forces() {
+    let car = car();
+    let settings = AssessmentSettings {
+        integrator: hunting_dynamics::nonlinear::IntegratorSettings {
+            rtol: 1e-8,
+            atol: 1e-11,
+            ..Default::default()
+        },
+        ..AssessmentSettings::default()
+    };
+    let t = track(800.0);
+    let v = 250.0 * KMH;
+    let a = run_on_track(&car, v, &t, &settings).unwrap();
+    let b = run_on_track(&car, v, &t.mirrored(), &settings).unwrap();
+    let scale = a.sum_y[0].iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    assert!(scale > 100.0, "an excited run: ΣY up to {scale} N");
+    for i in 0..4 {
+        let worst = a.sum_y[i]
+            .iter()
+            .zip(&b.sum_y[i])
+            .map(|(x, y)| (x + y).abs())
+            .fold(0.0f64, f64::max);
+        assert!(
+            worst < 1e-3 * scale,
+            "wheelset {}: |ΣY + ΣY mirrored| up to {worst} N of {scale}",
+            i + 1
+        );
+    }
+}
