@@ -42,6 +42,14 @@ use crate::wheelset::{
 };
 use kinematics::{Load, Pose};
 
+/// The rails of perfect track, for the perfect-track instance of `evaluate` (never read).
+const NO_RAILS: [RailsUnder; 4] = [RailsUnder {
+    lateral: [0.0; 3],
+    gauge: 0.0,
+    vertical: [0.0; 3],
+    cross_level: [0.0; 3],
+}; 4];
+
 /// Side signs: left (+y) then right.
 const SIDES: [f64; 2] = [1.0, -1.0];
 
@@ -246,7 +254,7 @@ impl Car {
     /// its flange). A lifted wheel is not an error: it carries no force
     /// (`wheelset` module docs). Does not allocate.
     pub fn rhs(&self, speed: f64, x: &[f64], dx: &mut [f64]) -> Result<(), DynamicsError> {
-        self.evaluate(speed, x, dx, None).map(|_| ())
+        self.evaluate::<false>(speed, x, dx, &NO_RAILS).map(|_| ())
     }
 
     /// dx = f(x) on irregular track: `rails` are the rails under each wheelset (leading
@@ -264,7 +272,7 @@ impl Car {
         dx: &mut [f64],
         rails: &[RailsUnder; 4],
     ) -> Result<(), DynamicsError> {
-        self.evaluate(speed, x, dx, Some(rails)).map(|_| ())
+        self.evaluate::<true>(speed, x, dx, rails).map(|_| ())
     }
 
     /// The contact forces of each wheelset on irregular track (as [`Self::rhs_on_track`]).
@@ -275,7 +283,7 @@ impl Car {
         rails: &[RailsUnder; 4],
     ) -> Result<[WheelsetForces; 4], DynamicsError> {
         let mut dx = [0.0; state::STATES];
-        Ok(self.evaluate(speed, x, &mut dx, Some(rails))?.forces)
+        Ok(self.evaluate::<true>(speed, x, &mut dx, rails)?.forces)
     }
 
     /// Longitudinal positions of the wheelsets from the car's centre, m (leading first,
@@ -302,7 +310,7 @@ impl Car {
         x: &[f64],
     ) -> Result<[WheelsetForces; 4], DynamicsError> {
         let mut dx = [0.0; state::STATES];
-        Ok(self.evaluate(speed, x, &mut dx, None)?.forces)
+        Ok(self.evaluate::<false>(speed, x, &mut dx, &NO_RAILS)?.forces)
     }
 
     /// Rolling radius of the centred wheelset, m (the spin reference).
@@ -372,9 +380,9 @@ impl Car {
         Ok((full, iterations))
     }
 
-    /// The right-hand side and the contact forces; `rails`: irregular track
-    /// ([`Self::rhs_on_track`]), `None`: perfect straight track (the path every analysis
-    /// but the on-track assessment takes, unchanged by the track terms).
+    /// The right-hand side and the contact forces; `TRACK`: on irregular track with `rails`
+    /// ([`Self::rhs_on_track`]), else on perfect straight track (the path every analysis but
+    /// the on-track assessment takes: the track terms are compiled out of it).
     ///
     /// On irregular track, with a, g, v, c the alignment, gauge deviation, vertical and cross
     /// level under a wheelset and φ_t = c / (2 b0) the track's roll (b0 the half distance of
@@ -393,12 +401,12 @@ impl Car {
     ///   same tilt in the loads the normal-force equations see (second order in their
     ///   distribution) and the longitudinal creep forces' lateral component from a′
     ///   (≈ 1e-3 of them).
-    fn evaluate(
+    fn evaluate<const TRACK: bool>(
         &self,
         speed: f64,
         x: &[f64],
         dx: &mut [f64],
-        rails: Option<&[RailsUnder; 4]>,
+        rails: &[RailsUnder; 4],
     ) -> Result<Extras, DynamicsError> {
         use state::*;
         if x.len() != STATES {
@@ -424,10 +432,13 @@ impl Car {
         let r0 = self.rolling_radius;
         let (pos, rest) = x.split_at(POSITIONS);
         // Relative to the track: y_r = y − a (zero offset on perfect track).
-        let offset = |i: usize| rails.map_or(0.0, |r| r[i].lateral[0]);
         if let Some((lo, hi)) = self.lateral_range {
             for i in 0..4 {
-                let y = pos[wheelset_lateral(i)] - offset(i);
+                let y = if TRACK {
+                    pos[wheelset_lateral(i)] - rails[i].lateral[0]
+                } else {
+                    pos[wheelset_lateral(i)]
+                };
                 if !(lo..=hi).contains(&y) {
                     return Err(DynamicsError::Derailment {
                         wheelset: i + 1,
@@ -440,11 +451,13 @@ impl Car {
         let (vel, nodes) = rest.split_at(POSITIONS);
 
         // Poses: wheelsets (roll and vertical from the contact geometry), bogies, car body.
-        let ws_kin: [WheelsetKinematics; 4] = match rails {
-            None => std::array::from_fn(|i| {
+        let ws_kin: [WheelsetKinematics; 4] = if !TRACK {
+            std::array::from_fn(|i| {
                 WheelsetKinematics::at(self.geometry.as_ref(), pos[wheelset_lateral(i)])
-            }),
-            Some(r) => std::array::from_fn(|i| {
+            })
+        } else {
+            let r = rails;
+            std::array::from_fn(|i| {
                 let y_r = pos[wheelset_lateral(i)] - r[i].lateral[0];
                 let g = r[i].gauge;
                 let mut k = WheelsetKinematics::at(self.geometry.as_ref(), y_r);
@@ -453,7 +466,7 @@ impl Car {
                     k.contact.right = self.geometry.at(y_r + 0.5 * g).right;
                 }
                 k
-            }),
+            })
         };
         let mut pose = [Pose::default(); 7];
         let mut rate = [Pose::default(); 7];
@@ -474,8 +487,8 @@ impl Car {
                 yaw: vel[wheelset_yaw(i)],
                 pitch: 0.0,
             };
-            if let Some(r) = rails {
-                let (t, half) = (&r[i], self.half_contact_distance);
+            if TRACK {
+                let (t, half) = (&rails[i], self.half_contact_distance);
                 let yd_r = yd - speed * t.lateral[1];
                 pose[i].z += t.vertical[0];
                 pose[i].roll += t.cross_level[0] / (2.0 * half);
@@ -596,26 +609,27 @@ impl Car {
                 y_dot: rate[i].y,
                 yaw_dot: rate[i].yaw,
             };
-            // The track's own vertical and roll accelerations, moved to the loads side.
-            let (mut z_tt, mut roll_tt) = (0.0, 0.0);
-            if let Some(r) = rails {
-                let t = &r[i];
-                motion.y -= t.lateral[0];
-                motion.yaw -= t.lateral[1];
-                motion.y_dot -= speed * t.lateral[1];
-                motion.yaw_dot -= speed * t.lateral[2];
-                z_tt = speed * speed * t.vertical[2];
-                roll_tt = speed * speed * t.cross_level[2] / (2.0 * self.half_contact_distance);
-            }
-            let support = WheelsetSupport {
+            let mut support = WheelsetSupport {
                 lateral: load[i].force[1],
-                vertical: load[i].force[2] - ws.mass * g - ws.mass * z_tt,
-                roll: load[i].moment[0] - ws.roll_inertia * roll_tt,
+                vertical: load[i].force[2] - ws.mass * g,
+                roll: load[i].moment[0],
                 rolling_radius: r0,
                 spin_inertia: ws.spin_inertia,
                 mass: ws.mass,
                 roll_inertia: ws.roll_inertia,
             };
+            if TRACK {
+                // Relative to the track, and the track's own vertical and roll accelerations
+                // moved to the loads side.
+                let t = &rails[i];
+                motion.y -= t.lateral[0];
+                motion.yaw -= t.lateral[1];
+                motion.y_dot -= speed * t.lateral[1];
+                motion.yaw_dot -= speed * t.lateral[2];
+                support.vertical -= ws.mass * speed * speed * t.vertical[2];
+                support.roll -= ws.roll_inertia * speed * speed * t.cross_level[2]
+                    / (2.0 * self.half_contact_distance);
+            }
             ContactProblem::new(&ws_kin[i], &motion, speed, &support)
         });
         extras.forces = wheelset_forces_in_step(problems, self.creep.as_ref());
@@ -623,13 +637,14 @@ impl Car {
             let f = &extras.forces[i];
             dx[wheelset_lateral(i)] = vel[wheelset_lateral(i)];
             dx[wheelset_yaw(i)] = vel[wheelset_yaw(i)];
-            // On irregular track the normal reactions tilt with the track's roll φ_t.
-            let tilt = rails.map_or(0.0, |r| {
-                -r[i].cross_level[0] / (2.0 * self.half_contact_distance)
-                    * (f.rail_forces[0].vertical + f.rail_forces[1].vertical)
-            });
-            dx[velocity(wheelset_lateral(i))] =
-                (load[i].force[1] + f.lateral + tilt) * self.inverse.wheelset_mass;
+            dx[velocity(wheelset_lateral(i))] = if TRACK {
+                // On irregular track the normal reactions tilt with the track's roll φ_t.
+                let tilt = -rails[i].cross_level[0] / (2.0 * self.half_contact_distance)
+                    * (f.rail_forces[0].vertical + f.rail_forces[1].vertical);
+                (load[i].force[1] + f.lateral + tilt) * self.inverse.wheelset_mass
+            } else {
+                (load[i].force[1] + f.lateral) * self.inverse.wheelset_mass
+            };
             // Yaw with the gyroscopic moment of the spinning wheelset: I_wz ψ̈ + I_wy Ω φ̇_w = M_z.
             dx[velocity(wheelset_yaw(i))] = (load[i].moment[2] + f.yaw
                 - ws.spin_inertia * omega * rate[i].roll)

@@ -26,9 +26,31 @@ pub fn band_pass_gain(f: f64, f0: f64, half: f64) -> f64 {
 
 /// `signal` sampled every `dt` s, band-passed around `f0` ± `half` (module docs).
 pub fn band_pass(signal: &[f64], dt: f64, f0: f64, half: f64) -> Vec<f64> {
+    zero_phase(signal, dt, |f| band_pass_gain(f, f0, half), false)
+}
+
+/// `signal` low-passed at `cutoff` Hz with the zero-phase gain 1 / (1 + (f/f_c)^8) (a 4th-order
+/// Butterworth's squared magnitude: forward–backward), mean kept: EN 14363's 20 Hz low-pass
+/// of Y and Q before Y/Q ([MEM], `stability-assessment.md` §1(d)).
+pub fn low_pass(signal: &[f64], dt: f64, cutoff: f64) -> Vec<f64> {
+    zero_phase(
+        signal,
+        dt,
+        |f| 1.0 / (1.0 + (f / cutoff).powi(GAIN_EXPONENT)),
+        true,
+    )
+}
+
+/// `signal` (mean removed, zero-padded to twice its length) times `gain(f)` in the frequency
+/// domain; the mean is added back when `keep_mean`.
+fn zero_phase(signal: &[f64], dt: f64, gain: impl Fn(f64) -> f64, keep_mean: bool) -> Vec<f64> {
     let n = signal.len();
     if n < 2 {
-        return vec![0.0; n];
+        return if keep_mean {
+            signal.to_vec()
+        } else {
+            vec![0.0; n]
+        };
     }
     let mean = signal.iter().sum::<f64>() / n as f64;
     let m = (2 * n).next_power_of_two();
@@ -43,44 +65,18 @@ pub fn band_pass(signal: &[f64], dt: f64, f0: f64, half: f64) -> Vec<f64> {
     let df = 1.0 / (m as f64 * dt);
     buffer[0] = Complex::new(0.0, 0.0);
     for k in 1..=m / 2 {
-        let g = band_pass_gain(k as f64 * df, f0, half);
+        let g = gain(k as f64 * df);
         buffer[k] *= g;
         if k != m - k {
             buffer[m - k] *= g;
         }
     }
     planner.plan_fft_inverse(m).process(&mut buffer);
-    buffer[..n].iter().map(|z| z.re / m as f64).collect()
-}
-
-/// `signal` low-passed at `cutoff` Hz with the zero-phase gain 1 / (1 + (f/f_c)^8) (a 4th-order
-/// Butterworth's squared magnitude: forward–backward), mean kept: EN 14363's 20 Hz low-pass
-/// of Y and Q before Y/Q ([MEM], `stability-assessment.md` §1(d)).
-pub fn low_pass(signal: &[f64], dt: f64, cutoff: f64) -> Vec<f64> {
-    let n = signal.len();
-    if n < 2 {
-        return signal.to_vec();
-    }
-    let mean = signal.iter().sum::<f64>() / n as f64;
-    let m = (2 * n).next_power_of_two();
-    let mut buffer: Vec<Complex<f64>> = signal
+    let offset = if keep_mean { mean } else { 0.0 };
+    buffer[..n]
         .iter()
-        .map(|v| Complex::new(v - mean, 0.0))
-        .chain(std::iter::repeat(Complex::new(0.0, 0.0)))
-        .take(m)
-        .collect();
-    let mut planner = FftPlanner::<f64>::new();
-    planner.plan_fft_forward(m).process(&mut buffer);
-    let df = 1.0 / (m as f64 * dt);
-    for k in 1..=m / 2 {
-        let g = 1.0 / (1.0 + (k as f64 * df / cutoff).powi(GAIN_EXPONENT));
-        buffer[k] *= g;
-        if k != m - k {
-            buffer[m - k] *= g;
-        }
-    }
-    planner.plan_fft_inverse(m).process(&mut buffer);
-    buffer[..n].iter().map(|z| mean + z.re / m as f64).collect()
+        .map(|z| offset + z.re / m as f64)
+        .collect()
 }
 
 /// The rms of `signal` over windows of `window` samples starting every `step` samples:

@@ -224,12 +224,8 @@ impl NonlinearAnalysis {
         };
         match self.last_cross_check() {
             Some(Ok(c)) if !c.agrees => {
-                let lowest_cycle = std::iter::once(&self.cross_check)
-                    .chain(self.descents.iter().map(|d| &d.cross_check))
-                    .filter_map(|c| match c {
-                        Some(Ok(c)) => Some(c),
-                        _ => None,
-                    })
+                let lowest_cycle = self
+                    .cross_checks()
                     .flat_map(|c| [&c.above, &c.below])
                     .filter(|r| r.oscillating)
                     .map(|r| r.parameter)
@@ -278,13 +274,7 @@ impl NonlinearAnalysis {
                 consider_above(o.parameter, BoundingRun::Shooting);
             }
         }
-        let checks = std::iter::once(&self.cross_check)
-            .chain(self.descents.iter().map(|d| &d.cross_check))
-            .filter_map(|c| match c {
-                Some(Ok(c)) => Some(c),
-                _ => None,
-            });
-        for c in checks {
+        for c in self.cross_checks() {
             for r in [&c.above, &c.below] {
                 if r.oscillating {
                     consider_above(r.parameter, BoundingRun::CrossCheck);
@@ -297,6 +287,16 @@ impl NonlinearAnalysis {
             decayed: below,
             cycle: above,
         })
+    }
+
+    /// Every cross-check that ran: the first, then the descents'.
+    fn cross_checks(&self) -> impl Iterator<Item = &CrossCheck> {
+        std::iter::once(&self.cross_check)
+            .chain(self.descents.iter().map(|d| &d.cross_check))
+            .filter_map(|c| match c {
+                Some(Ok(c)) => Some(c),
+                _ => None,
+            })
     }
 
     /// The adopted fold before the resolution is considered (see [`Self::critical`]).

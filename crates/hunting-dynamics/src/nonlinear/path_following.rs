@@ -40,16 +40,22 @@ struct Judging {
 }
 
 impl Judging {
-    /// One sample: added to the window, which is judged when it is full.
-    fn observe(&mut self, t: f64, x: &[f64], flange_contact: bool) -> ControlFlow<()> {
+    /// One sample: added to the window, which is judged when it is full (`flange_contact` is
+    /// asked only of the samples a window takes, as before the windows had a type).
+    fn observe(
+        &mut self,
+        t: f64,
+        x: &[f64],
+        flange_contact: impl Fn(&[f64]) -> bool,
+    ) -> ControlFlow<()> {
         if t >= self.settle_time - self.slack {
-            self.window.add(t, x, flange_contact);
+            self.window.add(t, x, flange_contact(x));
         }
         if t >= self.window_end - self.slack {
             let decision = self.classifier.judge(self.window.primary_amplitude());
             self.judged = self.window.clone();
             self.window.restart();
-            self.window.add(t, x, flange_contact);
+            self.window.add(t, x, flange_contact(x));
             self.window_end += self.length;
             if let ControlFlow::Break(state) = decision {
                 self.verdict = Some(state);
@@ -98,7 +104,7 @@ pub(crate) fn classify_run<S: ParametrisedSystem + ?Sized>(
         start,
         c.max_time,
         &settings.integrator,
-        |t, x| judging.observe(t, x, system.flange_contact(x)),
+        |t, x| judging.observe(t, x, |x| system.flange_contact(x)),
     )?;
     let (state, decided_by_trend) = match judging.verdict {
         Some(state) => (state, false),
@@ -117,7 +123,7 @@ pub(crate) fn classify_run<S: ParametrisedSystem + ?Sized>(
                     &end.state,
                     t0 + EXTENSION_FACTOR * t0,
                     &settings.integrator,
-                    |t, x| judging.observe(t, x, system.flange_contact(x)),
+                    |t, x| judging.observe(t, x, |x| system.flange_contact(x)),
                 )?;
                 let mut work = end.work;
                 work.add(&more.work);
