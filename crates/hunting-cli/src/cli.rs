@@ -43,24 +43,24 @@ pub enum Command {
     /// Write the HTML report of a results directory (never runs the solver).
     Report(ReportArgs),
     /// Contact geometry of a wheel/rail pair: Δr(y), contact angles, equivalent conicity.
-    Contact(crate::commands::contact::ContactArgs),
+    Contact(ContactArgs),
     /// The vehicle's parameters.
     Vehicle {
         #[command(subcommand)]
         command: VehicleCommand,
     },
     /// Linear critical speed, hunting mode and root locus of one car in one situation.
-    Linear(crate::commands::car::CarArgs),
+    Linear(CarArgs),
     /// Nonlinear critical speed (path following) and bifurcation diagram of one car.
-    Nonlinear(crate::commands::car::CarArgs),
+    Nonlinear(CarArgs),
     /// A time history at one speed from an initial disturbance.
-    Simulate(crate::commands::car::SimulateArgs),
+    Simulate(SimulateArgs),
     /// Track irregularities from a spectrum (German low/high, Chinese high-speed) or a
     /// measured file: the realisation, its spectrum, its rms against the spectrum's.
-    Track(crate::commands::track::TrackArgs),
+    Track(TrackArgs),
     /// The EN 14363-type on-track assessment: the car over irregular track at given speeds,
     /// ΣY and bogie-frame acceleration (sliding rms, f0 ± 2 Hz) and Y/Q against their limits.
-    Assess(crate::commands::track::AssessArgs),
+    Assess(AssessArgs),
 }
 
 #[derive(Debug, clap::Args)]
@@ -190,4 +190,124 @@ pub struct CollectArgs {
     /// First wait until none of the array's tasks is queued or running (polling `squeue`).
     #[arg(long)]
     pub wait: bool,
+}
+
+/// Arguments of `hunting contact`.
+#[derive(Debug, clap::Args)]
+pub struct ContactArgs {
+    /// Wheel profile: `lma`, `s1002`, or a file (SIMPACK `.prw`, or two columns y z in mm
+    /// with y from the taping line, positive toward the field side, z the radius increase).
+    #[arg(long, default_value = "lma")]
+    pub wheel: String,
+    /// Rail profile: `60e1` (UIC60, upright head, inclined by --inclination), or a file
+    /// (SIMPACK `.prr` already canted by --inclination, or two columns y z in mm of the
+    /// upright head, origin at the crown, z up).
+    #[arg(long, default_value = "60e1")]
+    pub rail: String,
+    /// Rail inclination 1:N.
+    #[arg(long, value_name = "N", default_value_t = 40.0)]
+    pub inclination: f64,
+    /// Track gauge, mm (measured 14 mm below the top of rail).
+    #[arg(long, default_value_t = 1435.0)]
+    pub gauge_mm: f64,
+    /// Flange-back spacing, mm (1353 CRH, 1360 European). Default: 1353 for LMA, 1360 otherwise.
+    #[arg(long)]
+    pub flange_back_mm: Option<f64>,
+    /// Nominal rolling radius, mm. Default: 430 for LMA, 460 otherwise.
+    #[arg(long)]
+    pub radius_mm: Option<f64>,
+    /// Output folder for the CSV files and charts.
+    #[arg(long, default_value = "reports/contact")]
+    pub out: PathBuf,
+    /// Print the result as one JSON line (mm; the contact jumps and the EN 15302 equivalent
+    /// conicity per amplitude) instead of the text, and write no files.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The car and situation shared by the one-car commands.
+#[derive(Debug, clap::Args)]
+pub struct CarArgs {
+    /// A vehicle file (JSON; `hunting vehicle show --json` prints the default one to edit).
+    #[arg(long, value_name = "FILE")]
+    pub vehicle: Option<PathBuf>,
+    /// Override a parameter, e.g. `--set yaw_damper.damping=200900` (SI units; repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Crosswind speed, m/s (toward +y). Omitted: no aerodynamic load at all (situation A).
+    #[arg(long, value_name = "M/S")]
+    pub crosswind: Option<f64>,
+    /// Solver settings as in a design's `solver` object (JSON file; see docs/design-format.md).
+    #[arg(long, value_name = "FILE")]
+    pub settings: Option<PathBuf>,
+    /// Output folder for CSV files and charts.
+    #[arg(long, value_name = "DIR", default_value = "reports/car")]
+    pub out: PathBuf,
+    /// Print the job record a design run writes to jobs.jsonl (one JSON line,
+    /// docs/results-format.md) instead of the text, and write no files (`linear`, `nonlinear`).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Arguments of `hunting simulate` beyond the car.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub car: CarArgs,
+    /// Running speed, km/h.
+    #[arg(long)]
+    pub speed_kmh: f64,
+    /// Initial lateral displacement of every wheelset from the equilibrium, mm.
+    #[arg(long, default_value_t = 3.0)]
+    pub disturbance_mm: f64,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 10.0)]
+    pub duration_s: f64,
+    /// Output interval, s.
+    #[arg(long, default_value_t = 0.005)]
+    pub output_interval_s: f64,
+}
+
+/// Where the track irregularities come from.
+#[derive(Debug, clap::Args)]
+pub struct TrackSource {
+    /// A spectrum: german-low, german-high, chinese-high-speed; or a measured file (distance
+    /// in m and alignment, vertical, cross level, gauge in mm, or the two rails with a
+    /// header; see `hunting_dynamics::track::measured`).
+    #[arg(long, value_name = "SPECTRUM|FILE")]
+    pub track: String,
+    /// Length of a realisation, km.
+    #[arg(long, default_value_t = 5.0)]
+    pub length_km: f64,
+    /// Seed of the random phases.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Wavelength band of a realisation, m: shortest,longest.
+    #[arg(long, value_name = "MIN,MAX", default_value = "3,150")]
+    pub band: String,
+}
+
+/// `hunting track`.
+#[derive(Debug, clap::Args)]
+pub struct TrackArgs {
+    #[command(flatten)]
+    pub source: TrackSource,
+    /// Output folder for the realisation (CSV) and its spectrum chart.
+    #[arg(long, value_name = "DIR", default_value = "reports/track")]
+    pub out: PathBuf,
+}
+
+/// `hunting assess`.
+#[derive(Debug, clap::Args)]
+pub struct AssessArgs {
+    #[command(flatten)]
+    pub car: CarArgs,
+    #[command(flatten)]
+    pub source: TrackSource,
+    /// Running speeds, km/h (comma-separated, e.g. 300,330,350,385).
+    #[arg(long, value_name = "V[,V…]", value_delimiter = ',', required = true)]
+    pub speed_kmh: Vec<f64>,
+    /// The instability frequency f0, Hz (default: the peak of the run's own ΣY spectrum).
+    #[arg(long, value_name = "HZ")]
+    pub f0_hz: Option<f64>,
 }

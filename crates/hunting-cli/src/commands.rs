@@ -14,8 +14,6 @@ mod run_task;
 pub mod track;
 mod validate;
 
-pub use collect::collect_into;
-
 /// Runs the parsed command; the exit code is non-zero when a run had failed jobs.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
     let mut out = std::io::stdout().lock();

@@ -8,6 +8,7 @@ mod catalog;
 mod charts;
 mod cli;
 mod commands;
+mod loading;
 mod progress;
 mod record;
 mod slurm;

@@ -1,6 +1,7 @@
 //! Progress display: an indicatif bar on a terminal, plain lines otherwise (logs, CI).
 
 use std::io::{IsTerminal, Write};
+use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use hunting_design::{JobCounts, JobRecord, JobStatus, Progress};
@@ -87,6 +88,23 @@ impl Progress for Reporter {
         eprintln!(
             "{} jobs: {} ok, {} failed, {} skipped",
             counts.total, counts.ok, counts.failed, counts.skipped
+        );
+    }
+}
+
+/// Warns on stderr about a shard's torn last line and unreadable lines.
+pub fn report_shard_lines(shard: &Path, torn: Option<usize>, unreadable: &[usize]) {
+    if let Some(line) = torn {
+        eprintln!(
+            "warning: {} line {line} is a torn last line (a task killed while writing it, or \
+             still writing it): ignored, left in place, and its job counts as not done",
+            shard.display()
+        );
+    }
+    if !unreadable.is_empty() {
+        eprintln!(
+            "warning: {} has unreadable lines {unreadable:?} (left in place, ignored)",
+            shard.display()
         );
     }
 }

@@ -15,14 +15,14 @@ use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use std::process::{Command, ExitCode};
+use std::process::Command;
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, bail};
 use hunting_design::{
-    ARRAY_DIR, ArrayOptions, ArrayPlan, DEFAULT_CHUNK, DEFAULT_MAX_ARRAY_SIZE, Design,
-    ResultsStore, Scheduler, Work, array_ranges, finished_jobs,
+    ARRAY_DIR, ArrayOptions, ArrayPlan, DEFAULT_CHUNK, DEFAULT_MAX_ARRAY_SIZE, ResultsStore,
+    Scheduler, Work, array_ranges, finished_jobs,
 };
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
@@ -139,14 +139,13 @@ impl Scheduler for SlurmArray {
     }
 }
 
-/// Prints what was submitted; with `--wait`, waits for the array and collects it.
+/// Prints what was submitted; with `--wait`, waits until the array has left the queue.
 pub fn report_submission(
     out: &mut impl Write,
     args: &SlurmArgs,
     dir: &Path,
-    design: &Design,
     submission: &Submission,
-) -> anyhow::Result<ExitCode> {
+) -> anyhow::Result<SubmissionEnd> {
     let plan = &submission.plan;
     if plan.tasks.len() > DEFAULT_MAX_ARRAY_SIZE {
         eprintln!(
@@ -176,7 +175,7 @@ pub fn report_submission(
             "dry run: nothing submitted; submit with: sbatch {}",
             submission.script.display()
         )?;
-        return Ok(ExitCode::SUCCESS);
+        return Ok(SubmissionEnd::DryRun);
     };
     writeln!(out, "submitted array job {job_id}")?;
     writeln!(
@@ -187,9 +186,20 @@ pub fn report_submission(
     )?;
     if args.wait {
         wait(dir, plan)?;
-        return crate::commands::collect_into(out, dir, design, plan);
+        return Ok(SubmissionEnd::Finished);
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(SubmissionEnd::Submitted)
+}
+
+/// How a submission ended: the runner decides what follows (collecting a finished array).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SubmissionEnd {
+    /// `--dry-run`: the script was written, nothing submitted.
+    DryRun,
+    /// Submitted; the tasks run on.
+    Submitted,
+    /// `--wait`: submitted and every task has left the queue.
+    Finished,
 }
 
 /// The build of this program: its version and the blake3 hash of its executable. Tasks refuse

@@ -17,6 +17,7 @@ use hunting_dynamics::{
 use hunting_results::Analysis;
 
 use crate::charts;
+use crate::cli::{CarArgs, SimulateArgs};
 use crate::solver::{SolverSpec, aerodynamics};
 
 /// km/h → m/s.
@@ -35,30 +36,6 @@ impl BuiltCar {
             BuiltCar::Cooperrider(car) => car.as_ref(),
         }
     }
-}
-
-/// The car and situation shared by the one-car commands.
-#[derive(Debug, clap::Args)]
-pub struct CarArgs {
-    /// A vehicle file (JSON; `hunting vehicle show --json` prints the default one to edit).
-    #[arg(long, value_name = "FILE")]
-    pub vehicle: Option<PathBuf>,
-    /// Override a parameter, e.g. `--set yaw_damper.damping=200900` (SI units; repeatable).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub set: Vec<String>,
-    /// Crosswind speed, m/s (toward +y). Omitted: no aerodynamic load at all (situation A).
-    #[arg(long, value_name = "M/S")]
-    pub crosswind: Option<f64>,
-    /// Solver settings as in a design's `solver` object (JSON file; see docs/design-format.md).
-    #[arg(long, value_name = "FILE")]
-    pub settings: Option<PathBuf>,
-    /// Output folder for CSV files and charts.
-    #[arg(long, value_name = "DIR", default_value = "reports/car")]
-    pub out: PathBuf,
-    /// Print the job record a design run writes to jobs.jsonl (one JSON line,
-    /// docs/results-format.md) instead of the text, and write no files (`linear`, `nonlinear`).
-    #[arg(long)]
-    pub json: bool,
 }
 
 impl CarArgs {
@@ -695,25 +672,6 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     )?;
     writeln!(out, "wrote {c}, bifurcation.csv")?;
     Ok(ExitCode::SUCCESS)
-}
-
-/// Arguments of `hunting simulate` beyond the car.
-#[derive(Debug, clap::Args)]
-pub struct SimulateArgs {
-    #[command(flatten)]
-    pub car: CarArgs,
-    /// Running speed, km/h.
-    #[arg(long)]
-    pub speed_kmh: f64,
-    /// Initial lateral displacement of every wheelset from the equilibrium, mm.
-    #[arg(long, default_value_t = 3.0)]
-    pub disturbance_mm: f64,
-    /// Simulated time, s.
-    #[arg(long, default_value_t = 10.0)]
-    pub duration_s: f64,
-    /// Output interval, s.
-    #[arg(long, default_value_t = 0.005)]
-    pub output_interval_s: f64,
 }
 
 /// `hunting simulate`: a time history at one speed from a disturbance.

@@ -38,7 +38,7 @@ pub fn collect_into(
     let collected = hunting_design::collect(design, dir, plan)
         .with_context(|| format!("collecting {}", dir.display()))?;
     for shard in &collected.shards {
-        super::run_task::report_shard_lines(
+        crate::progress::report_shard_lines(
             &shard.path,
             shard.torn_last_line,
             &shard.unreadable_lines,

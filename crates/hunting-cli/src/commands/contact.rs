@@ -3,7 +3,7 @@
 //! engineer can check the geometry before trusting a critical speed.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::Context;
@@ -12,39 +12,7 @@ use hunting_dynamics::contact::{
 };
 
 use crate::charts;
-
-/// Arguments of `hunting contact`.
-#[derive(Debug, clap::Args)]
-pub struct ContactArgs {
-    /// Wheel profile: `lma`, `s1002`, or a file (SIMPACK `.prw`, or two columns y z in mm
-    /// with y from the taping line, positive toward the field side, z the radius increase).
-    #[arg(long, default_value = "lma")]
-    pub wheel: String,
-    /// Rail profile: `60e1` (UIC60, upright head, inclined by --inclination), or a file
-    /// (SIMPACK `.prr` already canted by --inclination, or two columns y z in mm of the
-    /// upright head, origin at the crown, z up).
-    #[arg(long, default_value = "60e1")]
-    pub rail: String,
-    /// Rail inclination 1:N.
-    #[arg(long, value_name = "N", default_value_t = 40.0)]
-    pub inclination: f64,
-    /// Track gauge, mm (measured 14 mm below the top of rail).
-    #[arg(long, default_value_t = 1435.0)]
-    pub gauge_mm: f64,
-    /// Flange-back spacing, mm (1353 CRH, 1360 European). Default: 1353 for LMA, 1360 otherwise.
-    #[arg(long)]
-    pub flange_back_mm: Option<f64>,
-    /// Nominal rolling radius, mm. Default: 430 for LMA, 460 otherwise.
-    #[arg(long)]
-    pub radius_mm: Option<f64>,
-    /// Output folder for the CSV files and charts.
-    #[arg(long, default_value = "reports/contact")]
-    pub out: PathBuf,
-    /// Print the result as one JSON line (mm; the contact jumps and the EN 15302 equivalent
-    /// conicity per amplitude) instead of the text, and write no files.
-    #[arg(long)]
-    pub json: bool,
-}
+use crate::cli::ContactArgs;
 
 /// What `hunting contact --json` prints.
 #[derive(Debug, serde::Serialize)]

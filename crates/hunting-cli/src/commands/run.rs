@@ -4,20 +4,16 @@
 //! `--fresh` (move it to `previous/<n>/`) says what to do with it.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::Context;
-use hunting_design::{
-    Design, LocalPool, RunMode, RunOptions, Scheduler, WORKER_THREAD_PREFIX, Work,
-    prepare_results_dir,
-};
+use hunting_design::{LocalPool, RunMode, RunOptions, Scheduler, Work, prepare_results_dir};
 
-use crate::catalog::Registry;
 use crate::cli::RunArgs;
+use crate::loading::{load_design, quiet_worker_panics};
 use crate::progress::Reporter;
-use crate::slurm::SlurmArray;
-use crate::solver::DynamicsSolver;
+use crate::slurm::{SlurmArray, SubmissionEnd};
 
 /// Runs a design here, or submits it to Slurm with `--slurm`; exit code 1 when any job failed.
 pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
@@ -41,7 +37,12 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         let array = SlurmArray::new(&args.slurm, &file, threads)?;
         crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
         let submission = array.schedule(&work)?;
-        let code = crate::slurm::report_submission(out, &args.slurm, &dir, &design, &submission)?;
+        let code = match crate::slurm::report_submission(out, &args.slurm, &dir, &submission)? {
+            SubmissionEnd::Finished => {
+                super::collect::collect_into(out, &dir, &design, &submission.plan)?
+            }
+            SubmissionEnd::DryRun | SubmissionEnd::Submitted => ExitCode::SUCCESS,
+        };
         if let Some(reports) = &args.report {
             super::report::report(out, &dir, reports)?;
         }
@@ -104,31 +105,6 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
     } else {
         ExitCode::SUCCESS
     })
-}
-
-/// Reads and validates a design file and its solver settings; the design's `solver` object is
-/// replaced by the resolved settings, so that input hashes change when a default or the base
-/// vehicle does. `hunting run`, `run-task` and `collect` all load a design this way.
-pub(crate) fn load_design(file: &Path) -> anyhow::Result<(Design, DynamicsSolver)> {
-    let mut design = Design::from_file(file, &Registry).context("invalid design")?;
-    let solver = DynamicsSolver::new(&design.solver)
-        .with_context(|| format!("{}: invalid solver settings", file.display()))?;
-    design.solver = solver.resolved_settings();
-    Ok((design, solver))
-}
-
-/// Solver panics on worker threads are caught and recorded in `jobs.jsonl` with their message;
-/// printing them as well would break the progress bar. Panics elsewhere still print.
-pub(crate) fn quiet_worker_panics() {
-    let default = std::panic::take_hook();
-    std::panic::set_hook(Box::new(move |info| {
-        let worker = std::thread::current()
-            .name()
-            .is_some_and(|n| n.starts_with(WORKER_THREAD_PREFIX));
-        if !worker {
-            default(info);
-        }
-    }));
 }
 
 /// A path as given if it names a file or ends in `.json`; otherwise `designs/NAME.json`.

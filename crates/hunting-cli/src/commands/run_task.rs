@@ -2,7 +2,6 @@
 //! the batch script on a node; solves its chunk into `shards/task-<id>.jsonl`.
 
 use std::io::Write;
-use std::path::Path;
 use std::process::ExitCode;
 
 use anyhow::Context;
@@ -16,7 +15,7 @@ pub fn run_task(out: &mut impl Write, args: &RunTaskArgs) -> anyhow::Result<Exit
     let dir = &args.results;
     let array = ArrayPlan::read(dir)?;
     let file = dir.join(ARRAY_DIR).join(crate::slurm::DESIGN_COPY);
-    let (design, solver) = super::run::load_design(&file)?;
+    let (design, solver) = crate::loading::load_design(&file)?;
     let threads = match args.threads {
         Some(n) => usize::from(n),
         None => cpus_per_task().unwrap_or(array.threads),
@@ -26,12 +25,12 @@ pub fn run_task(out: &mut impl Write, args: &RunTaskArgs) -> anyhow::Result<Exit
         threads,
         code: crate::slurm::code_id()?,
     };
-    super::run::quiet_worker_panics();
+    crate::loading::quiet_worker_panics();
     let shard = shard_path(dir, args.task);
     let summary =
         hunting_design::run_task(&design, &solver, dir, &array, &options, &Reporter::new())
             .with_context(|| format!("task {} of {}", args.task, dir.display()))?;
-    report_shard_lines(&shard, summary.torn_last_line, &summary.unreadable_lines);
+    crate::progress::report_shard_lines(&shard, summary.torn_last_line, &summary.unreadable_lines);
     let c = summary.counts;
     writeln!(
         out,
@@ -58,21 +57,4 @@ fn cpus_per_task() -> Option<usize> {
         .parse()
         .ok()
         .filter(|&n| n >= 1)
-}
-
-/// Warns on stderr about a shard's torn last line and unreadable lines.
-pub fn report_shard_lines(shard: &Path, torn: Option<usize>, unreadable: &[usize]) {
-    if let Some(line) = torn {
-        eprintln!(
-            "warning: {} line {line} is a torn last line (a task killed while writing it, or \
-             still writing it): ignored, left in place, and its job counts as not done",
-            shard.display()
-        );
-    }
-    if !unreadable.is_empty() {
-        eprintln!(
-            "warning: {} has unreadable lines {unreadable:?} (left in place, ignored)",
-            shard.display()
-        );
-    }
 }

@@ -9,33 +9,15 @@ use anyhow::{Context, bail};
 use hunting_dynamics::assessment::{Assessment, AssessmentSettings, assess, run_on_track};
 use hunting_dynamics::track::{Band, Component, Spectrum, TrackIrregularity, realise, welch};
 
-use super::car::{BuiltCar, CarArgs};
+use super::car::BuiltCar;
 use crate::charts;
+use crate::cli::{AssessArgs, TrackArgs, TrackSource};
 
 /// km/h → m/s.
 const KMH: f64 = 1.0 / 3.6;
 
 /// Sample spacing of a realisation, m: 12 samples per 3 m, the shortest default wavelength.
 const TRACK_DX: f64 = 0.25;
-
-/// Where the track irregularities come from.
-#[derive(Debug, clap::Args)]
-pub struct TrackSource {
-    /// A spectrum: german-low, german-high, chinese-high-speed; or a measured file (distance
-    /// in m and alignment, vertical, cross level, gauge in mm, or the two rails with a
-    /// header; see `hunting_dynamics::track::measured`).
-    #[arg(long, value_name = "SPECTRUM|FILE")]
-    pub track: String,
-    /// Length of a realisation, km.
-    #[arg(long, default_value_t = 5.0)]
-    pub length_km: f64,
-    /// Seed of the random phases.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
-    /// Wavelength band of a realisation, m: shortest,longest.
-    #[arg(long, value_name = "MIN,MAX", default_value = "3,150")]
-    pub band: String,
-}
 
 impl TrackSource {
     fn band(&self) -> anyhow::Result<Band> {
@@ -75,16 +57,6 @@ impl TrackSource {
         }
         Ok((TrackIrregularity::from_file(&path)?, None))
     }
-}
-
-/// `hunting track`.
-#[derive(Debug, clap::Args)]
-pub struct TrackArgs {
-    #[command(flatten)]
-    pub source: TrackSource,
-    /// Output folder for the realisation (CSV) and its spectrum chart.
-    #[arg(long, value_name = "DIR", default_value = "reports/track")]
-    pub out: PathBuf,
 }
 
 /// Writes the realisation and its spectrum, and prints each quantity's rms against the
@@ -198,21 +170,6 @@ pub fn track(out: &mut impl Write, args: &TrackArgs) -> anyhow::Result<ExitCode>
     )?;
     writeln!(out, "wrote {}, {chart}, {realisation}", csv.display())?;
     Ok(ExitCode::SUCCESS)
-}
-
-/// `hunting assess`.
-#[derive(Debug, clap::Args)]
-pub struct AssessArgs {
-    #[command(flatten)]
-    pub car: CarArgs,
-    #[command(flatten)]
-    pub source: TrackSource,
-    /// Running speeds, km/h (comma-separated, e.g. 300,330,350,385).
-    #[arg(long, value_name = "V[,V…]", value_delimiter = ',', required = true)]
-    pub speed_kmh: Vec<f64>,
-    /// The instability frequency f0, Hz (default: the peak of the run's own ΣY spectrum).
-    #[arg(long, value_name = "HZ")]
-    pub f0_hz: Option<f64>,
 }
 
 /// Runs the car over the track at each speed and prints the EN 14363-type assessment.

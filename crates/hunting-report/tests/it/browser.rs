@@ -18,6 +18,24 @@ fn chromium() -> Option<&'static str> {
         })
 }
 
+/// The browser, or `None` (the test then skips, saying so) outside CI. In CI (`HUNTING_CI`,
+/// which `.ci/run` sets) a missing browser fails the test: it must not pass by skipping
+/// (issue 32).
+fn browser_or_skip() -> Option<&'static str> {
+    let found = chromium();
+    if found.is_none() {
+        assert!(
+            std::env::var_os("HUNTING_CI").is_none(),
+            "chromium is not installed and HUNTING_CI is set: in CI the browser test must run \
+             (.ci/run installs chromium)"
+        );
+        eprintln!(
+            "SKIPPED: chromium is not installed (apt-get install -y chromium); CI installs it"
+        );
+    }
+    found
+}
+
 const FLAGS: [&str; 8] = [
     "--headless",
     "--no-sandbox",
@@ -54,10 +72,7 @@ fn attr(dom: &str, name: &str) -> Option<usize> {
 
 #[test]
 fn report_renders_in_headless_chromium_with_every_image_loaded() {
-    let Some(browser) = chromium() else {
-        eprintln!(
-            "SKIPPED: chromium is not installed (apt-get install -y chromium); CI installs it"
-        );
+    let Some(browser) = browser_or_skip() else {
         return;
     };
     let (tmp, dir) = crate::report::generate(Fixture::with_failures());
@@ -175,10 +190,7 @@ fn signed(v: f64) -> String {
 
 #[test]
 fn first_screen_shows_the_findings_and_no_table_overflows() {
-    let Some(browser) = chromium() else {
-        eprintln!(
-            "SKIPPED: chromium is not installed (apt-get install -y chromium); CI installs it"
-        );
+    let Some(browser) = browser_or_skip() else {
         return;
     };
     let (tmp, dir) = crate::report::generate(Fixture::with_failures());
