@@ -118,9 +118,16 @@ pub fn track(out: &mut impl Write, args: &TrackArgs) -> anyhow::Result<ExitCode>
             track.dx,
             segment.min(track.values[0].len()),
         );
+        // Inside the band only: outside it a realisation holds nothing but rounding.
+        let in_band = |w: f64| {
+            spectrum.is_none_or(|(_, b)| {
+                w >= 2.0 * std::f64::consts::PI / b.lambda_max
+                    && w <= 2.0 * std::f64::consts::PI / b.lambda_min
+            })
+        };
         let (x, y): (Vec<f64>, Vec<f64>) = est
             .iter()
-            .filter(|(w, s)| *w > 0.0 && *s > 0.0)
+            .filter(|(w, s)| *w > 0.0 && *s > 0.0 && in_band(*w))
             .map(|(w, s)| (w.log10(), (s * 1e6).log10()))
             .unzip();
         series.push(charts::line(&format!("{} (Welch)", c.as_str()), &x, &y));
