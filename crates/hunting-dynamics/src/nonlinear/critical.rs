@@ -133,15 +133,21 @@ impl Descent {
     /// else path following's; `None` when the cycle did not hold (`NoLimitCycle`) or the
     /// path ended otherwise.
     pub fn critical(&self) -> Option<(f64, CriticalMethod)> {
-        if let Some(Ok(r)) = &self.shooting
-            && let Some(fold) = r.result.fold
-        {
-            return Some((fold.parameter, CriticalMethod::Shooting));
-        }
-        self.path
-            .critical()
-            .map(|v| (v, CriticalMethod::PathFollowing))
+        fold_of(&self.path, &self.shooting)
     }
+}
+
+/// Shooting's fold when shooting ran and found one, else path following's.
+fn fold_of(
+    path: &NonlinearResult,
+    shooting: &Option<Result<CarShooting, String>>,
+) -> Option<(f64, CriticalMethod)> {
+    if let Some(Ok(r)) = shooting
+        && let Some(fold) = r.result.fold
+    {
+        return Some((fold.parameter, CriticalMethod::Shooting));
+    }
+    path.critical().map(|v| (v, CriticalMethod::PathFollowing))
 }
 
 /// Which kind of run bounds the adopted fold.
@@ -304,14 +310,7 @@ impl NonlinearAnalysis {
         if let Some(found) = self.descents.iter().rev().find_map(Descent::critical) {
             return Some(found);
         }
-        if let Some(Ok(r)) = &self.shooting
-            && let Some(fold) = r.result.fold
-        {
-            return Some((fold.parameter, CriticalMethod::Shooting));
-        }
-        self.path
-            .critical()
-            .map(|v| (v, CriticalMethod::PathFollowing))
+        fold_of(&self.path, &self.shooting)
     }
 }
 
