@@ -21,8 +21,7 @@ use hunting_results::{
 use serde::Serialize;
 use serde_json::Value;
 
-/// km/h → m/s.
-const KMH: f64 = 1.0 / 3.6;
+use hunting_dynamics::units::KMH;
 
 /// A serialisable diagnostic as JSON (`null` if it cannot be written, which the dynamics
 /// crate's plain structs never are).

@@ -42,8 +42,7 @@ use serde_json::{Value, json};
 
 use crate::record::{linear_output, nonlinear_output};
 
-/// km/h → m/s.
-const KMH: f64 = 1.0 / 3.6;
+use hunting_dynamics::units::KMH;
 
 /// The design's `solver` object.
 #[derive(Debug, Clone, Default, Deserialize)]

@@ -266,7 +266,36 @@ fn open_jsonl_for_append(path: &Path) -> Result<File, DesignError> {
         file.seek(SeekFrom::Start(len - 1)).map_err(write_err)?;
         file.read_exact(&mut last).map_err(write_err)?;
         if last[0] != b'\n' {
-            file.write_all(b"\n").map_err(write_err)?;
+            // An unterminated last line. If it is not JSON it is torn (a process killed while
+            // writing it; its job counts as not done and runs again): it moves to
+            // `<file>.torn`, so that it neither stays in the journal's middle nor is warned
+            // about by every later run; a complete record that only lacks its newline stays.
+            let mut text = Vec::new();
+            file.seek(SeekFrom::Start(0)).map_err(write_err)?;
+            file.read_to_end(&mut text).map_err(write_err)?;
+            let start = text.iter().rposition(|&b| b == b'\n').map_or(0, |k| k + 1);
+            let tail = &text[start..];
+            if serde_json::from_slice::<serde_json::Value>(tail).is_err() {
+                let torn_path = PathBuf::from(format!("{}.torn", path.display()));
+                let mut torn = OpenOptions::new()
+                    .create(true)
+                    .append(true)
+                    .open(&torn_path)
+                    .map_err(|source| DesignError::Write {
+                        path: torn_path.clone(),
+                        source,
+                    })?;
+                torn.write_all(tail)
+                    .and_then(|()| torn.write_all(b"\n"))
+                    .and_then(|()| torn.sync_all())
+                    .map_err(|source| DesignError::Write {
+                        path: torn_path,
+                        source,
+                    })?;
+                file.set_len(start as u64).map_err(write_err)?;
+            } else {
+                file.write_all(b"\n").map_err(write_err)?;
+            }
         }
     }
     Ok(file)
@@ -328,4 +357,29 @@ pub fn results_table(
 /// The time now, RFC 3339 with milliseconds, UTC.
 pub fn now() -> String {
     chrono::Utc::now().to_rfc3339_opts(chrono::SecondsFormat::Millis, true)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Issue 30: a torn last line moves to `<file>.torn` when the journal is opened for
+    /// appending, so it is gone from the journal; a complete last record without its newline
+    /// stays and gets one.
+    #[test]
+    fn a_torn_last_line_leaves_the_journal_and_a_complete_one_stays() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("jobs.jsonl");
+        std::fs::write(&path, "{\"a\":1}\n{\"b\":").unwrap();
+        drop(open_jsonl_for_append(&path).unwrap());
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "{\"a\":1}\n");
+        let torn = std::fs::read_to_string(dir.path().join("jobs.jsonl.torn")).unwrap();
+        assert_eq!(torn, "{\"b\":\n");
+        std::fs::write(&path, "{\"a\":1}\n{\"b\":2}").unwrap();
+        drop(open_jsonl_for_append(&path).unwrap());
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            "{\"a\":1}\n{\"b\":2}\n"
+        );
+    }
 }

@@ -47,5 +47,6 @@ pub mod nonlinear;
 pub mod numerics;
 pub mod parameters;
 pub mod track;
+pub mod units;
 pub mod vehicle;
 pub mod wheelset;

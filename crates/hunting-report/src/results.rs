@@ -158,17 +158,12 @@ impl Results {
     }
 }
 
+/// The contract's JSON reader (`hunting_results::read_json`), with the report's error kinds.
 pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
     path: &Path,
     expected: &'static str,
 ) -> Result<T, ReportError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ReportError::io(path, e))?;
-    serde_json::from_str(&text).map_err(|source| ReportError::Json {
-        path: path.to_path_buf(),
-        line: None,
-        expected,
-        source,
-    })
+    hunting_results::read_json(path, expected).map_err(ReportError::from)
 }
 
 fn invalid(path: &Path, field: impl Into<String>, problem: impl Into<String>) -> ReportError {

@@ -28,7 +28,7 @@ pub use confirm::{
 };
 pub use detail::{
     Attractor, AttractorKind, BifurcationPoint, BranchState, CycleBranch, Detail, LinearDetail,
-    MaxRealPart, NonlinearDetail, RootLocus, ShootingOrbit,
+    MaxRealPart, NonlinearDetail, RootLocus, ShootingOrbit, read_json,
 };
 pub use error::ResultsError;
 pub use journal::{Journal, read_journal};

@@ -20,8 +20,7 @@ use crate::charts;
 use crate::cli::{CarArgs, SimulateArgs};
 use crate::solver::{SolverSpec, aerodynamics};
 
-/// km/h → m/s.
-const KMH: f64 = 1.0 / 3.6;
+use hunting_dynamics::units::KMH;
 
 /// A built car of either model kind.
 pub enum BuiltCar {

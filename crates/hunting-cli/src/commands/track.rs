@@ -13,8 +13,7 @@ use super::car::BuiltCar;
 use crate::charts;
 use crate::cli::{AssessArgs, TrackArgs, TrackSource};
 
-/// km/h → m/s.
-const KMH: f64 = 1.0 / 3.6;
+use hunting_dynamics::units::KMH;
 
 /// Sample spacing of a realisation, m: 12 samples per 3 m, the shortest default wavelength.
 const TRACK_DX: f64 = 0.25;

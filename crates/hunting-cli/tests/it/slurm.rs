@@ -206,7 +206,8 @@ fn torn_lines_are_tolerated_and_shards_of_another_build_or_design_are_refused() 
         "{}",
         out.stdout
     );
-    // Re-running the task solves only the torn job; the torn line stays, as unreadable.
+    // Re-running the task solves only the torn job; the torn line, reported once more, moves
+    // to task-0.jsonl.torn, so the collection after it warns about nothing.
     let out = run_task(&dir, 0);
     assert!(
         out.stdout.contains("3 ok, 0 failed, 2 skipped"),
@@ -214,10 +215,14 @@ fn torn_lines_are_tolerated_and_shards_of_another_build_or_design_are_refused() 
         out.stdout
     );
     assert!(out.stderr.contains("torn last line"), "{}", out.stderr);
+    assert_eq!(
+        read(dir.join("shards/task-0.jsonl.torn")),
+        format!("{}\n", &text[last_start..cut])
+    );
     let out = collect(&dir);
     assert!(out.stdout.contains("6 of 18 jobs ok"), "{}", out.stdout);
     assert!(
-        out.stderr.contains("task-0.jsonl has unreadable lines [4]"),
+        !out.stderr.contains("unreadable") && !out.stderr.contains("torn"),
         "{}",
         out.stderr
     );

@@ -380,27 +380,39 @@ fn table_has_one_row_per_case_and_situation_with_the_documented_columns() {
 }
 
 #[test]
-fn a_partial_last_line_is_tolerated_and_left_in_place() {
+fn a_partial_last_line_is_tolerated_and_moved_aside() {
     let design = parse(&small_design()).unwrap();
     let tmp = tempfile::tempdir().unwrap();
     go(&design, &Analytic::new(), tmp.path(), 2, false);
     let path = tmp.path().join("jobs.jsonl");
-    let mut before = std::fs::read(&path).unwrap();
+    let complete = std::fs::read(&path).unwrap();
+    let mut before = complete.clone();
     // A crash in the middle of a write leaves a truncated line without a newline.
-    before.extend_from_slice(b"{\"job_id\":\"c01-A-lin");
+    let torn = b"{\"job_id\":\"c01-A-lin";
+    before.extend_from_slice(torn);
     std::fs::write(&path, &before).unwrap();
     let solver = Analytic::new();
     let summary = go(&design, &solver, tmp.path(), 2, true);
+    // Reported once, and its job solved again ...
     assert_eq!(summary.unreadable_lines, vec![37]);
     assert_eq!(solver.calls.load(Ordering::SeqCst), 6);
+    // ... and moved to jobs.jsonl.torn (issue 30): the complete records stay byte for byte,
+    // the new ones follow them, and a later run has nothing to warn about.
     let after = std::fs::read(&path).unwrap();
     assert_eq!(
-        &after[..before.len()],
-        before.as_slice(),
-        "existing bytes unchanged"
+        &after[..complete.len()],
+        complete.as_slice(),
+        "complete records unchanged"
     );
-    assert_eq!(after[before.len()], b'\n');
     assert_eq!(lines(tmp.path()).len(), 36 + 6);
+    let aside = std::fs::read(tmp.path().join("jobs.jsonl.torn")).unwrap();
+    assert_eq!(&aside[..torn.len()], torn);
+    let again = go(&design, &Analytic::new(), tmp.path(), 2, true);
+    assert!(
+        again.unreadable_lines.is_empty(),
+        "{:?}",
+        again.unreadable_lines
+    );
 }
 
 #[test]

@@ -42,8 +42,7 @@ use super::simulate::DerailmentEvent;
 use super::{NonlinearResult, NonlinearSettings, Outcome, ParametrisedSystem, RunStats};
 use crate::DynamicsError;
 
-/// One kilometre per hour in m/s.
-const KMH: f64 = 1.0 / 3.6;
+use crate::units::KMH;
 
 /// Settings of the multi-start search. Parameters in the system's unit (for the
 /// car: m/s and m); the defaults are written for the car.

@@ -4,8 +4,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::DynamicsError;
 
-/// One kilometre per hour in m/s (the unit in which the seed quotes speeds).
-const KMH: f64 = 1.0 / 3.6;
+use crate::units::KMH;
 
 /// Which integration method to use: DOPRI5 is ours (`nonlinear::dopri5`: the crate's
 /// has no PI step-size control, module docs there), DOP853 that of the

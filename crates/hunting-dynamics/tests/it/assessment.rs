@@ -6,7 +6,7 @@ use hunting_dynamics::assessment::{AssessmentSettings, assess, run_on_track};
 use hunting_dynamics::track::{Band, Spectrum, TrackIrregularity, realise};
 use hunting_dynamics::{Aerodynamics, Car, VehicleParams};
 
-const KMH: f64 = 1.0 / 3.6;
+use hunting_dynamics::units::KMH;
 
 fn car() -> Car {
     Car::new(&VehicleParams::crh2_default(), Aerodynamics::None).expect("default car")
