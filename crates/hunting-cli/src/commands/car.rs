@@ -190,6 +190,9 @@ pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> 
         return print_record(out, args, Analysis::Linear, outcome, clock);
     }
     writeln!(out, "situation: {}", args.situation())?;
+    if let Some(line) = pair_conicity(&built) {
+        writeln!(out, "{line}")?;
+    }
     match &r.outcome {
         LinearOutcome::Critical {
             speed,
@@ -337,6 +340,9 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     }
     let r = &analysis.path;
     writeln!(out, "situation: {}", args.situation())?;
+    if let Some(line) = pair_conicity(&built) {
+        writeln!(out, "{line}")?;
+    }
     match vc {
         Some(v) => writeln!(out, "linear critical speed: {:.1} km/h", v / KMH)?,
         None => writeln!(out, "linear: stable up to the top of the search range")?,
@@ -990,4 +996,33 @@ fn write_branch_safety(
         )?;
     }
     Ok(())
+}
+
+/// The wheel/rail pair of a CRH2-type car and its EN 15302 equivalent conicity at 3 mm
+/// (issue 29: printed wherever a pair is named), from Δr(y) of the car's own contact geometry.
+fn pair_conicity(built: &BuiltCar) -> Option<String> {
+    let BuiltCar::Crh2(car) = built else {
+        return None;
+    };
+    let wr = &car.params().wheel_rail;
+    let geometry = car.geometry();
+    let (lo, hi) = geometry.lateral_range().unwrap_or((-0.010, 0.010));
+    let n = 2001;
+    let y: Vec<f64> = (0..n)
+        .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
+        .collect();
+    let delta_r: Vec<f64> = y
+        .iter()
+        .map(|&v| geometry.at(v).rolling_radius_difference())
+        .collect();
+    let conicity = hunting_dynamics::contact::equivalent_conicity(&y, &delta_r, 3e-3).ok()?;
+    Some(format!(
+        "wheel/rail: {} on {} 1:{:.0}, gauge {:.1} mm, flange back {:.1} mm: equivalent conicity \
+         {conicity:.3} at 3 mm (EN 15302)",
+        wr.wheel_profile,
+        wr.rail_profile,
+        1.0 / wr.rail_inclination.tan(),
+        wr.track_gauge * 1e3,
+        wr.back_to_back * 1e3
+    ))
 }
