@@ -279,20 +279,17 @@ pub fn nonlinear_output(
             },
         })
         .collect();
-    if let Some(d) = analysis
-        .descents
-        .iter()
-        .rev()
-        .find(|d| d.critical().is_some())
+    if analysis.descents.iter().any(|d| d.critical().is_some())
         && let Some((vn, method)) = analysis.critical()
     {
         record.critical_speed_kmh = Some(vn / KMH);
         record.method = Some(method_record(method));
-        let fold = match &d.shooting {
+        let (path, shooting) = analysis.adopting();
+        let fold = match shooting {
             Some(Ok(r)) => r.result.fold.map(|f| f.amplitude),
             _ => None,
         };
-        match (fold, &d.path.outcome) {
+        match (fold, &path.outcome) {
             (Some(amplitude), _) => record.amplitude_at_fold_mm = Some(amplitude * 1e3),
             (
                 None,

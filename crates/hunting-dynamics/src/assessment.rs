@@ -83,6 +83,19 @@ pub struct TrackRun {
     pub distance: Vec<f64>,
     /// Positions of the wheelsets relative to the car's centre, m (leading first).
     pub wheelset_positions: [f64; 4],
+    /// ΣY, frame acceleration, Y and Q at each sample.
+    pub signals: WheelSignals,
+    /// Lateral displacement of each wheelset relative to the track, m.
+    pub lateral: [Vec<f64>; 4],
+    /// Set when the run derailed (it then ends there).
+    pub derailment: Option<DerailmentEvent>,
+    /// Length of irregular track, m.
+    pub track_length: f64,
+}
+
+/// The forces and accelerations the criteria read, sampled uniformly in time.
+#[derive(Debug, Clone, Default)]
+pub struct WheelSignals {
     /// ΣY of each wheelset at each sample, N ([wheelset][sample]).
     pub sum_y: [Vec<f64>; 4],
     /// Bogie-frame lateral acceleration above each wheelset, m/s².
@@ -92,13 +105,54 @@ pub struct TrackRun {
     pub wheel_lateral: [Vec<f64>; 8],
     /// Q of each wheel (vertical force on its rail), N.
     pub wheel_vertical: [Vec<f64>; 8],
-    /// Lateral displacement of each wheelset relative to the track, m.
-    pub lateral: [Vec<f64>; 4],
-    /// Set when the run derailed (it then ends there).
-    pub derailment: Option<DerailmentEvent>,
-    /// Length of irregular track, m.
-    pub track_length: f64,
 }
+
+impl WheelSignals {
+    /// One sample: the rail forces `forces` and the state derivative `dx` of `car`.
+    fn push(&mut self, car: &Car, forces: &[crate::wheelset::WheelsetForces; 4], dx: &[f64]) {
+        let half_wheelbase = car.params().geometry.half_wheelbase;
+        for i in 0..4 {
+            let r = &forces[i].rail_forces;
+            // On the rails in +y: the left rail's outward is +y, the right rail's −y.
+            self.sum_y[i].push(r[0].lateral_outward - r[1].lateral_outward);
+            for w in 0..2 {
+                self.wheel_lateral[2 * i + w].push(r[w].lateral_outward);
+                self.wheel_vertical[2 * i + w].push(r[w].vertical);
+            }
+            // Above the wheelset: the frame's lateral acceleration plus its yaw acceleration
+            // times the wheelset's distance from the frame centre.
+            let b = state::bogie(i / 2);
+            let along = if i % 2 == 0 {
+                half_wheelbase
+            } else {
+                -half_wheelbase
+            };
+            self.frame_acceleration[i].push(
+                dx[state::velocity(b + state::LATERAL)]
+                    + along * dx[state::velocity(b + state::YAW)],
+            );
+        }
+    }
+
+    /// Y/Q of each wheel from its Y and Q low-passed at 20 Hz, per sample: [wheel][sample].
+    fn quotients(&self, dt: f64) -> Vec<Vec<f64>> {
+        (0..8)
+            .map(|w| {
+                let y = filter::low_pass(&self.wheel_lateral[w], dt, limits::QUOTIENT_LOW_PASS);
+                let q = filter::low_pass(&self.wheel_vertical[w], dt, limits::QUOTIENT_LOW_PASS);
+                y.iter()
+                    .zip(&q)
+                    .map(|(y, q)| if *q > 0.0 { y / q } else { 0.0 })
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// The instability frequency used when a signal has no spectral peak in `F0_RANGE` (perfect
+/// track: every force is zero, so any centre frequency filters it to zero), Hz. Arbitrary
+/// inside the range; recorded as the f0 used.
+const F0_WITHOUT_PEAK: f64 = 1.0;
 
 /// The car on irregular track as a parametrised system: the car's 52 states and the car's
 /// position along the track s (ds/dt = V), so that every wheelset finds its rails.
@@ -182,41 +236,20 @@ pub fn run_on_track(
         dt: settings.sample_interval,
         distance: Vec::with_capacity(samples),
         wheelset_positions: positions,
-        sum_y: Default::default(),
-        frame_acceleration: Default::default(),
-        wheel_lateral: Default::default(),
-        wheel_vertical: Default::default(),
+        signals: WheelSignals::default(),
         lateral: Default::default(),
         derailment: history.derailment.clone(),
         track_length: length,
     };
-    let half_wheelbase = car.params().geometry.half_wheelbase;
     let mut dx = vec![0.0; n];
     for x in &history.states {
         let s = x[n];
         let rails = system.rails(s);
-        let forces = car.wheelset_forces_on_track(speed, &x[..n], &rails)?;
-        car.rhs_on_track(speed, &x[..n], &mut dx, &rails)?;
+        let forces = car.rhs_and_forces_on_track(speed, &x[..n], &mut dx, &rails)?;
         run.distance.push(s);
+        run.signals.push(car, &forces, &dx);
         for i in 0..4 {
-            let r = &forces[i].rail_forces;
-            // On the rails in +y: the left rail's outward is +y, the right rail's −y.
-            run.sum_y[i].push(r[0].lateral_outward - r[1].lateral_outward);
-            for w in 0..2 {
-                run.wheel_lateral[2 * i + w].push(r[w].lateral_outward);
-                run.wheel_vertical[2 * i + w].push(r[w].vertical);
-            }
             run.lateral[i].push(x[state::wheelset_lateral(i)] - rails[i].lateral[0]);
-            let b = state::bogie(i / 2);
-            let along = if i % 2 == 0 {
-                half_wheelbase
-            } else {
-                -half_wheelbase
-            };
-            run.frame_acceleration[i].push(
-                dx[state::velocity(b + state::LATERAL)]
-                    + along * dx[state::velocity(b + state::YAW)],
-            );
         }
     }
     Ok(run)
@@ -276,7 +309,8 @@ pub fn assess(car: &Car, run: &TrackRun, settings: &AssessmentSettings) -> Asses
     let (f0, f0_given) = match settings.f0 {
         Some(f) => (f, true),
         None => (
-            filter::dominant_frequency(&run.sum_y[0], dt, F0_RANGE.0, F0_RANGE.1).unwrap_or(1.0),
+            filter::dominant_frequency(&run.signals.sum_y[0], dt, F0_RANGE.0, F0_RANGE.1)
+                .unwrap_or(F0_WITHOUT_PEAK),
             false,
         ),
     };
@@ -319,22 +353,17 @@ pub fn assess(car: &Car, run: &TrackRun, settings: &AssessmentSettings) -> Asses
             .collect();
         largest(series, limit, |i| format!("wheelset {}", i + 1))
     };
-    let sum_y = rms_of(&run.sum_y, limits::sum_y_limit(axle_load));
+    let sum_y = rms_of(&run.signals.sum_y, limits::sum_y_limit(axle_load));
     let frame_acceleration = rms_of(
-        &run.frame_acceleration,
+        &run.signals.frame_acceleration,
         limits::frame_acceleration_limit(bogie_mass),
     );
-    let quotient_series: Vec<Vec<(f64, f64)>> = (0..8)
-        .map(|w| {
-            let y = filter::low_pass(&run.wheel_lateral[w], dt, limits::QUOTIENT_LOW_PASS);
-            let q = filter::low_pass(&run.wheel_vertical[w], dt, limits::QUOTIENT_LOW_PASS);
-            let quotient: Vec<f64> = y
-                .iter()
-                .zip(&q)
-                .map(|(y, q)| if *q > 0.0 { y / q } else { 0.0 })
-                .collect();
-            windows(&quotient, w / 2, q_window, 1, true)
-        })
+    let quotient_series: Vec<Vec<(f64, f64)>> = run
+        .signals
+        .quotients(dt)
+        .iter()
+        .enumerate()
+        .map(|(w, quotient)| windows(quotient, w / 2, q_window, 1, true))
         .collect();
     let quotient = largest(quotient_series, limits::DERAILMENT_QUOTIENT_LIMIT, |w| {
         format!(
@@ -428,42 +457,20 @@ pub fn cycle_forces(
         &settings.integrator,
     )?;
     let dt = settings.sample_interval;
-    let mut sum_y: [Vec<f64>; 4] = Default::default();
-    let mut frame: [Vec<f64>; 4] = Default::default();
-    let mut wheel_y: [Vec<f64>; 8] = Default::default();
-    let mut wheel_q: [Vec<f64>; 8] = Default::default();
+    let mut signals = WheelSignals::default();
     let mut flange_contact = false;
-    let half_wheelbase = car.params().geometry.half_wheelbase;
     let mut dx = vec![0.0; Car::STATES];
     for (x, flange) in history.states.iter().zip(&history.flange_contact) {
         flange_contact |= *flange;
-        let forces = car.wheelset_forces(speed, x)?;
-        car.rhs(speed, x, &mut dx)?;
-        for i in 0..4 {
-            let r = &forces[i].rail_forces;
-            sum_y[i].push(r[0].lateral_outward - r[1].lateral_outward);
-            for w in 0..2 {
-                wheel_y[2 * i + w].push(r[w].lateral_outward);
-                wheel_q[2 * i + w].push(r[w].vertical);
-            }
-            let b = state::bogie(i / 2);
-            let along = if i % 2 == 0 {
-                half_wheelbase
-            } else {
-                -half_wheelbase
-            };
-            frame[i].push(
-                dx[state::velocity(b + state::LATERAL)]
-                    + along * dx[state::velocity(b + state::YAW)],
-            );
-        }
+        let forces = car.rhs_and_forces(speed, x, &mut dx)?;
+        signals.push(car, &forces, &dx);
     }
     let frequency = settings
         .f0
-        .or_else(|| filter::dominant_frequency(&sum_y[0], dt, F0_RANGE.0, F0_RANGE.1))
-        .unwrap_or(1.0);
+        .or_else(|| filter::dominant_frequency(&signals.sum_y[0], dt, F0_RANGE.0, F0_RANGE.1))
+        .unwrap_or(F0_WITHOUT_PEAK);
     // Whole periods from the end (the start may still carry a little transient).
-    let samples = sum_y[0].len();
+    let samples = signals.sum_y[0].len();
     let per_period = 1.0 / (frequency * dt);
     let periods = ((samples as f64 - 1.0) / per_period).floor().max(1.0);
     let keep = ((periods * per_period).round() as usize).clamp(1, samples);
@@ -477,18 +484,13 @@ pub fn cycle_forces(
             })
             .fold(0.0f64, f64::max)
     };
-    let sum_y_rms = rms_of(&sum_y);
-    let frame_rms = rms_of(&frame);
-    let max_quotient = (0..8)
-        .map(|w| {
-            let y = filter::low_pass(&wheel_y[w], dt, limits::QUOTIENT_LOW_PASS);
-            let q = filter::low_pass(&wheel_q[w], dt, limits::QUOTIENT_LOW_PASS);
-            y.iter()
-                .zip(&q)
-                .map(|(y, q)| if *q > 0.0 { y / q } else { 0.0 })
-                .fold(0.0f64, f64::max)
-        })
-        .fold(0.0f64, f64::max);
+    let sum_y_rms = rms_of(&signals.sum_y);
+    let frame_rms = rms_of(&signals.frame_acceleration);
+    let max_quotient = signals
+        .quotients(dt)
+        .iter()
+        .flatten()
+        .fold(0.0f64, |m, q| m.max(*q));
     let sum_y_limit = limits::sum_y_limit(static_axle_load(car));
     let frame_limit = limits::frame_acceleration_limit(car.params().bogie.mass);
     Ok(CycleForces {

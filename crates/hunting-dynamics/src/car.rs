@@ -264,7 +264,7 @@ impl Car {
     /// gauge deviation); the wheelset's vertical position and roll follow the rails
     /// (Pombo & Ambrósio-type rail-following wheelsets; Iwnicki (ed.), *Handbook of Railway
     /// Vehicle Dynamics*, 2nd ed. 2019, the track-input chapter). Module docs of `track`
-    /// for the sign conventions; `evaluate_on` for what is approximated.
+    /// for the sign conventions; `evaluate` for what is approximated.
     pub fn rhs_on_track(
         &self,
         speed: f64,
@@ -275,15 +275,26 @@ impl Car {
         self.evaluate::<true>(speed, x, dx, rails).map(|_| ())
     }
 
-    /// The contact forces of each wheelset on irregular track (as [`Self::rhs_on_track`]).
-    pub fn wheelset_forces_on_track(
+    /// [`Self::rhs_on_track`] and the contact forces of each wheelset it computed on the way
+    /// (one evaluation for both, as the assessment needs accelerations and forces per sample).
+    pub fn rhs_and_forces_on_track(
         &self,
         speed: f64,
         x: &[f64],
+        dx: &mut [f64],
         rails: &[RailsUnder; 4],
     ) -> Result<[WheelsetForces; 4], DynamicsError> {
-        let mut dx = [0.0; state::STATES];
-        Ok(self.evaluate::<true>(speed, x, &mut dx, rails)?.forces)
+        Ok(self.evaluate::<true>(speed, x, dx, rails)?.forces)
+    }
+
+    /// [`Self::rhs`] and the contact forces of each wheelset, from one evaluation.
+    pub fn rhs_and_forces(
+        &self,
+        speed: f64,
+        x: &[f64],
+        dx: &mut [f64],
+    ) -> Result<[WheelsetForces; 4], DynamicsError> {
+        Ok(self.evaluate::<false>(speed, x, dx, &NO_RAILS)?.forces)
     }
 
     /// Longitudinal positions of the wheelsets from the car's centre, m (leading first,

@@ -212,6 +212,7 @@ pub fn assess_cmd(out: &mut impl Write, args: &AssessArgs) -> anyhow::Result<Exi
         let a = assess(&car, &run, &settings);
         {
             let kn: Vec<Vec<f64>> = run
+                .signals
                 .sum_y
                 .iter()
                 .map(|v| v.iter().map(|f| f * 1e-3).collect())

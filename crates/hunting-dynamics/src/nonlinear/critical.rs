@@ -260,12 +260,7 @@ impl NonlinearAnalysis {
                 above = Some((v, run));
             }
         };
-        let adopting = self
-            .descents
-            .iter()
-            .rev()
-            .find(|d| d.critical().is_some())
-            .map_or((&self.path, &self.shooting), |d| (&d.path, &d.shooting));
+        let adopting = self.adopting();
         for p in &adopting.0.bifurcation {
             match p.state {
                 MotionState::Decayed => consider_below(p.parameter, BoundingRun::PathFollowing),
@@ -293,6 +288,16 @@ impl NonlinearAnalysis {
             decayed: below,
             cycle: above,
         })
+    }
+
+    /// The path following and shooting the adopted fold comes from: the last descent that
+    /// found a fold, else the search's adopted branch.
+    pub fn adopting(&self) -> (&NonlinearResult, &Option<Result<CarShooting, String>>) {
+        self.descents
+            .iter()
+            .rev()
+            .find(|d| d.critical().is_some())
+            .map_or((&self.path, &self.shooting), |d| (&d.path, &d.shooting))
     }
 
     /// Every cross-check that ran: the first, then the descents'.
@@ -332,22 +337,13 @@ pub fn critical_speed(
                 outcome: Outcome::NoLimitCycle {
                     start_parameter: search.start_parameters.first().copied().unwrap_or(f64::NAN),
                 },
-                observables: system
-                    .observables()
-                    .iter()
-                    .map(|o| o.name.clone())
-                    .collect(),
+                observables: observable_names(system),
                 bifurcation: Vec::new(),
                 stats: search.stats,
             },
         },
     };
-    let wanted = match (&path.outcome, settings.refine) {
-        (Outcome::Critical { by_trend, .. }, Refine::ByTrend) => *by_trend,
-        (Outcome::Critical { .. }, Refine::Always) => true,
-        _ => false,
-    };
-    let shooting = wanted.then(|| {
+    let shooting = wants_shooting(&path, settings.refine).then(|| {
         refine_by_shooting(model, &path, linear_critical, &settings.shooting)
             .map_err(|e| e.to_string())
     });
@@ -419,13 +415,8 @@ fn descend(
             cross_check: None,
         };
         match &descent.path.outcome {
-            Outcome::Critical { by_trend, .. } => {
-                let wanted = match settings.refine {
-                    Refine::ByTrend => *by_trend,
-                    Refine::Always => true,
-                    Refine::Never => false,
-                };
-                descent.shooting = wanted.then(|| {
+            Outcome::Critical { .. } => {
+                descent.shooting = wants_shooting(&descent.path, settings.refine).then(|| {
                     refine_by_shooting(model, &descent.path, linear_critical, &settings.shooting)
                         .map_err(|e| e.to_string())
                 });
@@ -443,16 +434,8 @@ fn descend(
             Outcome::NoLimitCycle { .. } => {
                 let mut longer = settings.nonlinear.clone();
                 longer.search.cross_check_time *= 1.0 + EXTENSION_FACTOR;
-                let start = match analysis
-                    .descents
-                    .iter()
-                    .rev()
-                    .find(|d| d.critical().is_some())
-                {
-                    Some(d) => cross_check_start(&d.path, &d.shooting, method),
-                    None => cross_check_start(&analysis.path, &analysis.shooting, method),
-                };
-                if let Some(start) = start {
+                let (path, shooting) = analysis.adopting();
+                if let Some(start) = cross_check_start(path, shooting, method) {
                     descent.cross_check =
                         Some(cross_check(system, vn, &start, &longer).map_err(|e| e.to_string()));
                 }
@@ -473,15 +456,30 @@ fn descend(
     }
 }
 
+/// Whether shooting refines `path`'s fold under `refine` (a fold it found, decided by the
+/// trend rule for `ByTrend`).
+fn wants_shooting(path: &NonlinearResult, refine: Refine) -> bool {
+    match (&path.outcome, refine) {
+        (Outcome::Critical { by_trend, .. }, Refine::ByTrend) => *by_trend,
+        (Outcome::Critical { .. }, Refine::Always) => true,
+        _ => false,
+    }
+}
+
+/// The names of `system`'s observables, as a result lists them.
+fn observable_names(system: &dyn ParametrisedSystem) -> Vec<String> {
+    system
+        .observables()
+        .iter()
+        .map(|o| o.name.clone())
+        .collect()
+}
+
 /// A path that failed at its first run.
 fn failed_path(system: &dyn ParametrisedSystem, parameter: f64, error: String) -> NonlinearResult {
     NonlinearResult {
         outcome: Outcome::Failed { parameter, error },
-        observables: system
-            .observables()
-            .iter()
-            .map(|o| o.name.clone())
-            .collect(),
+        observables: observable_names(system),
         bifurcation: Vec::new(),
         stats: Default::default(),
     }

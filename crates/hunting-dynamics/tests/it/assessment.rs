@@ -29,6 +29,7 @@ fn on_perfect_track_the_centred_car_has_no_guiding_force() {
     )
     .expect("run");
     let largest = run
+        .signals
         .sum_y
         .iter()
         .flat_map(|v| v.iter())
@@ -90,12 +91,14 @@ fn mirroring_the_track_mirrors_the_guiding_forces() {
     let v = 250.0 * KMH;
     let a = run_on_track(&car, v, &t, &settings).unwrap();
     let b = run_on_track(&car, v, &t.mirrored(), &settings).unwrap();
-    let scale = a.sum_y[0].iter().fold(0.0f64, |m, f| m.max(f.abs()));
+    let scale = a.signals.sum_y[0]
+        .iter()
+        .fold(0.0f64, |m, f| m.max(f.abs()));
     assert!(scale > 100.0, "an excited run: ΣY up to {scale} N");
     for i in 0..4 {
-        let worst = a.sum_y[i]
+        let worst = a.signals.sum_y[i]
             .iter()
-            .zip(&b.sum_y[i])
+            .zip(&b.signals.sum_y[i])
             .map(|(x, y)| (x + y).abs())
             .fold(0.0f64, f64::max);
         assert!(

@@ -47,8 +47,7 @@ impl HuntingModel for Model {
     }
 }
 
-/// μ₃ = P(9), the lowest fold of the three-fold form (`normal_form` docs).
-const MU3: f64 = -101.25;
+use super::search::MU3;
 
 /// The three-fold form with starts in the middle and the outer basin (as
 /// `search::the_search_finds_the_outer_fold_and_keeps_the_inner_branch`), the cross-check
@@ -58,33 +57,17 @@ const MU3: f64 = -101.25;
 fn the_analysis_adopts_the_lowest_fold_and_its_cross_check_agrees() {
     let system = NormalForm::new(Kind::ThreeFolds);
     let gain = system.observable_gain(0);
+    // The search test's settings (normal form's time unit, resolution 1e-3), both basins.
+    let base = super::search::settings();
     let settings = CriticalSpeedSettings {
         nonlinear: NonlinearSettings {
-            integrator: IntegratorSettings {
-                rtol: 1e-8,
-                atol: 1e-10,
-                sample_interval: 2e-3,
-                ..IntegratorSettings::default()
-            },
-            classify: ClassifySettings {
-                settle_time: 5.0,
-                window: 3.0,
-                max_time: 200.0,
-                steady_tolerance: 1e-3,
-                decay_fraction: 0.05,
-            },
-            step: 5.0,
-            resolution: 1e-3,
-            min_parameter: -150.0,
-            max_parameter: 20.0,
             search: SearchSettings {
-                start_parameters: vec![5.0],
                 amplitudes: vec![1.5 / gain, 3.5 / gain],
                 cross_check_offset: 2.0,
                 cross_check_time: 20.0,
-                ..SearchSettings::default()
+                ..base.search.clone()
             },
-            ..NonlinearSettings::default()
+            ..base
         },
         refine: Refine::Never,
         ..CriticalSpeedSettings::default()

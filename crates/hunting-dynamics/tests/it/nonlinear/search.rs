@@ -13,7 +13,7 @@ use super::normal_form::{Kind, NormalForm, three_fold_p};
 /// μ₁ = P(1), the fold of the branch born at the Hopf point.
 const MU1: f64 = -191.0 / 12.0;
 /// μ₃ = P(9), the fold of the outer branch: the lowest stable cycle.
-const MU3: f64 = -101.25;
+pub(super) const MU3: f64 = -101.25;
 
 /// Settings in the normal form's time unit (period 1 for ω = 2π). Tolerance of
 /// the result: 1e-3 (issue 10); the path-following resolution is 1e-3, so the
@@ -21,7 +21,7 @@ const MU3: f64 = -101.25;
 /// fold the bottleneck passage lasts π / (18·sqrt(20·18 δμ)) ≈ 1.2 time units at
 /// δμ = 1e-3 (ṡ ≈ 18 (δμ − 20 (s − 9)²)), far shorter than the windows, so no
 /// run there needs the trend rule.
-fn settings() -> NonlinearSettings {
+pub(super) fn settings() -> NonlinearSettings {
     NonlinearSettings {
         integrator: IntegratorSettings {
             rtol: 1e-8,
