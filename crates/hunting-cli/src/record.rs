@@ -65,6 +65,7 @@ pub fn linear_output(r: &LinearResult, s: &LinearSettings) -> Result<JobOutput, 
                 .collect(),
             kinematic: kinematic.as_ref().map(diagnostic),
             max_real_part_at_limit: None,
+            equivalent_conicity: None,
         },
         DynLinearOutcome::StableToLimit {
             speed_max,
@@ -307,7 +308,7 @@ pub fn nonlinear_output(
     }
     if let Resolution::Unresolved { fold, lowest_cycle } = analysis.resolution() {
         record.outcome = NonlinearOutcome::Unresolved;
-        record.unresolved_kmh = Some([lowest_cycle / KMH, fold / KMH]);
+        record.unresolved_kmh = Some([lowest_cycle.map(|v| v / KMH), Some(fold / KMH)]);
         if let Some((vn, method)) = analysis.critical() {
             record.critical_speed_kmh = Some(vn / KMH);
             record.method = Some(method_record(method));
@@ -479,6 +480,30 @@ pub fn nonlinear_detail(analysis: &NonlinearAnalysis, linear_kmh: Option<f64>) -
         detail.shooting_fold_kmh = sh.fold.map(|f| f.parameter / KMH);
     }
     detail
+}
+
+/// The stable cycles' safety as the record holds it, km/h and kN.
+pub fn cycle_safety(
+    s: &hunting_dynamics::assessment::BranchSafety,
+) -> hunting_results::CycleSafety {
+    let largest = s.largest_sum_y();
+    hunting_results::CycleSafety {
+        cycles: s.cycles.len(),
+        failed: s.failed.len(),
+        sum_y_limit_kn: s
+            .cycles
+            .first()
+            .map_or(f64::NAN, |c| c.forces.sum_y_limit * 1e-3),
+        sum_y_exceeded_kmh: s.first_sum_y_exceeded().map(|c| c.forces.speed / KMH),
+        max_sum_y_ratio: largest.map(|c| c.forces.sum_y_ratio),
+        max_sum_y_ratio_kmh: largest.map(|c| c.forces.speed / KMH),
+        frame_exceeded_kmh: s.first_frame_exceeded().map(|c| c.forces.speed / KMH),
+        max_frame_ratio: s
+            .cycles
+            .iter()
+            .map(|c| c.forces.frame_ratio)
+            .max_by(f64::total_cmp),
+    }
 }
 
 #[cfg(test)]

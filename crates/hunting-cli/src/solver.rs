@@ -25,7 +25,8 @@ use std::sync::{Arc, Mutex};
 
 use anyhow::Context;
 use hunting_design::{Analysis, JobInput, JobSolver};
-use hunting_dynamics::contact::ContactTable;
+use hunting_dynamics::assessment::{AssessmentSettings, branch_safety};
+use hunting_dynamics::contact::{ContactTable, PAIR_CONICITY_AMPLITUDE, pair_conicity};
 use hunting_dynamics::cooperrider::RsgeoTable;
 use hunting_dynamics::nonlinear::{
     ClassifySettings, CriticalSpeedSettings, IntegratorSettings, Method, NonlinearSettings, Refine,
@@ -36,11 +37,11 @@ use hunting_dynamics::{
     Aerodynamics, Car, CooperriderCar, HuntingModel, LinearSettings, VehicleParams, VehicleSpec,
     linear_critical_speed,
 };
-use hunting_results::{FailureKind, JobFailure, JobOutput, LinearRecord};
+use hunting_results::{FailureKind, JobFailure, JobOutput, JobResult, LinearRecord};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
-use crate::record::{linear_output, nonlinear_output};
+use crate::record::{cycle_safety, linear_output, nonlinear_output};
 
 use hunting_dynamics::units::KMH;
 
@@ -85,6 +86,10 @@ pub struct NonlinearSpec {
     pub refine: Option<Refine>,
     pub shooting: Option<ShootingSettings>,
     pub search: Option<SearchSpec>,
+    /// Assess the guiding forces of every stable cycle found (EN 14363 ΣY and frame
+    /// acceleration on the cycle, the record's `cycle_safety`); default `true`. About 0.1 s
+    /// of CPU per cycle (`docs/performance.md`); `false` leaves the record without it.
+    pub cycle_safety: Option<bool>,
     /// `shooting.integrator`, taken out of `shooting` before it is read (`SolverSpec::from_value`)
     /// so that the keys it leaves out keep shooting's defaults.
     #[serde(skip)]
@@ -280,6 +285,8 @@ pub struct DynamicsSolver {
     rsgeo: Option<Arc<RsgeoTable>>,
     linear: LinearSettings,
     critical: CriticalSpeedSettings,
+    /// Whether a nonlinear job assesses the forces of its stable cycles.
+    cycle_safety: bool,
     /// Contact tables by wheel/rail pair: a table takes ~0.5 s to build and the design
     /// factors rarely change the wheel/rail pair, so each is built once per run.
     tables: Mutex<Vec<(WheelRailParams, Arc<ContactTable>)>>,
@@ -304,6 +311,7 @@ impl DynamicsSolver {
         nonlinear
             .validate()
             .context("field `solver.nonlinear`: invalid settings")?;
+        let cycle_safety = spec.nonlinear.cycle_safety.unwrap_or(true);
         let shooting = spec.shooting_settings();
         shooting
             .validate()
@@ -317,6 +325,7 @@ impl DynamicsSolver {
                 refine: spec.refine(),
                 shooting,
             },
+            cycle_safety,
             tables: Mutex::new(Vec::new()),
         })
     }
@@ -332,6 +341,7 @@ impl DynamicsSolver {
             "nonlinear": self.critical.nonlinear,
             "refine": self.critical.refine,
             "shooting": self.critical.shooting,
+            "cycle_safety": self.cycle_safety,
             "units": "SI: speeds in m/s, lengths in m, times in s",
         })
     }
@@ -341,12 +351,14 @@ impl DynamicsSolver {
         &self.base
     }
 
-    fn car(&self, job: &JobInput) -> Result<Box<dyn HuntingModel>, JobFailure> {
+    fn car(&self, job: &JobInput) -> Result<(JobCar, Option<f64>), JobFailure> {
         self.build_car(job)
             .map_err(|message| JobFailure::new(FailureKind::Input, message))
     }
 
-    fn build_car(&self, job: &JobInput) -> Result<Box<dyn HuntingModel>, String> {
+    /// The job's car and the EN 15302 equivalent conicity at 3 mm of its wheel/rail pair
+    /// (`None` for the Cooperrider car, whose RSGEO table is not a profile pair's geometry).
+    fn build_car(&self, job: &JobInput) -> Result<(JobCar, Option<f64>), String> {
         let mut spec = self.base.clone();
         for (name, value) in &job.parameters {
             spec.set(name, *value)
@@ -357,13 +369,16 @@ impl DynamicsSolver {
         match &spec {
             VehicleSpec::Crh2(params) => {
                 let table = self.table(params)?;
+                // A diagnostic of the pair: where Klingel's equation has no 3 mm solution (a
+                // table narrower than 6 mm) the record goes without it, the job does not fail.
+                let conicity = pair_conicity(table.as_ref(), PAIR_CONICITY_AMPLITUDE).ok();
                 Car::with_contact(
                     params,
                     aerodynamics(job.situation.crosswind_ms),
                     table,
                     Car::creep_law(params),
                 )
-                .map(|car| Box::new(car) as Box<dyn HuntingModel>)
+                .map(|car| (JobCar::Crh2(Box::new(car)), conicity))
                 .map_err(|e| format!("building the car: {e}"))
             }
             VehicleSpec::Cooperrider(params) => {
@@ -375,7 +390,7 @@ impl DynamicsSolver {
                 }
                 let table = self.rsgeo.clone().ok_or("the RSGEO table was not read")?;
                 CooperriderCar::with_table(params, table)
-                    .map(|car| Box::new(car) as Box<dyn HuntingModel>)
+                    .map(|car| (JobCar::Cooperrider(Box::new(car)), None))
                     .map_err(|e| format!("building the cooperrider car: {e}"))
             }
         }
@@ -392,6 +407,31 @@ impl DynamicsSolver {
     }
 }
 
+/// A job's car: the CRH-type car, whose wheel forces the cycles' safety is assessed from, or
+/// the Cooperrider car.
+enum JobCar {
+    Crh2(Box<Car>),
+    Cooperrider(Box<CooperriderCar>),
+}
+
+impl JobCar {
+    fn model(&self) -> &dyn HuntingModel {
+        match self {
+            JobCar::Crh2(car) => car.as_ref(),
+            JobCar::Cooperrider(car) => car.as_ref(),
+        }
+    }
+}
+
+/// The output with the pair's equivalent conicity in its record.
+fn with_conicity(mut output: JobOutput, conicity: Option<f64>) -> JobOutput {
+    match &mut output.result {
+        JobResult::Linear(r) => r.equivalent_conicity = conicity,
+        JobResult::Nonlinear(r) => r.equivalent_conicity = conicity,
+    }
+    output
+}
+
 /// The situation's aerodynamics: `None` = no aerodynamic load at all (seed situation A).
 pub fn aerodynamics(crosswind_ms: Option<f64>) -> Aerodynamics {
     match crosswind_ms {
@@ -406,21 +446,31 @@ impl JobSolver for DynamicsSolver {
         job: &JobInput,
         linear: Option<&LinearRecord>,
     ) -> Result<JobOutput, JobFailure> {
-        let car = self.car(job)?;
-        let car = car.as_ref();
+        let (job_car, conicity) = self.car(job)?;
+        let car = job_car.model();
         let solver_failed = |e: hunting_dynamics::DynamicsError| {
             JobFailure::new(FailureKind::Solver, e.to_string())
         };
         match job.analysis {
             Analysis::Linear => {
                 let result = linear_critical_speed(car, &self.linear).map_err(solver_failed)?;
-                linear_output(&result, &self.linear)
+                linear_output(&result, &self.linear).map(|o| with_conicity(o, conicity))
             }
             Analysis::Nonlinear => {
                 let linear_kmh = linear.and_then(|r| r.critical_speed_kmh);
                 let analysis = critical_speed(car, linear_kmh.map(|v| v * KMH), &self.critical)
                     .map_err(solver_failed)?;
-                nonlinear_output(&analysis, linear_kmh, &self.critical.nonlinear)
+                let mut output = nonlinear_output(&analysis, linear_kmh, &self.critical.nonlinear)
+                    .map(|o| with_conicity(o, conicity))?;
+                // Whether a stable cycle matters is decided by its guiding forces (EN 14363),
+                // not by its amplitude: every cycle found is assessed.
+                if let (true, JobCar::Crh2(crh2), JobResult::Nonlinear(r)) =
+                    (self.cycle_safety, &job_car, &mut output.result)
+                {
+                    let safety = branch_safety(crh2, &analysis, &AssessmentSettings::default());
+                    r.cycle_safety = Some(cycle_safety(&safety));
+                }
+                Ok(output)
             }
         }
     }
@@ -446,6 +496,14 @@ pub fn write_vehicle_json(spec: &VehicleSpec, dir: &Path) -> anyhow::Result<()> 
                 json!({ "name": e.info.name, "value": e.value, "unit": e.info.unit,
                         "description": e.info.description, "source": e.source })
             })
+            // The crosswind situations' loads come from this table: its label says what it is.
+            .chain(std::iter::once(json!({
+                "name": AERO_TABLE_ENTRY,
+                "value": hunting_dynamics::AeroTable::illustrative().label(),
+                "unit": "table",
+                "description": "aerodynamic coefficients against yaw angle of the crosswind situations",
+                "source": "hunting_dynamics::aero::AeroTable::illustrative (vehicle.md §4)",
+            })))
             .collect(),
         VehicleSpec::Cooperrider(params) => params
             .entries()
@@ -466,8 +524,13 @@ pub fn write_vehicle_json(spec: &VehicleSpec, dir: &Path) -> anyhow::Result<()> 
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let path = dir.join("vehicle.json");
     let text = serde_json::to_string_pretty(&entries)?;
-    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))
+    hunting_results::write_text_atomic(&path, &text)
+        .with_context(|| format!("writing {}", path.display()))
 }
+
+/// The name under which `vehicle.json` lists the aerodynamic coefficient table (the report
+/// shows its label beside the crosswind findings).
+pub const AERO_TABLE_ENTRY: &str = "aerodynamics.coefficient_table";
 
 #[cfg(test)]
 mod tests {

@@ -24,6 +24,32 @@ type Run = (Vec<usize>, Option<f64>);
 /// missing) gets no prediction: its level means would not be balanced (the report says the
 /// same), and the plan says so in `skipped`.
 pub fn plan_confirmation(design: &Design, records: &BTreeMap<String, JobRecord>) -> ConfirmPlan {
+    if !design.scheme.has_level_means() {
+        // A `sobol` or `lhs` sample (validation refuses `"confirm": true` for one; this is
+        // `hunting run --confirm`): every response is skipped, saying why.
+        let reason = format!(
+            "{} has no level means: the additive model needs an orthogonal array or a full factorial",
+            design.scheme
+        );
+        let skipped = design
+            .analyses
+            .iter()
+            .flat_map(|&analysis| {
+                design
+                    .situations
+                    .iter()
+                    .map(|s| s.name.clone())
+                    .chain([SIGNAL_NOISE.to_string()])
+                    .map(move |situation| (analysis, situation))
+            })
+            .map(|(analysis, situation)| ConfirmSkipped {
+                analysis,
+                situation,
+                reason: reason.clone(),
+            })
+            .collect();
+        return ConfirmPlan::new(&design.name, Vec::new(), skipped);
+    }
     // (analysis, situation) → per case (levels, y).
     let mut responses: BTreeMap<(usize, usize), Vec<Run>> = BTreeMap::new();
     for chain in plan(design) {

@@ -1,15 +1,19 @@
-//! `Design`: a validated design — array built and checked, factors assigned to columns, every
-//! parameter name, unit and value checked against the model's parameter catalogue.
+//! `Design`: a validated design — its cases from an orthogonal array (built and checked, factors
+//! assigned to columns) or from a sample (`scheme`), every parameter name, unit and value checked
+//! against the model's parameter catalogue.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use hunting_results::{Analysis, ArraySpec, ResolvedDesign};
+use hunting_results::{Analysis, Approval, ArraySpec, ResolvedDesign};
 
-use crate::catalog::{ParameterCatalog, nearest_names};
+use hunting_sensitivity::{Range, SensitivityError};
+
+use crate::catalog::{ParameterCatalog, ParameterMeta, nearest_names};
 use crate::error::DesignError;
 use crate::orthogonal_array::{self, OrthogonalArray};
-use crate::spec::DesignSpec;
+use crate::scheme::{self, FactorValues, Scheme};
+use crate::spec::{DesignSpec, FactorSpec, SamplingMethod};
 
 /// An aerodynamic situation: the results contract's (`design.resolved.json`).
 pub use hunting_results::Situation;
@@ -30,17 +34,21 @@ pub struct Factor {
     pub parameter: String,
     /// SI unit of the levels.
     pub unit: String,
-    /// The array column it occupies, 1-based.
+    /// The array column it occupies, 1-based; in a sampling design the factor's place in the
+    /// factor order (its dimension of the sample), 1-based.
     pub column: usize,
-    /// Level values, SI units, level 1 first.
+    /// Level values, SI units, level 1 first. In a `sobol` or `lhs` design the distinct values
+    /// the sample gives the factor, ascending (`crate::scheme`).
     pub levels: Vec<f64>,
+    /// The range the values are drawn from, in a `sobol` or `lhs` design.
+    pub range: Option<Range>,
 }
 
-/// One row of the array as the design uses it.
+/// One row of the array (or one point of the sample) as the design uses it.
 #[derive(Debug, Clone, PartialEq, Eq)]
 #[non_exhaustive]
 pub struct Case {
-    /// Case number, 1-based, in array row order.
+    /// Case number, 1-based, in array row order (sample order).
     pub case: usize,
     /// Each factor's level, 1-based, in factor order.
     pub levels: Vec<usize>,
@@ -54,11 +62,11 @@ pub struct Design {
     pub name: String,
     /// Title.
     pub title: String,
-    /// The orthogonal array.
-    pub array: OrthogonalArray,
+    /// Where the cases come from: an orthogonal array or a sample.
+    pub scheme: Scheme,
     /// Factors in design order.
     pub factors: Vec<Factor>,
-    /// The cases, one per array run.
+    /// The cases, one per array run or sample point.
     pub cases: Vec<Case>,
     /// Parameters fixed in every case, SI units.
     pub fixed: BTreeMap<String, f64>,
@@ -74,6 +82,8 @@ pub struct Design {
     pub output: String,
     /// Whether a local run also runs the Taguchi confirmation (`RunOptions::confirm`).
     pub confirm: bool,
+    /// The vehicle's approval for the stability chart, its conicity range resolved.
+    pub approval: Option<Approval>,
 }
 
 impl Design {
@@ -119,8 +129,17 @@ impl Design {
                 field: "factors".into(),
             });
         }
+        let method = match (&spec.array, &spec.sampling) {
+            (Some(_), Some(_)) => {
+                return Err(DesignError::ArrayAndSampling {
+                    field: "sampling".into(),
+                });
+            }
+            (_, sampling) => sampling.as_ref().map(|s| s.method),
+        };
         let mut names = BTreeSet::new();
         let mut parameters = BTreeSet::new();
+        let mut values = Vec::with_capacity(spec.factors.len());
         for (i, f) in spec.factors.iter().enumerate() {
             check_name(&format!("factors[{i}].name"), &f.name)?;
             if !names.insert(f.name.as_str()) {
@@ -137,30 +156,7 @@ impl Design {
                     name: f.parameter.clone(),
                 });
             }
-            if f.levels.len() < 2 {
-                return Err(DesignError::TooFewLevels {
-                    field: format!("factors[{i}].levels"),
-                    found: f.levels.len(),
-                });
-            }
-            let meta = check_parameter(catalog, &format!("factors[{i}].parameter"), &f.parameter)?;
-            if f.unit != meta.unit {
-                return Err(DesignError::UnitMismatch {
-                    field: format!("factors[{i}].unit"),
-                    parameter: f.parameter.clone(),
-                    found: f.unit.clone(),
-                    expected: meta.unit,
-                });
-            }
-            for (l, &value) in f.levels.iter().enumerate() {
-                if meta.positive && (value <= 0.0 || value.is_nan()) {
-                    return Err(DesignError::NonPositive {
-                        field: format!("factors[{i}].levels[{l}]"),
-                        parameter: f.parameter.clone(),
-                        value,
-                    });
-                }
-            }
+            values.push(factor_values(catalog, i, f, method)?);
         }
         for (name, &value) in &spec.fixed {
             let field = format!("fixed.{name}");
@@ -181,40 +177,52 @@ impl Design {
             }
         }
 
-        let wanted: Vec<(String, usize)> = spec
-            .factors
-            .iter()
-            .map(|f| (f.name.clone(), f.levels.len()))
-            .collect();
-        let requested: Vec<Option<usize>> = spec.factors.iter().map(|f| f.column).collect();
-        let array = match spec.array.as_deref() {
-            None | Some("auto") => orthogonal_array::smallest_for(&wanted)?,
-            Some(name) => orthogonal_array::standard(name)?,
+        let (scheme, factors, cases) = match &spec.sampling {
+            None => {
+                let levels: Vec<Vec<f64>> = values
+                    .into_iter()
+                    .map(|v| match v {
+                        FactorValues::Levels(l) => l,
+                        // factor_values gives levels to an array design.
+                        FactorValues::Range(_) => Vec::new(),
+                    })
+                    .collect();
+                array_cases(&spec, levels)?
+            }
+            Some(sampling) => {
+                let ranges: Vec<Option<Range>> = values
+                    .iter()
+                    .map(|v| match v {
+                        FactorValues::Range(r) => Some(*r),
+                        FactorValues::Levels(_) => None,
+                    })
+                    .collect();
+                let sample = scheme::draw(sampling, &values)?;
+                let factors = spec
+                    .factors
+                    .iter()
+                    .zip(sample.values)
+                    .zip(ranges)
+                    .enumerate()
+                    .map(|(i, ((f, levels), range))| Factor {
+                        name: f.name.clone(),
+                        label: f.label.clone().unwrap_or_else(|| f.name.clone()),
+                        parameter: f.parameter.clone(),
+                        unit: f.unit.clone(),
+                        column: i + 1,
+                        levels,
+                        range,
+                    })
+                    .collect();
+                (sample.scheme, factors, numbered(sample.cases))
+            }
         };
-        let columns = array.assign_columns(&wanted, &requested)?;
-
-        let factors: Vec<Factor> = spec
-            .factors
-            .iter()
-            .zip(&columns)
-            .map(|(f, &col)| Factor {
-                name: f.name.clone(),
-                label: f.label.clone().unwrap_or_else(|| f.name.clone()),
-                parameter: f.parameter.clone(),
-                unit: f.unit.clone(),
-                column: col + 1,
-                levels: f.levels.clone(),
-            })
-            .collect();
-        let cases = array
-            .rows()
-            .iter()
-            .enumerate()
-            .map(|(r, row)| Case {
-                case: r + 1,
-                levels: columns.iter().map(|&c| row[c] + 1).collect(),
-            })
-            .collect();
+        if spec.confirm && !scheme.has_level_means() {
+            return Err(DesignError::ConfirmWithoutLevels {
+                field: "confirm".into(),
+                scheme: scheme.to_string(),
+            });
+        }
 
         if spec.situations.is_empty() {
             return Err(DesignError::Empty {
@@ -273,10 +281,12 @@ impl Design {
             });
         }
 
+        let approval = spec.approval.as_ref().map(resolve_approval).transpose()?;
+
         Ok(Self {
             name: spec.name,
             title: spec.title,
-            array,
+            scheme,
             factors,
             cases,
             fixed: spec.fixed,
@@ -286,6 +296,7 @@ impl Design {
             threads,
             output,
             confirm: spec.confirm,
+            approval,
         })
     }
 
@@ -308,10 +319,18 @@ impl Design {
         p
     }
 
-    /// The array columns no factor uses, 1-based.
+    /// The orthogonal array, for an array design (`None` for a sampling design).
+    pub fn array(&self) -> Option<&OrthogonalArray> {
+        self.scheme.array()
+    }
+
+    /// The array columns no factor uses, 1-based; none in a sampling design.
     pub fn unused_columns(&self) -> Vec<usize> {
+        let Some(array) = self.array() else {
+            return Vec::new();
+        };
         let used: Vec<usize> = self.factors.iter().map(|f| f.column - 1).collect();
-        self.array
+        array
             .unused_columns(&used)
             .into_iter()
             .map(|c| c + 1)
@@ -319,17 +338,28 @@ impl Design {
     }
 
     /// The design as a run records it, `design.resolved.json` (the results contract's
-    /// [`ResolvedDesign`]).
+    /// [`ResolvedDesign`]). A sampling design is written in the same form: `array` names the
+    /// scheme ([`Scheme::name`]) with one "column" per factor holding its distinct values.
     pub fn resolved(&self) -> ResolvedDesign {
+        let level_counts: Vec<usize> = self.factors.iter().map(|f| f.levels.len()).collect();
+        let array = match self.array() {
+            Some(array) => ArraySpec {
+                name: array.name().to_string(),
+                runs: array.runs(),
+                columns: array.column_levels().to_vec(),
+                unused_columns: self.unused_columns(),
+            },
+            None => ArraySpec {
+                name: self.scheme.name(&level_counts),
+                runs: self.cases.len(),
+                columns: level_counts,
+                unused_columns: Vec::new(),
+            },
+        };
         ResolvedDesign {
             name: self.name.clone(),
             title: self.title.clone(),
-            array: ArraySpec {
-                name: self.array.name().to_string(),
-                runs: self.array.runs(),
-                columns: self.array.column_levels().to_vec(),
-                unused_columns: self.unused_columns(),
-            },
+            array,
             factors: self
                 .factors
                 .iter()
@@ -355,6 +385,25 @@ impl Design {
             analyses: self.analyses.clone(),
             solver: self.solver.clone(),
             threads: Some(self.threads),
+            approval: self.approval.clone(),
+            sampling: match &self.scheme {
+                Scheme::Array(_) => None,
+                Scheme::Sobol { layout, seed } => Some(hunting_results::Sampling {
+                    method: "sobol".into(),
+                    n: Some(layout.base_rows()),
+                    seed: Some(u64::from(*seed)),
+                }),
+                Scheme::LatinHypercube { points, seed } => Some(hunting_results::Sampling {
+                    method: "lhs".into(),
+                    n: Some(*points),
+                    seed: Some(*seed),
+                }),
+                Scheme::FullFactorial => Some(hunting_results::Sampling {
+                    method: "full-factorial".into(),
+                    n: None,
+                    seed: None,
+                }),
+            },
         }
     }
 
@@ -391,4 +440,231 @@ fn check_parameter(
             parameter: name.into(),
             suggestions: nearest_names(catalog, name),
         })
+}
+
+/// A factor's values, checked for the design's scheme (`method`: `None` for an orthogonal
+/// array): its levels (array, full factorial) or its range (`sobol`, `lhs`), with the
+/// parameter's name, unit and sign checked against the catalogue.
+fn factor_values(
+    catalog: &dyn ParameterCatalog,
+    i: usize,
+    f: &FactorSpec,
+    method: Option<SamplingMethod>,
+) -> Result<FactorValues, DesignError> {
+    let field = |name: &str| format!("factors[{i}].{name}");
+    let words = scheme::method_words(method);
+    let required = |name: &str, expected| DesignError::Required {
+        field: field(name),
+        scheme: words.clone(),
+        expected,
+    };
+    let not_used = |name: &str, instead| DesignError::NotUsed {
+        field: field(name),
+        scheme: words.clone(),
+        instead,
+    };
+    let ranged = scheme::takes_ranges(method);
+    if ranged {
+        if f.levels.is_some() {
+            return Err(not_used(
+                "levels",
+                "a sample draws the factor from its range: give `min` and `max` instead",
+            ));
+        }
+    } else {
+        for (name, given) in [("min", f.min.is_some()), ("max", f.max.is_some())] {
+            if given {
+                return Err(not_used(
+                    name,
+                    "its factors take `levels` (a range is for the `sobol` and `lhs` sampling methods)",
+                ));
+            }
+        }
+        if f.log.is_some() {
+            return Err(not_used(
+                "log",
+                "a log-uniform range is for the `sobol` and `lhs` sampling methods",
+            ));
+        }
+    }
+    if method.is_some() && f.column.is_some() {
+        return Err(not_used(
+            "column",
+            "only an orthogonal array has columns; a sample's factors are in factor order",
+        ));
+    }
+    if !ranged {
+        let Some(levels) = &f.levels else {
+            return Err(required(
+                "levels",
+                "the level values, at least 2, in SI units",
+            ));
+        };
+        if levels.len() < 2 {
+            return Err(DesignError::TooFewLevels {
+                field: field("levels"),
+                found: levels.len(),
+            });
+        }
+    }
+    let meta = check_parameter(catalog, &field("parameter"), &f.parameter)?;
+    check_unit(&meta, i, f)?;
+    let positive = |name: String, value: f64| {
+        if meta.positive && (value <= 0.0 || value.is_nan()) {
+            return Err(DesignError::NonPositive {
+                field: name,
+                parameter: f.parameter.clone(),
+                value,
+            });
+        }
+        Ok(())
+    };
+    match (&f.levels, ranged) {
+        (Some(levels), false) => {
+            for (l, &value) in levels.iter().enumerate() {
+                positive(field(&format!("levels[{l}]")), value)?;
+            }
+            Ok(FactorValues::Levels(levels.clone()))
+        }
+        _ => {
+            let min = f.min.ok_or_else(|| {
+                required("min", "the lower end of the factor's range, in SI units")
+            })?;
+            let max = f.max.ok_or_else(|| {
+                required("max", "the upper end of the factor's range, in SI units")
+            })?;
+            let log = f.log.unwrap_or(false);
+            let range = Range::new(min, max, log).map_err(|problem| {
+                // The bound at fault: a non-finite one, `max` of an empty range, `min` of a
+                // logarithmic range that reaches zero.
+                let bound = match problem {
+                    SensitivityError::RangeNotFinite { min, .. } if !min.is_finite() => "min",
+                    SensitivityError::LogRangeNotPositive { .. } => "min",
+                    _ => "max",
+                };
+                DesignError::Sampling {
+                    field: field(bound),
+                    problem,
+                }
+            })?;
+            positive(field("min"), min)?;
+            Ok(FactorValues::Range(range))
+        }
+    }
+}
+
+/// The factor's unit must be the parameter's.
+fn check_unit(meta: &ParameterMeta, i: usize, f: &FactorSpec) -> Result<(), DesignError> {
+    if f.unit != meta.unit {
+        return Err(DesignError::UnitMismatch {
+            field: format!("factors[{i}].unit"),
+            parameter: f.parameter.clone(),
+            found: f.unit.clone(),
+            expected: meta.unit.clone(),
+        });
+    }
+    Ok(())
+}
+
+/// The cases of an orthogonal-array design: the array (named or the smallest that holds the
+/// factors), the factors in their columns, one case per row.
+fn array_cases(
+    spec: &DesignSpec,
+    levels: Vec<Vec<f64>>,
+) -> Result<(Scheme, Vec<Factor>, Vec<Case>), DesignError> {
+    let wanted: Vec<(String, usize)> = spec
+        .factors
+        .iter()
+        .zip(&levels)
+        .map(|(f, l)| (f.name.clone(), l.len()))
+        .collect();
+    let requested: Vec<Option<usize>> = spec.factors.iter().map(|f| f.column).collect();
+    let array = match spec.array.as_deref() {
+        None | Some("auto") => orthogonal_array::smallest_for(&wanted)?,
+        Some(name) => orthogonal_array::standard(name)?,
+    };
+    let columns = array.assign_columns(&wanted, &requested)?;
+    let factors: Vec<Factor> = spec
+        .factors
+        .iter()
+        .zip(levels)
+        .zip(&columns)
+        .map(|((f, levels), &col)| Factor {
+            name: f.name.clone(),
+            label: f.label.clone().unwrap_or_else(|| f.name.clone()),
+            parameter: f.parameter.clone(),
+            unit: f.unit.clone(),
+            column: col + 1,
+            levels,
+            range: None,
+        })
+        .collect();
+    let cases = numbered(
+        array
+            .rows()
+            .iter()
+            .map(|row| columns.iter().map(|&c| row[c] + 1).collect())
+            .collect(),
+    );
+    Ok((Scheme::Array(array), factors, cases))
+}
+
+/// Cases numbered 1, 2, … in order.
+fn numbered(levels: Vec<Vec<usize>>) -> Vec<Case> {
+    levels
+        .into_iter()
+        .enumerate()
+        .map(|(r, levels)| Case {
+            case: r + 1,
+            levels,
+        })
+        .collect()
+}
+
+/// The approval with its conicity range: as written, or TSI's maximum design conicity for
+/// the admissible speed (`hunting_results::max_design_conicity`, a figure from memory, and
+/// labelled so).
+fn resolve_approval(a: &crate::spec::ApprovalSpec) -> Result<Approval, DesignError> {
+    let bad = |field: &str, value: f64, expected| DesignError::BadApproval {
+        field: format!("approval.{field}"),
+        value,
+        expected,
+    };
+    if !(a.max_speed_kmh.is_finite() && a.max_speed_kmh > 0.0) {
+        return Err(bad(
+            "max_speed_kmh",
+            a.max_speed_kmh,
+            "a positive speed in km/h",
+        ));
+    }
+    match a.conicity {
+        Some([low, high]) => {
+            for (i, v) in [low, high].into_iter().enumerate() {
+                if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+                    return Err(bad(
+                        &format!("conicity[{i}]"),
+                        v,
+                        "an equivalent conicity between 0 and 1",
+                    ));
+                }
+            }
+            if low >= high {
+                return Err(bad(
+                    "conicity[1]",
+                    high,
+                    "the range's upper end above its lower end",
+                ));
+            }
+            Ok(Approval {
+                max_speed_kmh: a.max_speed_kmh,
+                conicity: [low, high],
+                conicity_source: "design".into(),
+            })
+        }
+        None => Ok(Approval {
+            max_speed_kmh: a.max_speed_kmh,
+            conicity: [0.0, hunting_results::max_design_conicity(a.max_speed_kmh)],
+            conicity_source: hunting_results::TSI_CONICITY_SOURCE.into(),
+        }),
+    }
 }

@@ -132,12 +132,76 @@ pub enum DesignError {
         "{field}: crosswind speed {value} m/s must be finite and not negative (null means no aerodynamic load)"
     )]
     BadCrosswind { field: String, value: f64 },
+    /// An approval figure out of its range.
+    #[error("{field}: {value} is not valid: expected {expected}")]
+    BadApproval {
+        field: String,
+        value: f64,
+        expected: &'static str,
+    },
     /// Zero threads.
     #[error("{field}: the thread count must be at least 1")]
     ZeroThreads { field: String },
     /// A factor with fewer than two levels.
     #[error("{field}: a factor needs at least 2 levels, found {found}")]
     TooFewLevels { field: String, found: usize },
+    /// A design that gives both an `array` and a `sampling` block.
+    #[error(
+        "{field}: a design takes its cases from an `array` or from a `sampling` block, not both"
+    )]
+    ArrayAndSampling { field: String },
+    /// A field the design's scheme needs and the file lacks (`scheme` in words: "sampling
+    /// method `sobol`", "an orthogonal-array design").
+    #[error("{field}: required by {scheme}: expected {expected}")]
+    Required {
+        field: String,
+        scheme: String,
+        expected: &'static str,
+    },
+    /// A field the design's scheme does not use.
+    #[error("{field}: not used by {scheme}: {instead}")]
+    NotUsed {
+        field: String,
+        scheme: String,
+        instead: &'static str,
+    },
+    /// A factor's range, or a sampling design's size, that the sampling methods refuse. The
+    /// problem is part of the message, not its `source()`, as for [`DesignError::InFile`].
+    #[error("{field}: {problem}")]
+    Sampling {
+        field: String,
+        problem: hunting_sensitivity::SensitivityError,
+    },
+    /// A sample size outside what its method accepts.
+    #[error("{field}: {value} is not a valid sample size: expected {expected}")]
+    SampleSize {
+        field: String,
+        value: usize,
+        expected: &'static str,
+    },
+    /// A seed the method cannot take.
+    #[error(
+        "{field}: {value} is too large for method `{method}`: expected an integer from 0 to {max}"
+    )]
+    SeedOutOfRange {
+        field: String,
+        value: u64,
+        max: u64,
+        method: &'static str,
+    },
+    /// A sampling design with more cases than a design may have.
+    #[error("{field}: the design would have {cases} cases, more than the {max} a design may have")]
+    TooManyCases {
+        field: String,
+        /// The count, or how it arises where it overflows.
+        cases: String,
+        max: usize,
+    },
+    /// The Taguchi confirmation asked of a design that has no level means.
+    #[error(
+        "{field}: the Taguchi confirmation needs the level means of an orthogonal array or a full factorial, and {scheme} has none"
+    )]
+    ConfirmWithoutLevels { field: String, scheme: String },
 
     /// The rayon pool could not be built.
     #[error("cannot start {threads} worker threads")]

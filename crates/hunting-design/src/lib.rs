@@ -4,7 +4,9 @@
 //! A design file ([`DesignSpec`], `docs/design-format.md`) is validated into a [`Design`]
 //! against a [`ParameterCatalog`] supplied by the caller; [`run`] plans its jobs
 //! (case × situation × analysis), solves them on a rayon pool through a [`JobSolver`], and
-//! stores them in a results directory (`docs/results-format.md`).
+//! stores them in a results directory (`docs/results-format.md`). A design's cases come from
+//! an orthogonal array or, with a `sampling` block, from a sample ([`Scheme`]: Saltelli's Sobol'
+//! scheme, a Latin hypercube, a full factorial; the math in `hunting-sensitivity`).
 //!
 //! ```
 //! use hunting_design::orthogonal_array;
@@ -36,16 +38,18 @@ pub use galois::GaloisField;
 pub use hunting_results::{
     Analysis, ConfirmPlan, Goal, JobCounts, JobFailure, JobOutput, JobRecord, JobStatus, Manifest,
 };
+pub use hunting_sensitivity::{Range, SaltelliLayout};
 pub use job::{Chain, JobInput, JobSolver, PlannedJob, canonical_hash, input_hash, plan};
 pub use orthogonal_array::{OrthogonalArray, STANDARD_ARRAYS};
 pub use scheduler::{
     ConfirmSummary, LocalPool, NoProgress, Progress, RunOptions, RunSummary, Scheduler,
     TaskOptions, TaskSummary, WORKER_THREAD_PREFIX, Work, run, run_task,
 };
+pub use scheme::{MAX_CASES, Scheme};
 pub use shard::{
     SHARDS_DIR, ShardContents, ShardHeader, ShardRecord, read_shard, shard_path, shard_tasks,
 };
-pub use spec::{DesignSpec, FactorSpec, SituationSpec};
+pub use spec::{DesignSpec, FactorSpec, SamplingMethod, SamplingSpec, SituationSpec};
 pub use store::{
     ExistingRecords, PREVIOUS_DIR, ResultsStore, RunMode, now, prepare_results_dir, results_table,
     table_layout,
@@ -61,6 +65,7 @@ pub mod galois;
 mod job;
 pub mod orthogonal_array;
 mod scheduler;
+mod scheme;
 mod shard;
 mod spec;
 mod store;

@@ -506,3 +506,92 @@ pub fn cycle_forces(
         flange_contact,
     })
 }
+
+/// One stable cycle of a nonlinear analysis with its forces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AssessedCycle {
+    /// Which path it lies on: `branch k` of the multi-start search, `path` (single start) or
+    /// `descent k` (below a disagreeing cross-check).
+    pub path: String,
+    /// Its amplitude, m (the first observable's, the leading wheelset's lateral motion).
+    pub amplitude: f64,
+    pub forces: CycleForces,
+}
+
+/// The safety of every stable cycle a nonlinear analysis kept (issue 28: "whether that cycle
+/// matters is decided by its guiding forces against EN 14363, not by its amplitude alone").
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BranchSafety {
+    /// Every stable cycle assessed, path by path, each path's by rising speed.
+    pub cycles: Vec<AssessedCycle>,
+    /// Cycles whose forces could not be computed: (path, speed m/s, the error).
+    pub failed: Vec<(String, f64, String)>,
+}
+
+impl BranchSafety {
+    /// The lowest speed at which a stable cycle's ΣY rms exceeds its limit, m/s, with the
+    /// cycle (`None`: no cycle assessed exceeds it).
+    pub fn first_sum_y_exceeded(&self) -> Option<&AssessedCycle> {
+        self.cycles
+            .iter()
+            .filter(|c| c.forces.sum_y_ratio > 1.0)
+            .min_by(|a, b| a.forces.speed.total_cmp(&b.forces.speed))
+    }
+
+    /// The lowest speed at which a stable cycle's frame acceleration exceeds its limit.
+    pub fn first_frame_exceeded(&self) -> Option<&AssessedCycle> {
+        self.cycles
+            .iter()
+            .filter(|c| c.forces.frame_ratio > 1.0)
+            .min_by(|a, b| a.forces.speed.total_cmp(&b.forces.speed))
+    }
+
+    /// The cycle with the largest ΣY ratio.
+    pub fn largest_sum_y(&self) -> Option<&AssessedCycle> {
+        self.cycles
+            .iter()
+            .max_by(|a, b| a.forces.sum_y_ratio.total_cmp(&b.forces.sum_y_ratio))
+    }
+}
+
+/// The forces of every stable cycle on every path of `analysis` (its search's branches, or its
+/// single path, and its descents), each by [`cycle_forces`] on perfect track.
+pub fn branch_safety(
+    car: &Car,
+    analysis: &crate::nonlinear::NonlinearAnalysis,
+    settings: &AssessmentSettings,
+) -> BranchSafety {
+    use crate::nonlinear::{MotionState, NonlinearResult};
+    let mut paths: Vec<(String, &NonlinearResult)> = Vec::new();
+    match &analysis.search {
+        Some(search) => {
+            for (k, b) in search.branches.iter().enumerate() {
+                paths.push((format!("branch {k}"), &b.path));
+            }
+        }
+        None => paths.push(("path".to_string(), &analysis.path)),
+    }
+    for (k, d) in analysis.descents.iter().enumerate() {
+        paths.push((format!("descent {}", k + 1), &d.path));
+    }
+    let mut out = BranchSafety::default();
+    for (name, path) in paths {
+        let mut points: Vec<_> = path
+            .bifurcation
+            .iter()
+            .filter(|p| p.state == MotionState::LimitCycle && p.final_state.len() == Car::STATES)
+            .collect();
+        points.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
+        for p in points {
+            match cycle_forces(car, p.parameter, &p.final_state, settings) {
+                Ok(forces) => out.cycles.push(AssessedCycle {
+                    path: name.clone(),
+                    amplitude: p.amplitudes.first().copied().unwrap_or(0.0),
+                    forces,
+                }),
+                Err(e) => out.failed.push((name.clone(), p.parameter, e.to_string())),
+            }
+        }
+    }
+    out
+}

@@ -18,7 +18,10 @@
 //!   where `roll` is the wheelset roll angle, positive lifting the left side.
 
 pub use conical::ConicalContact;
-pub use conicity::{ConicityCurve, conicity_curve, equivalent_conicity};
+pub use conicity::{
+    ConicityCurve, PAIR_CONICITY_AMPLITUDE, PAIR_CONICITY_STEP, conicity_curve,
+    equivalent_conicity, pair_conicity,
+};
 pub use creep::{ContactEllipse, KalkerShe};
 pub use geometry::ContactSolver;
 pub use hertz::{HertzShape, hertz_shape};

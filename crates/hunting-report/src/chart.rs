@@ -7,6 +7,7 @@
 //! every branch of one situation) share a colour and only one of them names it in the legend.
 
 pub(crate) mod bar;
+pub(crate) mod stability;
 pub(crate) mod style;
 
 use std::path::{Path, PathBuf};

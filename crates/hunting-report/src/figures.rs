@@ -5,6 +5,7 @@ use std::path::Path;
 use crate::ReportError;
 use crate::analysis::Analysis;
 use crate::chart::bar::{BarChart, write_bar_chart};
+use crate::chart::stability::{StabilityChart, write_stability_chart};
 use crate::chart::{
     GroupedLineChart, GroupedSeries, LineChart, Series, SeriesStyle, write_grouped_line_chart,
     write_line_chart,
@@ -95,6 +96,7 @@ pub fn draw_all(
     let d = &results.design;
     let mut figs = Vec::new();
     let categories: Vec<String> = (1..=d.factors.len()).map(|i| format!("{i}")).collect();
+    figs.extend(main_effects_figure(results, analysis, dir)?);
 
     for a in &d.analyses {
         let word = analysis_word(a.as_str());
@@ -201,6 +203,8 @@ pub fn draw_all(
         )?);
     }
 
+    figs.extend(stability_figures(results, dir)?);
+    figs.extend(sobol_figures(results, dir)?);
     if let Some(case) = root_locus_case(results) {
         figs.extend(linear_detail_figures(results, case, dir)?);
     }
@@ -212,6 +216,135 @@ pub fn draw_all(
         }
     }
     Ok(figs)
+}
+
+/// Factors in the first screen's main-effects picture: the three with the largest range.
+const MAIN_EFFECT_FACTORS: usize = 3;
+
+/// The first screen's picture (issue 29): the level means of the dominant factors of the
+/// design's first analysis in its first situation, one line per factor, so that the strongest
+/// effects are seen before any table is read. None for a sampling design (its "levels" are
+/// sampled values, not levels).
+fn main_effects_figure(
+    results: &Results,
+    analysis: &Analysis,
+    dir: &Path,
+) -> Result<Option<Figure>, ReportError> {
+    let d = &results.design;
+    if d.sampling.is_some() {
+        return Ok(None);
+    }
+    let (Some(a), Some(s)) = (d.analyses.first(), d.situations.first()) else {
+        return Ok(None);
+    };
+    let Some(r) = analysis.response(a.as_str(), &s.name) else {
+        return Ok(None);
+    };
+    let mut ranked: Vec<_> = r.factors.iter().filter(|f| f.rank.is_some()).collect();
+    ranked.sort_by_key(|f| f.rank);
+    let series = ranked
+        .iter()
+        .take(MAIN_EFFECT_FACTORS)
+        .map(|f| Series {
+            label: format!(
+                "{} {} (R = {:.0} km/h)",
+                f.factor + 1,
+                d.factors[f.factor].label,
+                f.range.unwrap_or(f64::NAN)
+            ),
+            points: f
+                .means
+                .iter()
+                .filter_map(|m| Some((m.level as f64, m.mean?)))
+                .collect(),
+            style: SeriesStyle::LineAndPoints,
+        })
+        .collect();
+    let word = analysis_word(a.as_str());
+    let title = format!(
+        "Main effects of the dominant factors: average {word} critical speed by level, situation {} ({})",
+        s.name, s.label
+    );
+    let chart = LineChart {
+        title: format!("Dominant factors, {word}, situation {}", s.name),
+        x_label: "Level".into(),
+        y_label: format!("Average {word} critical speed (km/h)"),
+        series,
+        vertical_markers: vec![],
+    };
+    emit(dir, "main-effects", "main-effects", &title, |p| {
+        write_line_chart(&chart, p)
+    })
+    .map(Some)
+}
+
+/// The stability chart of each situation whose cases span enough conicities
+/// (`stability::MIN_DISTINCT_CONICITIES`); none for a design of suspension factors alone.
+fn stability_figures(results: &Results, dir: &Path) -> Result<Vec<Figure>, ReportError> {
+    let mut out = Vec::new();
+    for s in &results.design.situations {
+        let points = crate::stability::stability_points(results, &s.name);
+        if points.distinct_conicities() < crate::stability::MIN_DISTINCT_CONICITIES {
+            continue;
+        }
+        let title = format!(
+            "Stability chart, situation {} ({}): critical speed against equivalent conicity",
+            s.name, s.label
+        );
+        let chart = StabilityChart {
+            title: format!("Critical speed vs conicity, situation {}", s.name),
+            points: points.points,
+            approval: results.design.approval.clone(),
+        };
+        out.push(emit(
+            dir,
+            "stability-chart",
+            &format!("stability-chart-{}", s.name),
+            &title,
+            |p| write_stability_chart(&chart, p),
+        )?);
+    }
+    Ok(out)
+}
+
+/// Sobol' indices per factor of each response of a Sobol' design: S_i and S_Ti side by side
+/// (their intervals are in the section's table).
+fn sobol_figures(results: &Results, dir: &Path) -> Result<Vec<Figure>, ReportError> {
+    let d = &results.design;
+    let categories: Vec<String> = (1..=d.factors.len()).map(|i| format!("{i}")).collect();
+    let mut out = Vec::new();
+    for r in crate::sensitivity::sobol_responses(results) {
+        let Ok(ix) = &r.indices else { continue };
+        let title = format!(
+            "Sobol' indices of the {} critical speed, situation {}",
+            r.analysis.as_str(),
+            r.situation
+        );
+        let bar = BarChart {
+            title: title.clone(),
+            x_label: "Factor".into(),
+            y_label: "Share of the variance (-)".into(),
+            categories: categories.clone(),
+            groups: vec![
+                (
+                    "first order S_i".into(),
+                    ix.first.iter().map(|e| Some(e.value.max(0.0))).collect(),
+                ),
+                (
+                    "total S_Ti".into(),
+                    ix.total.iter().map(|e| Some(e.value.max(0.0))).collect(),
+                ),
+            ],
+        };
+        out.push(emit(
+            dir,
+            "sobol",
+            &format!("sobol-{}-{}", r.analysis.as_str(), r.situation),
+            &title,
+            |p| write_bar_chart(&bar, p),
+        )?);
+    }
+    Ok(out)
 }
 
 /// The short label of a situation (its crosswind), e.g. "no aerodynamic load".

@@ -62,6 +62,8 @@ fn page(results: &Results, analysis: &Analysis, findings: &Findings, figures: &[
         &d.title
     };
     let situations: Vec<&str> = d.situations.iter().map(|s| s.name.as_str()).collect();
+    let has_stability = figures.iter().any(|f| f.group == STABILITY_GROUP);
+    let has_sobol = d.sampling.as_ref().is_some_and(|s| s.method == "sobol");
     html! {
         (DOCTYPE)
         html lang="en" {
@@ -81,8 +83,13 @@ fn page(results: &Results, analysis: &Analysis, findings: &Findings, figures: &[
                 div #load-check {}
                 nav {
                     @for (id, name) in NAV { a href={ "#" (id) } { (name) } }
+                    @if has_stability { a href="#stability" { "Stability chart" } }
+                    @if has_sobol { a href="#sobol" { "Sobol' indices" } }
                 }
-                (findings::section(results, analysis, findings))
+                (charts::sobol_lead(results))
+                (findings::section(results, analysis, findings, figures))
+                @if has_stability { (charts::stability_section(results, figures)) }
+                @if has_sobol { (charts::sobol_section(results, figures)) }
                 (design::section(results))
                 (runs::results_section(results))
                 (runs::methods_section(results))
@@ -99,6 +106,9 @@ fn page(results: &Results, analysis: &Analysis, findings: &Findings, figures: &[
         }
     }
 }
+
+/// The figure group of the stability chart (`figures::stability_figures`).
+pub(crate) const STABILITY_GROUP: &str = "stability-chart";
 
 const NAV: [(&str, &str); 12] = [
     ("findings", "Findings"),

@@ -25,6 +25,8 @@ pub mod figures;
 pub mod findings;
 pub mod html;
 pub mod results;
+pub mod sensitivity;
+pub mod stability;
 pub mod table;
 
 use std::path::{Path, PathBuf};

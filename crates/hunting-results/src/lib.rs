@@ -21,6 +21,10 @@
 //! a newer one refuses it with [`ResultsError::NewerFormat`], one meeting an older one reads it
 //! (the fields kept their names) and says so ([`Journal::older_format`]).
 
+pub use approval::{
+    Approval, TEST_SPEED_FACTOR, TSI_CONICITY_SOURCE, TSI_MAX_DESIGN_CONICITY_FROM_MEMORY,
+    max_design_conicity,
+};
 pub use confirm::{
     CONFIRM_CASE, CONFIRM_JOURNAL, CONFIRM_PLAN, ConfirmPlan, ConfirmSkipped, ConfirmTarget, Goal,
     Prediction, SIGNAL_NOISE, SignalNoiseTarget, additive_prediction, confirm_job_id,
@@ -35,18 +39,19 @@ pub use journal::{Journal, read_journal};
 pub use linear::{LinearOutcome, LinearRecord};
 pub use manifest::{JobCounts, Manifest};
 pub use nonlinear::{
-    AdoptedBranch, CheckRun, CrossCheckRecord, DescentRecord, FoldBoundsRecord, NonlinearMethod,
-    NonlinearOutcome, NonlinearRecord, SearchBranch, SearchSummary, ShootingCandidateRecord,
-    ShootingSummary,
+    AdoptedBranch, CheckRun, CrossCheckRecord, CycleSafety, DescentRecord, FoldBoundsRecord,
+    NonlinearMethod, NonlinearOutcome, NonlinearRecord, SearchBranch, SearchSummary,
+    ShootingCandidateRecord, ShootingSummary,
 };
 pub use record::{
     Analysis, FailureKind, JobFailure, JobMeta, JobOutput, JobRecord, JobResult, JobStatus,
     LineError, Response,
 };
-pub use resolved::{ArraySpec, Case, Factor, RESOLVED_DESIGN, ResolvedDesign, Situation};
+pub use resolved::{ArraySpec, Case, Factor, RESOLVED_DESIGN, ResolvedDesign, Sampling, Situation};
 pub use table::{TableLayout, results_table, speed_column};
 pub use write::{write_frame_atomic, write_json_atomic, write_table_atomic, write_text_atomic};
 
+pub mod approval;
 pub mod confirm;
 pub mod detail;
 mod error;

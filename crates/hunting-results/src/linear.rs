@@ -56,6 +56,10 @@ pub struct LinearRecord {
     /// Largest real part of the eigenvalues at the limit when stable to it, 1/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_real_part_at_limit: Option<f64>,
+    /// EN 15302 equivalent conicity of the case's wheel/rail pair at 3 mm amplitude, - (the
+    /// stability chart's abscissa; absent for a car without profile contact geometry).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub equivalent_conicity: Option<f64>,
 }
 
 impl LinearRecord {
@@ -72,6 +76,7 @@ impl LinearRecord {
             participation: Vec::new(),
             kinematic: None,
             max_real_part_at_limit: None,
+            equivalent_conicity: None,
         }
     }
 

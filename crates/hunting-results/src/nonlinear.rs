@@ -115,8 +115,42 @@ pub struct NonlinearRecord {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bounds: Option<FoldBoundsRecord>,
     /// When unresolved: `[lowest speed at which a cross-check kept its cycle, fold]`, km/h.
+    /// The first is `null` when no cross-check run kept its cycle (the run above the fold
+    /// decayed); the second, the fold, is always a number.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub unresolved_kmh: Option<[f64; 2]>,
+    pub unresolved_kmh: Option<[Option<f64>; 2]>,
+    /// EN 15302 equivalent conicity of the case's wheel/rail pair at 3 mm amplitude, - (the
+    /// stability chart's abscissa; absent for a car without profile contact geometry).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub equivalent_conicity: Option<f64>,
+    /// The guiding forces of every stable cycle found, against EN 14363's limits (absent for a
+    /// car whose wheel forces are not modelled, the Cooperrider car).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cycle_safety: Option<CycleSafety>,
+}
+
+/// The safety of the stable cycles of one nonlinear job: ΣY and bogie-frame acceleration rms
+/// on each cycle (band-passed at its frequency ± 2 Hz, on perfect track) against the EN 14363
+/// limits, summarised as the lowest speed at which a cycle exceeds them.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CycleSafety {
+    /// Stable cycles assessed (every branch, every descent).
+    pub cycles: usize,
+    /// Cycles whose forces could not be computed.
+    #[serde(default)]
+    pub failed: usize,
+    /// The (ΣY)rms limit of the car, kN.
+    pub sum_y_limit_kn: f64,
+    /// Lowest speed at which a stable cycle's ΣY rms exceeds the limit, km/h; `null`: no
+    /// cycle found does.
+    pub sum_y_exceeded_kmh: Option<f64>,
+    /// The largest ΣY ratio over the cycles and the speed of its cycle, km/h.
+    pub max_sum_y_ratio: Option<f64>,
+    pub max_sum_y_ratio_kmh: Option<f64>,
+    /// Lowest speed at which a stable cycle's frame acceleration exceeds its limit, km/h.
+    pub frame_exceeded_kmh: Option<f64>,
+    /// The largest frame-acceleration ratio over the cycles.
+    pub max_frame_ratio: Option<f64>,
 }
 
 /// One descent below a disagreeing cross-check.
@@ -180,6 +214,8 @@ impl NonlinearRecord {
             descents: Vec::new(),
             bounds: None,
             unresolved_kmh: None,
+            equivalent_conicity: None,
+            cycle_safety: None,
         }
     }
 }

@@ -40,6 +40,28 @@ pub struct ResolvedDesign {
     /// Worker threads.
     #[serde(default)]
     pub threads: Option<usize>,
+    /// The vehicle's approval, when the design draws a stability chart against it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub approval: Option<crate::Approval>,
+    /// The sampling scheme of a sampling design (absent for an orthogonal array, whose
+    /// `array` says it all).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampling: Option<Sampling>,
+}
+
+/// A sampling design's scheme as the report needs it to read the responses back: for
+/// `sobol`, case c is row c − 1 of Saltelli's layout of `factors.len()` factors and `n` base
+/// rows (blocks A, B, AB_1 … AB_k of `n` cases each).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sampling {
+    /// `sobol`, `lhs` or `full-factorial`.
+    pub method: String,
+    /// Base rows N (`sobol`) or points (`lhs`); absent for the full factorial.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub n: Option<usize>,
+    /// The scheme's seed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
 }
 
 /// The orthogonal array a design uses.

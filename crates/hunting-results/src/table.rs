@@ -45,6 +45,10 @@ pub fn results_table<'a>(
     let mut outcome: Vec<Vec<Option<&str>>> = vec![Vec::new(); n_an];
     let mut method: Vec<Vec<Option<&str>>> = vec![Vec::new(); n_an];
     let mut status: Vec<Vec<&str>> = vec![Vec::new(); n_an];
+    // The nonlinear jobs' cycle safety (issue 28): the lowest speed at which a stable cycle
+    // exceeds the ΣY limit, and the largest ΣY ratio of any cycle.
+    let mut exceeded: Vec<Option<f64>> = Vec::new();
+    let mut max_ratio: Vec<Option<f64>> = Vec::new();
     for (c, case_levels) in &layout.cases {
         for s in &layout.situations {
             case.push(*c as u32);
@@ -64,6 +68,17 @@ pub fn results_table<'a>(
                         .and_then(|r| r.method()),
                 );
                 status[a].push(response.status());
+                if analysis == Analysis::Nonlinear {
+                    let safety =
+                        record.filter(|_| response.status() == "ok").and_then(|r| {
+                            match &r.result {
+                                Some(crate::JobResult::Nonlinear(n)) => n.cycle_safety.as_ref(),
+                                _ => None,
+                            }
+                        });
+                    exceeded.push(safety.and_then(|s| s.sum_y_exceeded_kmh));
+                    max_ratio.push(safety.and_then(|s| s.max_sum_y_ratio));
+                }
             }
         }
     }
@@ -93,6 +108,16 @@ pub fn results_table<'a>(
             format!("{prefix}_status").into(),
             std::mem::take(&mut status[a]),
         ));
+        if analysis == Analysis::Nonlinear {
+            columns.push(Column::new(
+                "nonlinear_sum_y_exceeded_kmh".into(),
+                std::mem::take(&mut exceeded),
+            ));
+            columns.push(Column::new(
+                "nonlinear_max_sum_y_ratio".into(),
+                std::mem::take(&mut max_ratio),
+            ));
+        }
     }
     DataFrame::new(height, columns)
 }
@@ -124,12 +149,23 @@ mod tests {
             Analysis::Linear,
             JobResult::Linear(LinearRecord::critical(310.0, 1600.0)),
         );
+        let mut nonlinear = NonlinearRecord::critical(250.0, NonlinearMethod::Shooting);
+        nonlinear.cycle_safety = Some(crate::CycleSafety {
+            cycles: 3,
+            failed: 0,
+            sum_y_limit_kn: 25.6,
+            sum_y_exceeded_kmh: Some(420.0),
+            max_sum_y_ratio: Some(1.3),
+            max_sum_y_ratio_kmh: Some(480.0),
+            frame_exceeded_kmh: None,
+            max_frame_ratio: Some(0.4),
+        });
         let nl = JobRecord::ok(
             "c1-A-nonlinear",
             1,
             "A",
             Analysis::Nonlinear,
-            JobResult::Nonlinear(NonlinearRecord::critical(250.0, NonlinearMethod::Shooting)),
+            JobResult::Nonlinear(nonlinear),
         );
         let mut failed = JobRecord::ok(
             "c2-A-linear",
@@ -155,5 +191,18 @@ mod tests {
         assert_eq!(nst.get(1), Some("missing"));
         let m = df.column("nonlinear_method").unwrap().str().unwrap();
         assert_eq!(m.get(0), Some("shooting"));
+        // The cycles' safety of an ok nonlinear job; nothing for a missing one.
+        let ex = df
+            .column("nonlinear_sum_y_exceeded_kmh")
+            .unwrap()
+            .f64()
+            .unwrap();
+        assert_eq!((ex.get(0), ex.get(1)), (Some(420.0), None));
+        let ratio = df
+            .column("nonlinear_max_sum_y_ratio")
+            .unwrap()
+            .f64()
+            .unwrap();
+        assert_eq!((ratio.get(0), ratio.get(1)), (Some(1.3), None));
     }
 }

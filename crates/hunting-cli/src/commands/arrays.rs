@@ -38,20 +38,27 @@ pub fn show(out: &mut impl Write, name: &str, design: Option<&Path>) -> anyhow::
     let (array, labels) = match design {
         Some(path) => {
             let design = Design::from_file(path, &Registry).context("invalid design")?;
+            let Some(array) = design.array().cloned() else {
+                anyhow::bail!(
+                    "design {} has no orthogonal array: it draws its cases by {}",
+                    path.display(),
+                    design.scheme
+                );
+            };
             if !name.eq_ignore_ascii_case("auto")
-                && orthogonal_array::standard(name)?.name() != design.array.name()
+                && orthogonal_array::standard(name)?.name() != array.name()
             {
                 anyhow::bail!(
                     "design {} uses array {}, not {name}",
                     path.display(),
-                    design.array.name()
+                    array.name()
                 );
             }
-            let mut labels = vec![None; design.array.columns()];
+            let mut labels = vec![None; array.columns()];
             for f in &design.factors {
                 labels[f.column - 1] = Some(f.name.clone());
             }
-            (design.array, labels)
+            (array, labels)
         }
         None => {
             let array =

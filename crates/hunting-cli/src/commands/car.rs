@@ -173,6 +173,32 @@ pub fn vehicle_show(
             e.source
         )?;
     }
+    // The crosswind situations' coefficients (seed Eq. (10)), with what the table is.
+    let table = hunting_dynamics::AeroTable::illustrative();
+    writeln!(
+        out,
+        "\naerodynamic coefficients of the crosswind situations: {}",
+        table.label()
+    )?;
+    writeln!(
+        out,
+        "{:>8} {:>7} {:>7} {:>7} {:>7} {:>7} {:>7}",
+        "β/deg", "C_D", "C_C", "C_L", "C_Mx", "C_My", "C_Mz"
+    )?;
+    for &beta in table.yaw_angles() {
+        let c = table.at(beta);
+        writeln!(
+            out,
+            "{:>8.1} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3} {:>7.3}",
+            beta.to_degrees(),
+            c.drag,
+            c.side,
+            c.lift,
+            c.roll,
+            c.pitch,
+            c.yaw
+        )?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -570,14 +596,22 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
         write_branch_safety(out, crh2, &analysis)?;
     }
     if let Resolution::Unresolved { fold, lowest_cycle } = analysis.resolution() {
-        writeln!(
-            out,
-            "UNRESOLVED: the fold at {:.1} km/h and a cycle kept at {:.1} km/h disagree after \
-             {} descents; the lower speed is reported",
-            fold / KMH,
-            lowest_cycle / KMH,
-            analysis.descents.len()
-        )?;
+        match lowest_cycle {
+            Some(lowest_cycle) => writeln!(
+                out,
+                "UNRESOLVED: the fold at {:.1} km/h and a cycle kept at {:.1} km/h disagree \
+                 after {} descents; the lower speed is reported",
+                fold / KMH,
+                lowest_cycle / KMH,
+                analysis.descents.len()
+            )?,
+            None => writeln!(
+                out,
+                "UNRESOLVED: the cycle at the fold {:.1} km/h decayed in the cross-check run \
+                 above it; the fold is reported",
+                fold / KMH
+            )?,
+        }
     }
     let dir = args.out_dir()?;
     let mut pts: Vec<_> = r.bifurcation.iter().collect();
@@ -895,31 +929,21 @@ fn write_branch_safety(
     car: &Car,
     analysis: &hunting_dynamics::nonlinear::NonlinearAnalysis,
 ) -> anyhow::Result<()> {
-    use hunting_dynamics::assessment::{AssessmentSettings, cycle_forces};
-    let settings = AssessmentSettings::default();
-    let mut paths: Vec<(String, &hunting_dynamics::nonlinear::NonlinearResult)> = Vec::new();
-    match &analysis.search {
-        Some(search) => {
-            for (k, b) in search.branches.iter().enumerate() {
-                paths.push((format!("branch {k}"), &b.path));
-            }
-        }
-        None => paths.push(("path".to_string(), &analysis.path)),
-    }
-    for (k, d) in analysis.descents.iter().enumerate() {
-        paths.push((format!("descent {}", k + 1), &d.path));
-    }
+    use hunting_dynamics::assessment::{AssessedCycle, AssessmentSettings, branch_safety};
+    let safety = branch_safety(car, analysis, &AssessmentSettings::default());
     writeln!(
         out,
         "safety of the stable cycles (on perfect track, band-passed at the cycle's frequency ± 2 Hz; \
          per branch its lowest cycle and its largest ΣY ratio):"
     )?;
-    let line = |name: &str, f: &hunting_dynamics::assessment::CycleForces, amplitude: f64| {
+    let line = |c: &AssessedCycle| {
+        let f = &c.forces;
         format!(
-            "  {name} at {:>6.1} km/h: amplitude {:.2} mm, {:.2} Hz; ΣY rms {:>6.2} kN of {:.2} \
+            "  {} at {:>6.1} km/h: amplitude {:.2} mm, {:.2} Hz; ΣY rms {:>6.2} kN of {:.2} \
              (ratio {:.3}); ÿ+ rms {:.2} m/s² of {:.2} (ratio {:.3}); Y/Q max {:.2}; flange {}",
+            c.path,
             f.speed / KMH,
-            amplitude * 1e3,
+            c.amplitude * 1e3,
             f.frequency,
             f.sum_y_rms * 1e-3,
             f.sum_y_limit * 1e-3,
@@ -931,68 +955,56 @@ fn write_branch_safety(
             if f.flange_contact { "yes" } else { "no" }
         )
     };
-    let mut first_sum_y: Option<(f64, String)> = None;
-    let mut first_frame: Option<(f64, String)> = None;
-    let mut worst: Option<(f64, f64, String)> = None;
-    let mut count = 0;
-    for (name, path) in paths {
-        let mut points: Vec<_> = path
-            .bifurcation
-            .iter()
-            .filter(|p| p.state == MotionState::LimitCycle && p.final_state.len() == Car::STATES)
-            .collect();
-        points.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
-        let mut assessed = Vec::new();
-        for p in points {
-            match cycle_forces(car, p.parameter, &p.final_state, &settings) {
-                Ok(f) => assessed.push((f, p.amplitudes.first().copied().unwrap_or(0.0))),
-                Err(e) => writeln!(out, "  {name} at {:.1} km/h: {e}", p.parameter / KMH)?,
-            }
-        }
-        count += assessed.len();
-        for (f, _) in &assessed {
-            let v = f.speed;
-            if f.sum_y_ratio > 1.0 && first_sum_y.as_ref().is_none_or(|(w, _)| v < *w) {
-                first_sum_y = Some((v, name.clone()));
-            }
-            if f.frame_ratio > 1.0 && first_frame.as_ref().is_none_or(|(w, _)| v < *w) {
-                first_frame = Some((v, name.clone()));
-            }
-            if worst.as_ref().is_none_or(|(r, _, _)| f.sum_y_ratio > *r) {
-                worst = Some((f.sum_y_ratio, v, name.clone()));
-            }
-        }
-        let largest = assessed
+    for (path, speed, e) in &safety.failed {
+        writeln!(out, "  {path} at {:.1} km/h: {e}", speed / KMH)?;
+    }
+    // Per path (they are grouped, each by rising speed): its lowest cycle and its largest ratio.
+    let mut start = 0;
+    while start < safety.cycles.len() {
+        let path = &safety.cycles[start].path;
+        let end = start
+            + safety.cycles[start..]
+                .iter()
+                .take_while(|c| &c.path == path)
+                .count();
+        let group = &safety.cycles[start..end];
+        let largest = group
             .iter()
             .enumerate()
-            .max_by(|a, b| a.1.0.sum_y_ratio.total_cmp(&b.1.0.sum_y_ratio))
+            .max_by(|a, b| a.1.forces.sum_y_ratio.total_cmp(&b.1.forces.sum_y_ratio))
             .map(|(k, _)| k);
-        for (k, (f, amplitude)) in assessed.iter().enumerate() {
+        for (k, c) in group.iter().enumerate() {
             if k == 0 || Some(k) == largest {
-                writeln!(out, "{}", line(&name, f, *amplitude))?;
+                writeln!(out, "{}", line(c))?;
             }
         }
+        start = end;
     }
-    match (first_sum_y, worst) {
-        (Some((v, name)), _) => writeln!(
+    match (safety.first_sum_y_exceeded(), safety.largest_sum_y()) {
+        (Some(c), _) => writeln!(
             out,
-            "lowest speed at which a stable cycle exceeds the ΣY limit: {:.1} km/h ({name})",
-            v / KMH
+            "lowest speed at which a stable cycle exceeds the ΣY limit: {:.1} km/h ({})",
+            c.forces.speed / KMH,
+            c.path
         )?,
-        (None, Some((r, v, name))) => writeln!(
+        (None, Some(c)) => writeln!(
             out,
-            "no stable cycle found exceeds the ΣY limit ({count} cycles; the largest ratio {r:.3} \
-             at {:.1} km/h, {name})",
-            v / KMH
+            "no stable cycle found exceeds the ΣY limit ({} cycles; the largest ratio {:.3} \
+             at {:.1} km/h, {})",
+            safety.cycles.len(),
+            c.forces.sum_y_ratio,
+            c.forces.speed / KMH,
+            c.path
         )?,
         (None, None) => writeln!(out, "no stable cycle to assess")?,
     }
-    if let Some((v, name)) = first_frame {
+    if let Some(c) = safety.first_frame_exceeded() {
         writeln!(
             out,
             "lowest speed at which a stable cycle exceeds the frame-acceleration limit: {:.1} km/h \
-             ({name})",
-            v / KMH
+             ({})",
+            c.forces.speed / KMH,
+            c.path
         )?;
     }
     Ok(())
@@ -1005,17 +1017,11 @@ fn pair_conicity(built: &BuiltCar) -> Option<String> {
         return None;
     };
     let wr = &car.params().wheel_rail;
-    let geometry = car.geometry();
-    let (lo, hi) = geometry.lateral_range().unwrap_or((-0.010, 0.010));
-    let n = 2001;
-    let y: Vec<f64> = (0..n)
-        .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
-        .collect();
-    let delta_r: Vec<f64> = y
-        .iter()
-        .map(|&v| geometry.at(v).rolling_radius_difference())
-        .collect();
-    let conicity = hunting_dynamics::contact::equivalent_conicity(&y, &delta_r, 3e-3).ok()?;
+    let conicity = hunting_dynamics::contact::pair_conicity(
+        car.geometry().as_ref(),
+        hunting_dynamics::contact::PAIR_CONICITY_AMPLITUDE,
+    )
+    .ok()?;
     Some(format!(
         "wheel/rail: {} on {} 1:{:.0}, gauge {:.1} mm, flange back {:.1} mm: equivalent conicity \
          {conicity:.3} at 3 mm (EN 15302)",

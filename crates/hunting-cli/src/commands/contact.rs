@@ -56,8 +56,12 @@ pub fn contact(out: &mut impl Write, args: &ContactArgs) -> anyhow::Result<ExitC
     let table = ContactTable::build(&wheel, &rail, &track)
         .with_context(|| format!("contact table of {} on {}", args.wheel, args.rail))?;
     let amplitudes: Vec<f64> = (1..=14).map(|k| 0.5e-3 * k as f64).collect();
-    let report =
-        contact_report(&table, 0.05e-3, &amplitudes).context("sampling the contact table")?;
+    let report = contact_report(
+        &table,
+        hunting_dynamics::contact::PAIR_CONICITY_STEP,
+        &amplitudes,
+    )
+    .context("sampling the contact table")?;
 
     if args.json {
         let record = ContactRecord {

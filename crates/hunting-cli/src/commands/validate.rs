@@ -22,12 +22,8 @@ pub fn validate(out: &mut impl Write, file: &Path) -> anyhow::Result<ExitCode> {
 pub fn summarise(out: &mut impl Write, file: &Path, design: &Design) -> anyhow::Result<()> {
     let jobs = design.cases.len() * design.situations.len() * design.analyses.len();
     writeln!(out, "{}: valid design `{}`", file.display(), design.name)?;
-    writeln!(
-        out,
-        "  array {}, {} cases",
-        design.array.name(),
-        design.cases.len()
-    )?;
+    // `array L9(3^4)` or the sampling method (`hunting_design::Scheme`'s Display).
+    writeln!(out, "  {}, {} cases", design.scheme, design.cases.len())?;
     for f in &design.factors {
         writeln!(
             out,

@@ -42,7 +42,7 @@ const TABLE1: [(&str, f64, f64); 8] = [
 #[test]
 fn l49_design_is_the_seed_study() {
     let design = Design::from_file(&root().join("designs/l49.json"), &Registry).unwrap();
-    assert_eq!(design.array.name(), "L49(7^8)");
+    assert_eq!(design.array().map(|a| a.name()), Some("L49(7^8)"));
     for (f, (parameter, first, last)) in design.factors.iter().zip(TABLE1) {
         assert_eq!(f.parameter, parameter);
         assert_eq!(f.levels.len(), 7);
@@ -75,6 +75,6 @@ fn l49_design_is_the_seed_study() {
 #[test]
 fn smoke_design_is_valid_and_small() {
     let design = Design::from_file(&root().join("designs/smoke.json"), &Registry).unwrap();
-    assert_eq!(design.array.name(), "L9(3^4)");
+    assert_eq!(design.array().map(|a| a.name()), Some("L9(3^4)"));
     assert!(design.cases.len() * design.situations.len() * design.analyses.len() <= 36);
 }

@@ -7,5 +7,6 @@ mod cooperrider;
 mod designs;
 mod run;
 mod slurm;
+mod stability_chart;
 mod support;
 mod validate;

@@ -66,3 +66,28 @@ pub fn parse(
         &TestCatalog,
     )
 }
+
+/// A small Saltelli design: the small design's factors over ranges (one log-uniform), N = 16
+/// base rows, so (3 + 2)·16 = 80 cases.
+pub fn sobol_design() -> serde_json::Value {
+    serde_json::json!({
+        "name": "small-sobol",
+        "title": "test sampling design",
+        "sampling": { "method": "sobol", "n": 16, "seed": 7 },
+        "factors": [
+            { "name": "k1", "parameter": "primary.longitudinal_stiffness", "unit": "N/m",
+              "min": 1.0e7, "max": 1.4e7 },
+            { "name": "c4", "parameter": "yaw_damper.damping", "unit": "N·s/m",
+              "min": 1.0e5, "max": 1.0e6, "log": true },
+            { "name": "y0", "parameter": "track.lateral_offset", "unit": "m",
+              "min": -0.002, "max": 0.002 }
+        ],
+        "situations": [
+            { "name": "A", "crosswind_ms": null },
+            { "name": "B", "crosswind_ms": 5.4 }
+        ],
+        "analyses": ["linear", "nonlinear"],
+        "solver": { "tolerance": 1e-6 },
+        "threads": 2
+    })
+}

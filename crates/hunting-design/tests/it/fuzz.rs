@@ -10,7 +10,7 @@ use hunting_design::{Design, ParameterCatalog, ParameterMeta};
 use hunting_testkit::{arbitrary_text, fuzz_config, mutated_json};
 use proptest::prelude::*;
 
-use crate::common::{NAMES, small_design};
+use crate::common::{NAMES, small_design, sobol_design};
 
 /// Inputs per target in a plain `cargo test` (CI). Measured on the project's 2-core VM in the
 /// test profile, one thread: 10 000 inputs of all ten fuzz targets of the workspace take
@@ -20,14 +20,18 @@ const CI_CASES: u32 = 10_000;
 /// The file name errors must carry.
 const FILE: &str = "fuzz/design.json";
 
-/// The test catalogue and the `cooperrider.*` names the Cooperrider design sets, so that
-/// every design in `designs/` is valid and its mutations reach the deep checks.
+/// The test catalogue and the names the other designs in `designs/` set (`cooperrider.*`,
+/// `wheel_rail.*`), so that every design there is valid and its mutations reach the deep
+/// checks.
 struct FuzzCatalog;
 
 const COOPERRIDER: &[(&str, &str, bool)] = &[
     ("cooperrider.D6", "N·s/m", false),
     ("cooperrider.k6", "N/m", true),
     ("cooperrider.k4", "N/m", true),
+    // The wheel/rail names `designs/stability-chart.json` sets.
+    ("wheel_rail.rail_inclination", "rad", true),
+    ("wheel_rail.track_gauge", "m", true),
 ];
 
 impl ParameterCatalog for FuzzCatalog {
@@ -67,6 +71,16 @@ const DICTIONARY: &[&str] = &[
     "unit",
     "levels",
     "column",
+    "sampling",
+    "method",
+    "\"sobol\"",
+    "\"lhs\"",
+    "\"full-factorial\"",
+    "n",
+    "seed",
+    "min",
+    "max",
+    "log",
     "crosswind_ms",
     "\"linear\"",
     "\"nonlinear\"",
@@ -84,9 +98,18 @@ fn designs_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../designs")
 }
 
-/// The designs in `designs/` (each valid against [`FuzzCatalog`]) and the test suite's small one.
+/// The designs in `designs/` (each valid against [`FuzzCatalog`]), the test suite's small one,
+/// and its small sampling designs (`sobol`, `lhs`, `full-factorial`).
 fn seeds() -> Vec<serde_json::Value> {
-    let mut seeds = vec![small_design()];
+    let mut lhs = sobol_design();
+    lhs["sampling"] = serde_json::json!({ "method": "lhs", "n": 20, "seed": 3 });
+    let mut factorial = small_design();
+    factorial
+        .as_object_mut()
+        .expect("an object")
+        .remove("array");
+    factorial["sampling"] = serde_json::json!({ "method": "full-factorial" });
+    let mut seeds = vec![small_design(), sobol_design(), lhs, factorial];
     let mut files: Vec<PathBuf> = std::fs::read_dir(designs_dir())
         .expect("designs/ is readable")
         .map(|e| e.expect("designs/ entry").path())
@@ -124,8 +147,6 @@ fn check(text: &str) -> Result<(), TestCaseError> {
 }
 
 fn check_design(d: &Design) -> Result<(), TestCaseError> {
-    let levels = d.array.column_levels();
-    prop_assert_eq!(d.cases.len(), d.array.runs());
     prop_assert!(!d.factors.is_empty() && !d.situations.is_empty() && !d.analyses.is_empty());
     prop_assert!(d.threads >= 1);
     prop_assert!(
@@ -134,14 +155,38 @@ fn check_design(d: &Design) -> Result<(), TestCaseError> {
     );
     let columns: BTreeSet<usize> = d.factors.iter().map(|f| f.column).collect();
     prop_assert_eq!(columns.len(), d.factors.len(), "one factor per column");
+    match d.array() {
+        Some(array) => {
+            prop_assert_eq!(d.cases.len(), array.runs());
+            let unused = d.unused_columns();
+            prop_assert_eq!(unused.len() + d.factors.len(), array.columns());
+            for f in &d.factors {
+                prop_assert!((1..=array.columns()).contains(&f.column));
+                prop_assert_eq!(
+                    f.levels.len(),
+                    array.column_levels()[f.column - 1],
+                    "levels of {}",
+                    &f.name
+                );
+            }
+        }
+        None => {
+            prop_assert!(d.unused_columns().is_empty());
+            prop_assert!(d.cases.len() <= hunting_design::MAX_CASES);
+            for (i, f) in d.factors.iter().enumerate() {
+                prop_assert_eq!(f.column, i + 1);
+                if let Some(range) = f.range {
+                    prop_assert!(
+                        f.levels
+                            .iter()
+                            .all(|&v| range.min() <= v && v <= range.max())
+                    );
+                    prop_assert!(f.levels.windows(2).all(|w| w[0] < w[1]), "ascending");
+                }
+            }
+        }
+    }
     for f in &d.factors {
-        prop_assert!((1..=d.array.columns()).contains(&f.column));
-        prop_assert_eq!(
-            f.levels.len(),
-            levels[f.column - 1],
-            "levels of {}",
-            &f.name
-        );
         let meta = FuzzCatalog.lookup(&f.parameter);
         prop_assert!(meta.is_some(), "unknown parameter {}", &f.parameter);
         if meta.is_some_and(|m| m.positive) {
@@ -157,8 +202,6 @@ fn check_design(d: &Design) -> Result<(), TestCaseError> {
         let p = d.parameters(case);
         prop_assert!(p.values().all(|v| v.is_finite()));
     }
-    let unused = d.unused_columns();
-    prop_assert_eq!(unused.len() + d.factors.len(), d.array.columns());
     let _ = d.resolved_json();
     Ok(())
 }

@@ -349,7 +349,7 @@ fn table_has_one_row_per_case_and_situation_with_the_documented_columns() {
         rows.next().unwrap(),
         "case,situation,k1,c4,c6,linear_critical_speed_kmh,linear_outcome,linear_method,\
          linear_status,nonlinear_critical_speed_kmh,nonlinear_outcome,nonlinear_method,\
-         nonlinear_status"
+         nonlinear_status,nonlinear_sum_y_exceeded_kmh,nonlinear_max_sum_y_ratio"
     );
     let rows: Vec<Vec<&str>> = rows.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), 18);
@@ -369,7 +369,7 @@ fn table_has_one_row_per_case_and_situation_with_the_documented_columns() {
     use polars::prelude::SerReader;
     let df = polars::prelude::ParquetReader::new(file).finish().unwrap();
     assert_eq!(df.height(), 18);
-    assert_eq!(df.width(), 13);
+    assert_eq!(df.width(), 15);
     let speeds = df
         .column("linear_critical_speed_kmh")
         .unwrap()

@@ -20,7 +20,7 @@ fn message(value: &serde_json::Value) -> String {
 #[test]
 fn the_small_design_is_valid() {
     let d = parse(&small_design()).unwrap();
-    assert_eq!(d.array.name(), "L9(3^4)");
+    assert_eq!(d.array().map(|a| a.name()), Some("L9(3^4)"));
     assert_eq!(d.cases.len(), 9);
     assert_eq!(d.unused_columns(), vec![4]);
     assert_eq!(d.threads, 2);
@@ -164,8 +164,54 @@ fn automatic_array_and_explicit_columns() {
     d["array"] = json!("auto");
     d["factors"][0]["column"] = json!(4);
     let design = parse(&d).unwrap();
-    assert_eq!(design.array.name(), "L9(3^4)");
+    assert_eq!(design.array().map(|a| a.name()), Some("L9(3^4)"));
     let columns: Vec<usize> = design.factors.iter().map(|f| f.column).collect();
     assert_eq!(columns, vec![4, 1, 2]);
     assert_eq!(design.unused_columns(), vec![3]);
+}
+
+/// The approval: the TSI default range for the admissible speed (labelled from memory), a
+/// given range kept as given, and each bad figure named by its field.
+#[test]
+fn the_approval_resolves_its_conicity_range_and_names_bad_fields() {
+    let mut d = small_design();
+    d["approval"] = json!({ "max_speed_kmh": 250.0 });
+    let a = parse(&d).unwrap().approval.unwrap();
+    // TSI LOC&PAS 4.2.3.4.3 (from memory): 0.20 up to 280 km/h.
+    assert_eq!(a.conicity, [0.0, 0.20]);
+    assert!(
+        a.conicity_source.contains("from memory"),
+        "{}",
+        a.conicity_source
+    );
+    d["approval"] = json!({ "max_speed_kmh": 350.0, "conicity": [0.05, 0.4] });
+    let a = parse(&d).unwrap().approval.unwrap();
+    assert_eq!(
+        (a.conicity, a.conicity_source.as_str()),
+        ([0.05, 0.4], "design")
+    );
+    assert!(parse(&small_design()).unwrap().approval.is_none());
+
+    for (approval, field) in [
+        (json!({ "max_speed_kmh": -1.0 }), "approval.max_speed_kmh"),
+        (
+            json!({ "max_speed_kmh": 300.0, "conicity": [0.1, 1.5] }),
+            "approval.conicity[1]",
+        ),
+        (
+            json!({ "max_speed_kmh": 300.0, "conicity": [0.3, 0.1] }),
+            "approval.conicity[1]",
+        ),
+    ] {
+        let mut d = small_design();
+        d["approval"] = approval;
+        let m = message(&d);
+        assert!(m.contains(field), "{field}: {m}");
+    }
+    let mut d = small_design();
+    d["approval"] = json!({ "max_speed": 300.0 });
+    assert!(
+        message(&d).contains("max_speed"),
+        "an unknown field is refused"
+    );
 }

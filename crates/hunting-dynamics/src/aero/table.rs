@@ -76,6 +76,11 @@ impl AeroTable {
         &self.label
     }
 
+    /// The table's yaw angles, rad, ascending.
+    pub fn yaw_angles(&self) -> &[f64] {
+        &self.yaw_angles
+    }
+
     /// Validates a user table: at least two rows, first at 0°, strictly
     /// increasing angles up to 90°, finite values, and zero odd coefficients at 0°.
     pub fn from_spec(spec: &AeroTableSpec) -> Result<AeroTable, DynamicsError> {

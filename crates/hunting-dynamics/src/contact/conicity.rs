@@ -12,6 +12,7 @@
 //! end singularities, and a 4000-point midpoint rule in θ.
 
 use crate::DynamicsError;
+use crate::contact::ContactGeometry;
 
 /// An equivalent-conicity curve: tan γe at each amplitude.
 #[derive(Debug, Clone, PartialEq)]
@@ -125,6 +126,33 @@ pub fn conicity_curve(
         amplitude: amplitudes.to_vec(),
         conicity,
     })
+}
+
+/// Spacing of the Δr(y) samples behind [`pair_conicity`], m: the contact table's own node
+/// spacing (0.05 mm, `TableGrid`), so that the samples are the table's nodes and `hunting
+/// contact` (which samples at the same points) prints the same value.
+pub const PAIR_CONICITY_STEP: f64 = 0.05e-3;
+
+/// The amplitude at which a wheel/rail pair's equivalent conicity is quoted, m: 3 mm, the
+/// amplitude EN 15302 and the TSI use for a pair's design and in-service values.
+pub const PAIR_CONICITY_AMPLITUDE: f64 = 3e-3;
+
+/// EN 15302 equivalent conicity of the pair that `geometry` describes at `amplitude` (m), from
+/// Δr sampled every [`PAIR_CONICITY_STEP`] over the geometry's lateral range (±(amplitude +
+/// 10 mm) where it has none, e.g. a cone).
+pub fn pair_conicity(geometry: &dyn ContactGeometry, amplitude: f64) -> Result<f64, DynamicsError> {
+    let (lo, hi) = geometry
+        .lateral_range()
+        .unwrap_or((-(amplitude + 0.010), amplitude + 0.010));
+    let n = ((hi - lo) / PAIR_CONICITY_STEP).floor() as usize;
+    let y: Vec<f64> = (0..=n)
+        .map(|i| lo + i as f64 * PAIR_CONICITY_STEP)
+        .collect();
+    let delta_r: Vec<f64> = y
+        .iter()
+        .map(|&v| geometry.at(v).rolling_radius_difference())
+        .collect();
+    equivalent_conicity(&y, &delta_r, amplitude)
 }
 
 #[cfg(test)]

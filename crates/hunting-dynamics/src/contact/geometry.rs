@@ -24,6 +24,18 @@ use crate::contact::{WheelContact, WheelsetContact};
 const WHEEL_GRID: f64 = 1e-4;
 /// Spacing of the rail height table in the track frame, m.
 const RAIL_GRID: f64 = 1e-5;
+/// Smallest dY/du (track-lateral per profile coordinate) at which the rotated rail is sampled by
+/// inverting Y(u): 1/200, a face 0.29° from vertical, whose height slope dZ/dY = 200 is still
+/// well inside the Hermite table's reach. 60E1's steepest face, its 1:20 flank, stays above it
+/// at every inclination flatter than about 1:21 (at 1:30 dY/du = 0.017, at 1:40 0.025).
+const MIN_GRAPH_DY_DU: f64 = 5e-3;
+/// Profile-coordinate step of the polyline from which a folded rail's envelope is taken, m
+/// (1 µm: the chord's height error h²κ/8 is 1e-11 m at 60E1's R13 gauge corner).
+const ENVELOPE_STEP: f64 = 1e-6;
+/// Largest height slope |dZ/dY| kept in a folded rail's envelope table (the face at the fold
+/// is vertical, its slope unbounded); the limit of `MIN_GRAPH_DY_DU`, so both tables reach the
+/// same steepness.
+const MAX_ENVELOPE_SLOPE: f64 = 1.0 / MIN_GRAPH_DY_DU;
 
 /// The left rail as a function of track lateral coordinate: uniform samples for cubic Hermite lookup.
 #[derive(Debug, Clone)]
@@ -37,20 +49,8 @@ struct RailInTrack {
 
 impl RailInTrack {
     fn new(rail: &RailProfile, track: &TrackGeometry) -> Result<Self, DynamicsError> {
-        let alpha = track.rail_inclination - rail.built_in_cant;
-        let (ca, sa) = (alpha.cos(), alpha.sin());
-        let p = &rail.profile;
-        let (u_min, u_max) = p.domain();
-        // Rotated point (Y, Z) = R(α)(u, z): the left rail tilts its top toward the track centre (−y).
-        let rot = |u: f64| {
-            let q = p.eval(u);
-            (
-                u * ca - q.z * sa,
-                u * sa + q.z * ca,
-                ca - q.slope * sa,
-                sa + q.slope * ca,
-            )
-        };
+        let rot = rotated(rail, track.rail_inclination - rail.built_in_cant);
+        let (u_min, u_max) = rail.profile.domain();
         // Highest point: dZ/du = 0, scanned then bisected.
         let n = ((u_max - u_min) / 1e-5) as usize;
         let mut best = (f64::NEG_INFINITY, 0.0);
@@ -81,28 +81,56 @@ impl RailInTrack {
                 hi = mid;
             }
         }
-        let y_gauge_rot = rot(0.5 * (lo + hi)).0;
+        // EN 13848-1 measures the gauge at the innermost point of the head within the gauge
+        // measuring depth. Where the gauge face leans outward (every upright rail, and 60E1 at
+        // inclinations flatter than its own 1:20 flank) that is the point at the depth; where
+        // the face is vertical or overhangs (60E1 at 1:20 or steeper) it lies above it.
+        let mut y_gauge_rot = rot(0.5 * (lo + hi)).0;
+        let scan = ((u_top - u_min) / 1e-5).ceil() as usize;
+        for i in 0..=scan {
+            let u = u_min + (u_top - u_min) * i as f64 / scan.max(1) as f64;
+            let (yy, zz, _, _) = rot(u);
+            if zz >= target && yy < y_gauge_rot - 1e-9 {
+                y_gauge_rot = yy;
+            }
+        }
         let shift_y = 0.5 * track.gauge - y_gauge_rot;
         let shift_z = -z_top;
-        // Resample on a uniform track-y grid: invert Y(u) by Newton from the previous u.
-        let y_start = rot(u_min).0 + shift_y;
-        let y_end = rot(u_max).0 + shift_y;
-        let count = ((y_end - y_start) / RAIL_GRID) as usize;
-        let mut samples = Vec::with_capacity(count + 1);
-        let mut u = u_min;
-        for i in 0..=count {
-            let y = y_start + i as f64 * RAIL_GRID - shift_y;
-            for _ in 0..30 {
-                let (yy, _, dy, _) = rot(u);
-                let step = (yy - y) / dy;
-                u = (u - step).clamp(u_min, u_max);
-                if step.abs() < 1e-14 {
-                    break;
+        // The wheel sees the rail from above: its height in the track frame is the upper
+        // envelope of the rotated profile. Where that profile is a graph over Y (dY/du > 0
+        // throughout), the envelope is the profile, sampled by inverting Y(u); where a face is
+        // vertical or overhangs, Y(u) folds back and the envelope is taken over every branch.
+        let is_graph = (0..=n).all(|i| {
+            let u = u_min + (u_max - u_min) * i as f64 / n as f64;
+            rot(u).2 >= MIN_GRAPH_DY_DU
+        });
+        let (y_start, samples) = if is_graph {
+            let y_start = rot(u_min).0 + shift_y;
+            let y_end = rot(u_max).0 + shift_y;
+            let count = ((y_end - y_start) / RAIL_GRID) as usize;
+            let mut samples = Vec::with_capacity(count + 1);
+            let mut u = u_min;
+            for i in 0..=count {
+                let y = y_start + i as f64 * RAIL_GRID - shift_y;
+                for _ in 0..30 {
+                    let (yy, _, dy, _) = rot(u);
+                    let step = (yy - y) / dy;
+                    u = (u - step).clamp(u_min, u_max);
+                    if step.abs() < 1e-14 {
+                        break;
+                    }
                 }
+                let (_, z, dy, dz) = rot(u);
+                samples.push((z + shift_z, dz / dy, u));
             }
-            let (_, z, dy, dz) = rot(u);
-            samples.push((z + shift_z, dz / dy, u));
-        }
+            (y_start, samples)
+        } else {
+            let (y_lo, mut samples) = upper_envelope(&rot, u_min, u_max);
+            for sample in &mut samples {
+                sample.0 += shift_z;
+            }
+            (y_lo + shift_y, samples)
+        };
         Ok(Self {
             y0: y_start,
             samples,
@@ -150,6 +178,127 @@ impl RailInTrack {
         let t = x - i as f64;
         self.samples[i].2 + t * (self.samples[i + 1].2 - self.samples[i].2)
     }
+}
+
+/// The rail profile rotated by `alpha` (its inclination less its built-in cant): for a
+/// profile coordinate u, (Y, Z, dY/du, dZ/du) with (Y, Z) = R(α)(u, z(u)); the left rail tilts
+/// its top toward the track centre (−y).
+fn rotated(rail: &RailProfile, alpha: f64) -> impl Fn(f64) -> (f64, f64, f64, f64) + '_ {
+    let (ca, sa) = (alpha.cos(), alpha.sin());
+    move |u: f64| {
+        let q = rail.profile.eval(u);
+        (
+            u * ca - q.z * sa,
+            u * sa + q.z * ca,
+            ca - q.slope * sa,
+            sa + q.slope * ca,
+        )
+    }
+}
+
+/// The upper envelope of a rotated rail profile `rot(u) = (Y, Z, dY/du, dZ/du)` on the uniform
+/// grid Y = y_lo + i·RAIL_GRID: at each node the highest of the profile's points over it, with
+/// its height slope and profile coordinate. Returns y_lo (the profile's smallest Y) and the
+/// samples (Z, dZ/dY, u).
+///
+/// A 1 µm polyline gives each node its highest branch; Newton on Y(u) = Y within that chord
+/// makes the point exact where the face is not vertical. Slopes are limited to
+/// ±`MAX_ENVELOPE_SLOPE`, and in a monotone cell whose end slopes are much steeper than its
+/// chord (the foot of a vertical face) the cubic Hermite slopes are limited as Fritsch &
+/// Carlson (SIAM J. Numer. Anal. 17, 1980) prescribe, α² + β² ≤ 9, so that the table does
+/// not overshoot.
+fn upper_envelope(
+    rot: &dyn Fn(f64) -> (f64, f64, f64, f64),
+    u_min: f64,
+    u_max: f64,
+) -> (f64, Vec<(f64, f64, f64)>) {
+    let m = ((u_max - u_min) / ENVELOPE_STEP).ceil() as usize;
+    let points: Vec<(f64, f64, f64)> = (0..=m)
+        .map(|i| {
+            let u = u_min + (u_max - u_min) * i as f64 / m as f64;
+            let (y, z, _, _) = rot(u);
+            (y, z, u)
+        })
+        .collect();
+    let y_lo = points.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+    let y_hi = points.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let count = ((y_hi - y_lo) / RAIL_GRID) as usize;
+    // (height, u, chord's u at its ends) of the highest branch over each node.
+    let mut best: Vec<Option<(f64, f64, f64, f64)>> = vec![None; count + 1];
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let (lo, hi) = (a.0.min(b.0), a.0.max(b.0));
+        let first = ((lo - y_lo) / RAIL_GRID).ceil().max(0.0) as usize;
+        let last = (((hi - y_lo) / RAIL_GRID).floor() as usize).min(count);
+        for i in first..=last {
+            let y = y_lo + i as f64 * RAIL_GRID;
+            let t = if b.0 != a.0 {
+                ((y - a.0) / (b.0 - a.0)).clamp(0.0, 1.0)
+            } else {
+                0.5
+            };
+            let z = a.1 + t * (b.1 - a.1);
+            if best[i].is_none_or(|(bz, ..)| z > bz) {
+                best[i] = Some((z, a.2 + t * (b.2 - a.2), a.2, b.2));
+            }
+        }
+    }
+    // A node that no chord reached (only the last, by rounding) takes its neighbour's branch.
+    for i in 1..=count {
+        if best[i].is_none() {
+            best[i] = best[i - 1];
+        }
+    }
+    let mut samples: Vec<(f64, f64, f64)> = best
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let y = y_lo + i as f64 * RAIL_GRID;
+            let (z_chord, mut u, ua, ub) = b.unwrap_or((rot(u_min).1, u_min, u_min, u_min));
+            let (u_lo, u_hi) = (ua.min(ub), ua.max(ub));
+            for _ in 0..30 {
+                let (yy, _, dy, _) = rot(u);
+                if dy.abs() < MIN_GRAPH_DY_DU {
+                    break;
+                }
+                let step = (yy - y) / dy;
+                u = (u - step).clamp(u_lo, u_hi);
+                if step.abs() < 1e-14 {
+                    break;
+                }
+            }
+            let (_, z, dy, dz) = rot(u);
+            let slope = if dy.abs() >= MIN_GRAPH_DY_DU {
+                (dz / dy).clamp(-MAX_ENVELOPE_SLOPE, MAX_ENVELOPE_SLOPE)
+            } else {
+                MAX_ENVELOPE_SLOPE.copysign(dz * dy.signum())
+            };
+            // At a vertical face Newton stops; the chord's height is the envelope's there.
+            let z = if dy.abs() >= MIN_GRAPH_DY_DU {
+                z
+            } else {
+                z_chord
+            };
+            (z, slope, u)
+        })
+        .collect();
+    for i in 0..count {
+        let chord = (samples[i + 1].0 - samples[i].0) / RAIL_GRID;
+        let (s0, s1) = (samples[i].1, samples[i + 1].1);
+        if chord == 0.0 {
+            continue;
+        }
+        let (alpha, beta) = (s0 / chord, s1 / chord);
+        let norm = alpha * alpha + beta * beta;
+        // Only a monotone cell can overshoot its ends; a crest (slopes of opposite sign) is
+        // a true maximum of the envelope, kept as the profile gives it.
+        if alpha > 0.0 && beta > 0.0 && norm > 9.0 {
+            let tau = 3.0 / norm.sqrt();
+            samples[i].1 = tau * alpha * chord;
+            samples[i + 1].1 = tau * beta * chord;
+        }
+    }
+    (y_lo, samples)
 }
 
 /// The first touching point of one (left) wheel at a trial pose.
@@ -443,6 +592,53 @@ impl ContactSolver {
             hertz_rolling: shape.rolling,
             hertz_lateral: shape.lateral,
             curvature_sum: a_curv + b_curv,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two methods on the same rail: where the rotated 60E1 is a graph over Y (1:30, 1:40,
+    /// 1:80), the envelope of the 1 µm polyline refined by Newton gives the same heights
+    /// and slopes, node by node, as the inversion of Y(u) that the table uses there. Bounds:
+    /// both solve Y(u) = Y to 1e-14 m in u, so heights agree to rounding (1e-12 m); slopes
+    /// to 1e-9 (dZ/dY of a ≤ 60 slope at the same u); only the Fritsch–Carlson limiter could
+    /// differ, and on a smooth graph sampled every 10 µm it never acts.
+    #[test]
+    fn envelope_equals_inversion_where_the_rail_is_a_graph() {
+        let rail = RailProfile::uic60();
+        for n in [30.0, 40.0, 80.0] {
+            let track = TrackGeometry {
+                rail_inclination: (1.0f64 / n).atan(),
+                ..TrackGeometry::default()
+            };
+            let graph = RailInTrack::new(&rail, &track).unwrap();
+            let rot = rotated(&rail, track.rail_inclination - rail.built_in_cant);
+            let (u_min, u_max) = rail.profile.domain();
+            let (_, envelope) = upper_envelope(&rot, u_min, u_max);
+            let shift_z = graph.samples[0].0 - envelope[0].0;
+            let common = graph.samples.len().min(envelope.len());
+            assert!(
+                graph.samples.len().abs_diff(envelope.len()) <= 1,
+                "1:{n}: {} and {} nodes",
+                graph.samples.len(),
+                envelope.len()
+            );
+            for i in 0..common {
+                let (g, e) = (graph.samples[i], envelope[i]);
+                assert!(
+                    (g.0 - (e.0 + shift_z)).abs() < 1e-12,
+                    "1:{n} node {i}: height"
+                );
+                assert!(
+                    (g.1 - e.1).abs() < 1e-9,
+                    "1:{n} node {i}: slope {} {}",
+                    g.1,
+                    e.1
+                );
+            }
         }
     }
 }

@@ -192,8 +192,9 @@ pub enum Resolution {
     Unresolved {
         /// The adopted fold of the last descent (or of the search), m/s.
         fold: f64,
-        /// The lowest speed at which a cross-check run kept a cycle, m/s.
-        lowest_cycle: f64,
+        /// The lowest speed at which a cross-check run kept a cycle, m/s; `None` when none
+        /// did (the disagreement is a run above the fold that decayed).
+        lowest_cycle: Option<f64>,
     },
 }
 
@@ -206,9 +207,13 @@ impl NonlinearAnalysis {
     pub fn critical(&self) -> Option<(f64, CriticalMethod)> {
         let fold = self.fold();
         match (self.resolution(), fold) {
-            (Resolution::Unresolved { lowest_cycle, .. }, Some((v, _))) if lowest_cycle < v => {
-                Some((lowest_cycle, CriticalMethod::CrossCheck))
-            }
+            (
+                Resolution::Unresolved {
+                    lowest_cycle: Some(lowest_cycle),
+                    ..
+                },
+                Some((v, _)),
+            ) if lowest_cycle < v => Some((lowest_cycle, CriticalMethod::CrossCheck)),
             _ => fold,
         }
     }
@@ -235,7 +240,7 @@ impl NonlinearAnalysis {
                     .flat_map(|c| [&c.above, &c.below])
                     .filter(|r| r.oscillating)
                     .map(|r| r.parameter)
-                    .fold(f64::INFINITY, f64::min);
+                    .min_by(f64::total_cmp);
                 Resolution::Unresolved { fold, lowest_cycle }
             }
             _ => Resolution::Agreed,

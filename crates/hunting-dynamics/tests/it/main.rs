@@ -6,6 +6,7 @@ mod assessment;
 mod car_invariants;
 mod common;
 mod conicity;
+mod contact_grid;
 mod cooperrider;
 mod creepage;
 mod default_car;

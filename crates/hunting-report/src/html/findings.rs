@@ -10,13 +10,23 @@ use crate::findings::{
 };
 use crate::results::{Goal, Response, Results};
 
-pub(super) fn section(results: &Results, analysis: &Analysis, findings: &Findings) -> Markup {
+pub(super) fn section(
+    results: &Results,
+    analysis: &Analysis,
+    findings: &Findings,
+    figures: &[crate::figures::Figure],
+) -> Markup {
     let d = &results.design;
     html! {
         section #findings {
             h2 { "Findings" }
             (lead(results, findings))
+            @for f in figures.iter().filter(|f| f.group == "main-effects" && f.png.is_some()) {
+                (super::charts::figure(f))
+            }
             (speed_table(results, findings))
+            (aero_note(results))
+            (cycle_safety_table(results))
             (left_out(findings))
             div.pair {
                 (dominant_table(findings))
@@ -402,6 +412,111 @@ pub fn confirmation(predicted_kmh: f64, computed: &Response) -> Markup {
                 }
             }
             None => { (computed.display()) " " small { "(predicted " (format!("{predicted_kmh:.1}")) ")" } }
+        }
+    }
+}
+
+/// The guiding forces of the stable cycles (issue 28), per situation over every case's
+/// nonlinear job: the largest ΣY ratio to the EN 14363 limit and the lowest speed at which a
+/// cycle exceeds it. Nothing when no record carries the cycles' safety.
+fn cycle_safety_table(results: &Results) -> Markup {
+    use hunting_results::{Analysis, JobResult};
+    let d = &results.design;
+    let rows: Vec<_> = d
+        .situations
+        .iter()
+        .map(|s| {
+            let mut cases = 0;
+            let mut cycles = 0;
+            let mut largest: Option<(f64, f64, usize)> = None;
+            let mut lowest: Option<(f64, usize)> = None;
+            for c in &d.cases {
+                let Some(JobResult::Nonlinear(r)) = results
+                    .job(c.case, &s.name, Analysis::Nonlinear.as_str())
+                    .and_then(|j| j.result.as_ref())
+                else {
+                    continue;
+                };
+                let Some(cs) = &r.cycle_safety else { continue };
+                cases += 1;
+                cycles += cs.cycles;
+                if let (Some(ratio), Some(v)) = (cs.max_sum_y_ratio, cs.max_sum_y_ratio_kmh)
+                    && largest.is_none_or(|l| ratio > l.0)
+                {
+                    largest = Some((ratio, v, c.case));
+                }
+                if let Some(v) = cs.sum_y_exceeded_kmh
+                    && lowest.is_none_or(|l| v < l.0)
+                {
+                    lowest = Some((v, c.case));
+                }
+            }
+            (s, cases, cycles, largest, lowest)
+        })
+        .filter(|r| r.1 > 0)
+        .collect();
+    html! {
+        @if !rows.is_empty() {
+            table #cycle-safety {
+                caption { "Do the hunting cycles matter? The guiding forces of every stable cycle found (EN 14363 ΣY, on perfect track)" }
+                tr {
+                    th.l { "Situation" } th { "cases" } th { "cycles" }
+                    th { "largest ΣY / limit" } th.l { "at" }
+                    th.l { "lowest speed at which a stable cycle exceeds the ΣY limit" }
+                }
+                @for (s, cases, cycles, largest, lowest) in &rows {
+                    tr {
+                        td.l { (s.name) " (" (s.label) ")" }
+                        td { (cases) } td { (cycles) }
+                        @match largest {
+                            Some((ratio, v, case)) => {
+                                td { (format!("{ratio:.3}")) }
+                                td.l { (format!("{v:.1} km/h, case {case}")) }
+                            }
+                            None => { td { "–" } td.l { "" } }
+                        }
+                        td.l {
+                            @match lowest {
+                                Some((v, case)) => { (format!("{v:.1} km/h (case {case})")) }
+                                None => { "none: every cycle found stays under the limit" }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The name under which the runner's `vehicle.json` lists the aerodynamic coefficient table.
+const AERO_TABLE_ENTRY: &str = "aerodynamics.coefficient_table";
+
+/// Where the crosswind situations' loads come from, beside the crosswind's effect: the
+/// coefficient table's label as the run recorded it (the built-in one says it is illustrative,
+/// not measured), so that no one reads the effect's decimals as more than that table.
+fn aero_note(results: &Results) -> Markup {
+    let windy = results
+        .design
+        .situations
+        .iter()
+        .any(|s| s.crosswind_ms.is_some());
+    let label = results.vehicle.as_ref().and_then(|v| {
+        v.iter().find(|p| p.name == AERO_TABLE_ENTRY).map(|p| {
+            p.value
+                .as_str()
+                .map_or_else(|| p.value.to_string(), str::to_string)
+        })
+    });
+    html! {
+        @if windy {
+            p.note #aero-table {
+                "Crosswind loads: "
+                @match &label {
+                    Some(l) => { strong { (l) } }
+                    None => { "the run did not record its aerodynamic coefficient table" }
+                }
+                ". The crosswind's effect on the critical speeds is only as good as these coefficients."
+            }
         }
     }
 }

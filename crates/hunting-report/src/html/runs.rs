@@ -149,12 +149,20 @@ pub(super) fn methods_section(results: &Results) -> Markup {
             }
             if r.outcome == hunting_results::NonlinearOutcome::Unresolved {
                 m.unresolved += 1;
-                let [cycle, fold] = r.unresolved_kmh.unwrap_or([f64::NAN; 2]);
-                unresolved.push(format!(
-                    "case {}, situation {}: fold {fold:.1} km/h, yet a cross-check run kept \
-                     its cycle at {cycle:.1} km/h; {v:.1} km/h reported",
-                    c.case, s.name
-                ));
+                let [cycle, fold] = r.unresolved_kmh.unwrap_or([None, None]);
+                let fold = fold.unwrap_or(f64::NAN);
+                unresolved.push(match cycle {
+                    Some(cycle) => format!(
+                        "case {}, situation {}: fold {fold:.1} km/h, yet a cross-check run kept \
+                         its cycle at {cycle:.1} km/h; {v:.1} km/h reported",
+                        c.case, s.name
+                    ),
+                    None => format!(
+                        "case {}, situation {}: fold {fold:.1} km/h, yet the cross-check run \
+                         above it decayed; {v:.1} km/h (the fold, the lower speed) reported",
+                        c.case, s.name
+                    ),
+                });
             }
         }
         rows.push((s.name.as_str(), m));

@@ -143,6 +143,8 @@ fn run_table_has_the_results_format_columns_and_statuses() {
                 "nonlinear_outcome",
                 "nonlinear_method",
                 "nonlinear_status",
+                "nonlinear_sum_y_exceeded_kmh",
+                "nonlinear_max_sum_y_ratio",
             ]
             .iter()
             .map(|s| s.to_string()),
