@@ -194,7 +194,7 @@ pub fn vehicle_show(
             c.drag,
             c.side,
             c.lift,
-            c.roll,
+            c.roll + 0.0,
             c.pitch,
             c.yaw
         )?;

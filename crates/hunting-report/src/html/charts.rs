@@ -199,7 +199,7 @@ pub(super) fn sobol_lead(results: &Results) -> Markup {
         @if !shares.is_empty() {
             p.lead #sobol-lead {
                 "Interaction (1 − Σ S_i, Sobol' indices): "
-                (shares.iter().map(|(n, v)| format!("{n} {:.0} %", 100.0 * v)).collect::<Vec<_>>().join(", "))
+                (shares.iter().map(|(n, v)| format!("{n} {:.0} %", (100.0 * v).round() + 0.0)).collect::<Vec<_>>().join(", "))
                 " of the variance; "
                 a href="#sobol" { "the indices" } "."
             }
