@@ -21,9 +21,6 @@ pub(super) fn section(
         section #findings {
             h2 { "Findings" }
             (lead(results, findings))
-            @for f in figures.iter().filter(|f| f.group == "main-effects" && f.png.is_some()) {
-                (super::charts::figure(f))
-            }
             (speed_table(results, findings))
             (aero_note(results))
             (cycle_safety_table(results))
@@ -39,6 +36,11 @@ pub(super) fn section(
                     @if i > 0 { " · " }
                     strong { (factor_tag(i)) } " " (f.label)
                 }
+            }
+            // The main effects of the dominant factors, right after the tables it pictures (on
+            // the first screen the tables come first: the browser test holds them there).
+            @for f in figures.iter().filter(|f| f.group == "main-effects" && f.png.is_some()) {
+                (super::charts::figure(f))
             }
             @if !findings.confirmations.is_empty()
                 || !findings.signal_noise_confirmations.is_empty()
