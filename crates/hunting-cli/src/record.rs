@@ -490,10 +490,7 @@ pub fn cycle_safety(
     hunting_results::CycleSafety {
         cycles: s.cycles.len(),
         failed: s.failed.len(),
-        sum_y_limit_kn: s
-            .cycles
-            .first()
-            .map_or(f64::NAN, |c| c.forces.sum_y_limit * 1e-3),
+        sum_y_limit_kn: s.sum_y_limit * 1e-3,
         sum_y_exceeded_kmh: s.first_sum_y_exceeded().map(|c| c.forces.speed / KMH),
         max_sum_y_ratio: largest.map(|c| c.forces.sum_y_ratio),
         max_sum_y_ratio_kmh: largest.map(|c| c.forces.speed / KMH),

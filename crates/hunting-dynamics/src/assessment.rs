@@ -522,6 +522,8 @@ pub struct AssessedCycle {
 /// matters is decided by its guiding forces against EN 14363, not by its amplitude alone").
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct BranchSafety {
+    /// The car's (ΣY)rms limit, N (EN 14363, from its static axle load): known with no cycle.
+    pub sum_y_limit: f64,
     /// Every stable cycle assessed, path by path, each path's by rising speed.
     pub cycles: Vec<AssessedCycle>,
     /// Cycles whose forces could not be computed: (path, speed m/s, the error).
@@ -574,7 +576,10 @@ pub fn branch_safety(
     for (k, d) in analysis.descents.iter().enumerate() {
         paths.push((format!("descent {}", k + 1), &d.path));
     }
-    let mut out = BranchSafety::default();
+    let mut out = BranchSafety {
+        sum_y_limit: limits::sum_y_limit(static_axle_load(car)),
+        ..BranchSafety::default()
+    };
     for (name, path) in paths {
         let mut points: Vec<_> = path
             .bifurcation
