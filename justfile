@@ -25,10 +25,10 @@ slurm-e2e:
 test:
     cargo test --workspace
 
-# Fuzz every parser (design JSON, vehicle JSON, SIMPACK and two-column profiles, RSGEO) with N inputs per target, release build, one target at a time
+# Fuzz every parser (design JSON, vehicle JSON, SIMPACK and two-column profiles, RSGEO) with N inputs per target, release build, one target at a time; prints each mutated target's accepted / rejected counts
 fuzz N="1000000":
-    PROPTEST_CASES={{N}} cargo test --release -p hunting-design --test it fuzz_ -- --test-threads=1
-    PROPTEST_CASES={{N}} cargo test --release -p hunting-dynamics --test it fuzz_ -- --test-threads=1
+    PROPTEST_CASES={{N}} cargo test --release -p hunting-design --test it fuzz_ -- --test-threads=1 --nocapture
+    PROPTEST_CASES={{N}} cargo test --release -p hunting-dynamics --test it fuzz_ -- --test-threads=1 --nocapture
 
 # Run the criterion benchmarks (contact, rhs, Jacobian, eigenvalues, linear and nonlinear critical speeds)
 bench:

@@ -44,15 +44,9 @@ pub fn write(
         .unwrap_or_default())
 }
 
-/// Writes a CSV file from named columns of equal length.
+/// Writes a CSV file from named columns of equal length, through the results tables' atomic
+/// writer (`hunting_results::write_columns_csv_atomic`).
 pub fn write_csv(path: &Path, header: &[&str], columns: &[&[f64]]) -> anyhow::Result<()> {
-    use std::fmt::Write as _;
-    let mut text = header.join(",");
-    text.push('\n');
-    let rows = columns.iter().map(|c| c.len()).min().unwrap_or(0);
-    for i in 0..rows {
-        let row: Vec<String> = columns.iter().map(|c| format!("{}", c[i])).collect();
-        let _ = writeln!(text, "{}", row.join(","));
-    }
-    std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
+    hunting_results::write_columns_csv_atomic(path, header, columns)
+        .with_context(|| format!("writing {}", path.display()))
 }

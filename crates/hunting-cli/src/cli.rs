@@ -70,6 +70,10 @@ pub struct ReportArgs {
     /// Reports root; the report goes to DIR/<design>/index.html.
     #[arg(long, value_name = "DIR", default_value = "reports")]
     pub reports: PathBuf,
+    /// For a Sobol' design: the results of an orthogonal-array study of the same factors
+    /// (e.g. results/l49), whose range ranking the report sets beside the total indices.
+    #[arg(long, value_name = "DIR")]
+    pub beside: Option<PathBuf>,
 }
 
 #[derive(Debug, Subcommand)]
@@ -266,6 +270,39 @@ pub struct SimulateArgs {
     /// Output interval, s.
     #[arg(long, default_value_t = 0.005)]
     pub output_interval_s: f64,
+    /// Run over irregular track instead: a spectrum (german-low, german-high,
+    /// chinese-high-speed) or a measured file, as `hunting assess --track`. The car starts
+    /// from its equilibrium with the leading wheelset at the track's start and runs until
+    /// the last wheelset has left it; `--disturbance-mm`, `--duration-s` and
+    /// `--output-interval-s` do not apply (samples every 2 ms).
+    #[arg(long, value_name = "SPECTRUM|FILE")]
+    pub track: Option<String>,
+    /// With `--track` a spectrum: the realisation's length, km.
+    #[arg(long, default_value_t = 5.0, requires = "track")]
+    pub length_km: f64,
+    /// With `--track` a spectrum: the seed of its random phases.
+    #[arg(long, default_value_t = 1, requires = "track")]
+    pub seed: u64,
+    /// With `--track` a spectrum: its wavelength band, m: shortest,longest.
+    #[arg(
+        long,
+        value_name = "MIN,MAX",
+        default_value = "3,150",
+        requires = "track"
+    )]
+    pub band: String,
+}
+
+impl SimulateArgs {
+    /// The track of `--track`, as `hunting assess` names one.
+    pub fn track_source(&self) -> Option<TrackSource> {
+        self.track.as_ref().map(|track| TrackSource {
+            track: track.clone(),
+            length_km: self.length_km,
+            seed: self.seed,
+            band: self.band.clone(),
+        })
+    }
 }
 
 /// Where the track irregularities come from.

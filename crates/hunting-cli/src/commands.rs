@@ -8,11 +8,16 @@ mod arrays;
 pub mod car;
 mod collect;
 pub mod contact;
+mod estimate;
+mod linear;
+mod nonlinear;
 mod report;
 mod run;
 mod run_task;
+mod simulate;
 pub mod track;
 mod validate;
+mod vehicle;
 
 /// Runs the parsed command; the exit code is non-zero when a run had failed jobs.
 pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
@@ -31,12 +36,12 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Contact(args) => contact::contact(&mut out, &args),
         Command::Vehicle {
             command: VehicleCommand::Show { vehicle, json },
-        } => car::vehicle_show(&mut out, vehicle.as_ref(), json),
-        Command::Linear(args) => car::linear(&mut out, &args),
-        Command::Nonlinear(args) => car::nonlinear(&mut out, &args),
-        Command::Simulate(args) => car::simulate_cmd(&mut out, &args),
+        } => vehicle::vehicle_show(&mut out, vehicle.as_ref(), json),
+        Command::Linear(args) => linear::linear(&mut out, &args),
+        Command::Nonlinear(args) => nonlinear::nonlinear(&mut out, &args),
+        Command::Simulate(args) => simulate::simulate_cmd(&mut out, &args),
         Command::Track(args) => track::track(&mut out, &args),
         Command::Assess(args) => track::assess_cmd(&mut out, &args),
-        Command::Report(args) => report::report(&mut out, &args.results, &args.reports),
+        Command::Report(args) => report::report_cmd(&mut out, &args),
     }
 }

@@ -7,17 +7,17 @@ use anyhow::Context;
 use hunting_design::{Design, WORKER_THREAD_PREFIX};
 
 use crate::catalog::Registry;
-use crate::solver::DynamicsSolver;
+use hunting_study::solver::DynamicsSolver;
 
-/// Reads and validates a design file and its solver settings; the design's `solver` object is
-/// replaced by the resolved settings, so that input hashes change when a default or the base
+/// Reads and validates a design file and its solver settings; the design's settings as written
+/// are replaced by the resolved ones (`SolverSettings::Resolved`), so that input hashes change when a default or the base
 /// vehicle does. `hunting run` and `run-task` load a design this way; `collect` reads the
 /// design as written, since its table needs only the factors, cases and situations.
 pub fn load_design(file: &Path) -> anyhow::Result<(Design, DynamicsSolver)> {
     let mut design = Design::from_file(file, &Registry).context("invalid design")?;
-    let solver = DynamicsSolver::new(&design.solver)
+    let solver = DynamicsSolver::new(design.solver.value(), &design.analyses)
         .with_context(|| format!("{}: invalid solver settings", file.display()))?;
-    design.solver = solver.resolved_settings();
+    design.resolve_solver(solver.resolved_settings());
     Ok((design, solver))
 }
 

@@ -10,9 +10,7 @@ mod cli;
 mod commands;
 mod loading;
 mod progress;
-mod record;
 mod slurm;
-mod solver;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();

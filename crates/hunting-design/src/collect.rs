@@ -289,11 +289,7 @@ fn write_jobs_jsonl(dir: &Path, records: &[ShardRecord]) -> Result<Option<PathBu
             moved = Some(aside);
         }
     }
-    let tmp = dir.join(format!(".jobs.jsonl.{}.tmp", std::process::id()));
-    std::fs::write(&tmp, text).map_err(|source| DesignError::Write {
-        path: tmp.clone(),
-        source,
-    })?;
-    std::fs::rename(&tmp, &path).map_err(|source| DesignError::Write { path, source })?;
+    // The shared atomic writer (temporary file, sync, rename), as for every whole file.
+    hunting_results::write_text_atomic(&path, &text)?;
     Ok(moved)
 }

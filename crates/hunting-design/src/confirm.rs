@@ -63,6 +63,10 @@ pub fn plan_confirmation(design: &Design, records: &BTreeMap<String, JobRecord>)
                 .iter()
                 .position(|s| s.name == job.input.situation.name);
             let (Some(a), Some(s)) = (a, s) else { continue };
+            // The on-track assessment answers a verdict, not a speed to predict.
+            if !job.input.analysis.is_critical_speed() {
+                continue;
+            }
             let y = records
                 .get(&job.input.job_id)
                 .and_then(|r| r.response().speed_kmh());
@@ -81,7 +85,20 @@ pub fn plan_confirmation(design: &Design, records: &BTreeMap<String, JobRecord>)
             .map(|c| c.case)
     };
     let mut targets = Vec::new();
-    let mut skipped = Vec::new();
+    let mut skipped: Vec<ConfirmSkipped> = design
+        .analyses
+        .iter()
+        .filter(|a| !a.is_critical_speed())
+        .flat_map(|&analysis| {
+            design.situations.iter().map(move |s| ConfirmSkipped {
+                analysis,
+                situation: s.name.clone(),
+                reason: "the on-track assessment answers a verdict and its ratios to the \
+                         limits, not a critical speed the additive model could predict"
+                    .to_owned(),
+            })
+        })
+        .collect();
     for ((a, s), runs) in &responses {
         let analysis = design.analyses[*a];
         let situation = design.situations[*s].name.clone();

@@ -74,8 +74,9 @@ pub struct Design {
     pub situations: Vec<Situation>,
     /// Analyses, linear before nonlinear whatever the order written.
     pub analyses: Vec<Analysis>,
-    /// Solver settings, passed through.
-    pub solver: serde_json::Value,
+    /// Solver settings: as the file wrote them until a solver resolves them
+    /// ([`Design::resolve_solver`]).
+    pub solver: SolverSettings,
     /// Worker threads.
     pub threads: usize,
     /// Results directory name.
@@ -86,7 +87,39 @@ pub struct Design {
     pub approval: Option<Approval>,
 }
 
+/// A design's solver settings. The design crate passes them through without reading them:
+/// the solver checks and resolves them (every default filled in, SI units), and only the
+/// resolved settings enter the input hashes and `design.resolved.json` of a run. The two
+/// states are two variants, so a value never stands for both.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SolverSettings {
+    /// The design file's `solver` object as written (default `{}`), not yet checked.
+    Written(serde_json::Value),
+    /// The settings a solver resolved from it (`JobSolver`'s caller, e.g. the CLI's
+    /// `load_design`).
+    Resolved(serde_json::Value),
+}
+
+impl SolverSettings {
+    /// The JSON of either state.
+    pub fn value(&self) -> &serde_json::Value {
+        match self {
+            SolverSettings::Written(v) | SolverSettings::Resolved(v) => v,
+        }
+    }
+
+    /// Whether a solver has resolved them.
+    pub fn is_resolved(&self) -> bool {
+        matches!(self, SolverSettings::Resolved(_))
+    }
+}
+
 impl Design {
+    /// Replaces the settings as written by those a solver resolved from them.
+    pub fn resolve_solver(&mut self, resolved: serde_json::Value) {
+        self.solver = SolverSettings::Resolved(resolved);
+    }
+
     /// Reads and validates a design file. Errors name the file and the line/column or field.
     pub fn from_file(path: &Path, catalog: &dyn ParameterCatalog) -> Result<Self, DesignError> {
         let text = std::fs::read_to_string(path).map_err(|source| DesignError::Read {
@@ -292,7 +325,7 @@ impl Design {
             fixed: spec.fixed,
             situations,
             analyses,
-            solver: spec.solver,
+            solver: SolverSettings::Written(spec.solver),
             threads,
             output,
             confirm: spec.confirm,
@@ -383,7 +416,7 @@ impl Design {
             fixed: self.fixed.clone(),
             situations: self.situations.clone(),
             analyses: self.analyses.clone(),
-            solver: self.solver.clone(),
+            solver: self.solver.value().clone(),
             threads: Some(self.threads),
             approval: self.approval.clone(),
             sampling: match &self.scheme {

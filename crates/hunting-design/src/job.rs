@@ -108,7 +108,7 @@ impl Chain {
                     situation: situation.clone(),
                     analysis,
                     parameters: parameters.clone(),
-                    solver: design.solver.clone(),
+                    solver: design.solver.value().clone(),
                 };
                 let input_hash = input_hash(&input);
                 PlannedJob { input, input_hash }

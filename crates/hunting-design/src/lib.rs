@@ -32,7 +32,7 @@ pub use array::{
 pub use catalog::{ParameterCatalog, ParameterMeta, nearest_names};
 pub use collect::{Collected, Refusal, ShardReport, Unfinished, collect, finished_jobs};
 pub use confirm::{confirmation_chains, plan_confirmation};
-pub use design::{Case, DEFAULT_THREADS, Design, Factor, Situation};
+pub use design::{Case, DEFAULT_THREADS, Design, Factor, Situation, SolverSettings};
 pub use error::DesignError;
 pub use galois::GaloisField;
 pub use hunting_results::{

@@ -30,7 +30,8 @@ pub struct DesignSpec {
     pub fixed: BTreeMap<String, f64>,
     /// The aerodynamic situations each case is solved in.
     pub situations: Vec<SituationSpec>,
-    /// `linear`, `nonlinear` or both.
+    /// Any of `linear`, `nonlinear` and `assessment` (the on-track assessment, the solver's
+    /// `assessment` settings).
     pub analyses: Vec<Analysis>,
     /// Free-form solver settings passed through to the solver; default `{}`.
     #[serde(default = "empty_object")]

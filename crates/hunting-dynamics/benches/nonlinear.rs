@@ -1,8 +1,9 @@
 //! Benchmarks: the fold of the default car's hunting cycles by shooting and
 //! continuation from the Hopf point (the method that sets the nonlinear critical
 //! speed of every job of the seed's study) in each situation (A: no wind, B:
-//! 5.4 m/s, C: 10.7 m/s crosswind), and path following in situation A from 5 %
-//! above the linear critical speed down to 1 km/h.
+//! 5.4 m/s, C: 10.7 m/s crosswind), and the whole nonlinear critical speed of a
+//! job in situation A (`critical_speed`: the multi-start search, path following,
+//! shooting where the trend rule decided, the cross-check).
 //!
 //! Where the time goes is printed once before the measurement (right-hand-side
 //! evaluations, steps and simulated seconds per speed), since criterion only
@@ -10,7 +11,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use hunting_dynamics::nonlinear::{
-    CarSystem, NonlinearSettings, ShootingSettings, fold_from_hopf, nonlinear_critical_speed,
+    CarSystem, CriticalSpeedSettings, ShootingSettings, critical_speed, fold_from_hopf,
 };
 use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
 use std::hint::black_box;
@@ -25,12 +26,15 @@ fn bench(c: &mut Criterion) {
         .expect("linear analysis")
         .outcome
         .critical_speed();
-    let settings = NonlinearSettings::default();
-    let result = nonlinear_critical_speed(&car, vc, &settings).expect("path following");
+    // The product's settings, as the runner resolves a design without `solver` settings.
+    let mut settings = CriticalSpeedSettings::default();
+    settings.shooting.min_parameter = settings.nonlinear.min_parameter;
+    let analysis = critical_speed(&car, vc, &settings).expect("nonlinear analysis");
+    let result = &analysis.path;
     println!(
-        "nonlinear critical speed {:.2} km/h (linear {:.2} km/h); {} runs, {} rhs evaluations, \
-         {} steps ({} rejected), {:.0} s simulated, {:.2} s wall",
-        result.critical().unwrap_or(f64::NAN) * 3.6,
+        "nonlinear critical speed {:.2} km/h (linear {:.2} km/h); adopted path: {} runs, {} rhs \
+         evaluations, {} steps ({} rejected), {:.0} s simulated, {:.2} s wall",
+        analysis.critical().map_or(f64::NAN, |(v, _)| v) * 3.6,
         vc.unwrap_or(f64::NAN) * 3.6,
         result.bifurcation.len(),
         result.stats.rhs_evaluations,
@@ -74,7 +78,7 @@ fn bench(c: &mut Criterion) {
         });
     }
     group.bench_function("critical_speed_default_car_A", |b| {
-        b.iter(|| nonlinear_critical_speed(black_box(&car), vc, &settings).expect("path following"))
+        b.iter(|| critical_speed(black_box(&car), vc, &settings).expect("nonlinear analysis"))
     });
     group.finish();
 }

@@ -27,6 +27,15 @@ pub enum DynamicsError {
     #[error("unknown parameter `{name}`")]
     UnknownParameter { name: String },
 
+    /// A situation with a crosswind for a model that has no aerodynamic loads.
+    #[error(
+        "the {model} model has no aerodynamic loads: situation with crosswind {wind_speed} m/s"
+    )]
+    NoAerodynamicModel {
+        model: &'static str,
+        wind_speed: f64,
+    },
+
     /// A parameter value outside its physical range.
     #[error("parameter `{name}` = {value} is invalid: expected {expected}")]
     InvalidParameter {

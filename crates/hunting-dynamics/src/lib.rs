@@ -30,7 +30,7 @@ pub use car::Car;
 pub use cooperrider::{CooperriderCar, CooperriderParams};
 pub use error::DynamicsError;
 pub use linear::{LinearOutcome, LinearResult, LinearSettings, linear_critical_speed};
-pub use model::VehicleSpec;
+pub use model::{BuiltCar, ContactCache, VehicleSpec};
 pub use nonlinear::HuntingModel;
 pub use vehicle::VehicleParams;
 pub use vehicle::linear_creep::LinearCreep;

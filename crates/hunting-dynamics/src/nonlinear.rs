@@ -53,7 +53,7 @@
 //! [`CooperriderSystem`] wraps DYTSI's Cooperrider car the same way. Both cars are a
 //! [`HuntingModel`] (`model.rs`): a `linear::StabilityModel` that gives itself as a
 //! [`ParametrisedSystem`], the seam the analyses and the CLI take a car through.
-//! [`nonlinear_critical_speed`] starts 5 % above the linear critical speed
+//! A single-start path following (`NonlinearSettings::start_parameter`) starts 5 % above the linear critical speed
 //! with every wheelset displaced 8 mm. Above Vc the equilibrium is unstable,
 //! so the motion has to go to the cycle. Starting below Vc with a large
 //! disturbance is not reliable for this car: at 265 km/h (Vn ≈ 250 km/h) an
@@ -83,9 +83,7 @@
 //!
 //! [`DynamicsError`]: crate::DynamicsError
 
-pub use car::{
-    CarShooting, CarSystem, ShootingCandidate, nonlinear_critical_speed, refine_by_shooting,
-};
+pub use car::{CarShooting, CarSystem, ShootingCandidate, refine_by_shooting};
 pub use classify::MotionState;
 pub use continuation::{BranchEnd, Fold, ShootingResult, fold_by_shooting, fold_from_hopf};
 pub use cooperrider::CooperriderSystem;

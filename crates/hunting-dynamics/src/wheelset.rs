@@ -406,7 +406,9 @@ impl<'a> ContactProblem<'a> {
 
 #[cfg(test)]
 pub(crate) mod test_geometry {
-    //! A coned wheelset on knife-edge rails for tests.
+    //! A coned wheelset whose contact angle and roll are set apart from its conicity, for the
+    //! test that needs a steep "flange" cone with a roll of its own; the consistent cone is
+    //! [`crate::contact::ConicalContact`].
     use crate::contact::{ContactGeometry, WheelContact, WheelsetContact};
 
     /// Coned wheels: r = r0 ± λ y, contact angle `contact_angle` on both wheels,
@@ -418,19 +420,6 @@ pub(crate) mod test_geometry {
         pub e: f64,
         pub contact_angle: f64,
         pub roll_per_y: f64,
-    }
-
-    impl Cone {
-        /// The consistent knife-edge cone: contact angle = cone angle, roll = λ y / e.
-        pub fn knife_edge(conicity: f64, r0: f64, e: f64) -> Cone {
-            Cone {
-                conicity,
-                r0,
-                e,
-                contact_angle: conicity.atan(),
-                roll_per_y: conicity / e,
-            }
-        }
     }
 
     impl ContactGeometry for Cone {
@@ -466,6 +455,7 @@ pub(crate) mod test_geometry {
 mod tests {
     use super::test_geometry::Cone;
     use super::*;
+    use crate::contact::ConicalContact;
     use crate::vehicle::linear_creep::LinearCreep;
 
     const LAW: LinearCreep = LinearCreep {
@@ -491,7 +481,7 @@ mod tests {
 
     #[test]
     fn centred_wheelset_has_zero_creep_and_equal_loads() {
-        let g = Cone::knife_edge(0.1, 0.43, 0.7465);
+        let g = ConicalContact::new(0.1, 0.43, 0.7465);
         let k = WheelsetKinematics::at(&g, 0.0);
         // With the spin coupling f23: the centred wheels have spin creepage ∓ sin δ / r0
         // (Kalker 1990 §1.4), whose lateral creep forces are equal and opposite.
@@ -517,7 +507,7 @@ mod tests {
         // vehicle.md §5: a wheelset shifted toward the left rail with positive
         // conicity gets a yaw moment turning it back to the centre (negative yaw
         // moment: nose to the right) and a gravitational restoring force to the right.
-        let g = Cone::knife_edge(0.1, 0.43, 0.7465);
+        let g = ConicalContact::new(0.1, 0.43, 0.7465);
         let y = 2e-3;
         let k = WheelsetKinematics::at(&g, y);
         let m = WheelsetMotion {
@@ -546,7 +536,7 @@ mod tests {
 
     #[test]
     fn roll_moment_unloads_the_right_wheel() {
-        let g = Cone::knife_edge(0.05, 0.43, 0.7465);
+        let g = ConicalContact::new(0.05, 0.43, 0.7465);
         let k = WheelsetKinematics::at(&g, 0.0);
         let mut s = support(1.2e5);
         s.roll = 1.0e4; // lifts the left side: the right wheel carries more, left less
@@ -601,7 +591,7 @@ mod tests {
 
     #[test]
     fn a_lifted_wheel_carries_no_force() {
-        let g = Cone::knife_edge(0.05, 0.43, 0.7465);
+        let g = ConicalContact::new(0.05, 0.43, 0.7465);
         let k = WheelsetKinematics::at(&g, 0.0);
         let mut s = support(1.2e5);
         s.roll = -1.0e6;

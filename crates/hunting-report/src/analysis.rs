@@ -128,22 +128,21 @@ pub fn analyse(results: &Results) -> Result<Analysis, ReportError> {
     let mut responses = Vec::new();
     let mut signal_noise = Vec::new();
     let mut rankings = Vec::new();
-    for analysis in &design.analyses {
+    for analysis in design.critical_speed_analyses() {
         let mut per_situation = Vec::new();
         for s in &design.situations {
-            let col =
-                response_column(&df, &names, &s.name, analysis.as_str()).map_err(|source| {
-                    ReportError::Table {
-                        path: results.dir.join("jobs.jsonl"),
-                        source,
-                    }
-                })?;
+            let col = response_column(&df, &names, &s.name, analysis).map_err(|source| {
+                ReportError::Table {
+                    path: results.dir.join("jobs.jsonl"),
+                    source,
+                }
+            })?;
             let mut counts = Counts {
                 planned: col.cases.len(),
                 ..Counts::default()
             };
             for &c in &col.cases {
-                match results.response(c, &s.name, analysis.as_str()) {
+                match results.response(c, &s.name, analysis) {
                     Response::Critical { .. } => counts.numeric += 1,
                     Response::StableToLimit { .. } => counts.stable_to_limit += 1,
                     Response::Failed { .. } => counts.failed += 1,

@@ -72,7 +72,7 @@ pub fn root_locus_case(results: &Results) -> Option<usize> {
     }
     let has = |c: usize, s: &str| {
         results
-            .job(c, s, "linear")
+            .job(c, s, hunting_results::Analysis::Linear)
             .is_some_and(|j| j.status == JobStatus::Ok && results.detail_path(&j.job_id).exists())
     };
     d.cases
@@ -98,7 +98,7 @@ pub fn draw_all(
     let categories: Vec<String> = (1..=d.factors.len()).map(|i| format!("{i}")).collect();
     figs.extend(main_effects_figure(results, analysis, dir)?);
 
-    for a in &d.analyses {
+    for a in d.critical_speed_analyses() {
         let word = analysis_word(a.as_str());
         // Figs. 5 and 10: range per factor, situations side by side.
         let groups = d
@@ -179,7 +179,7 @@ pub fn draw_all(
                     .filter_map(|c| {
                         Some((
                             c.case as f64,
-                            results.response(c.case, &s.name, a.as_str()).speed_kmh()?,
+                            results.response(c.case, &s.name, a).speed_kmh()?,
                         ))
                     })
                     .collect(),
@@ -343,6 +343,50 @@ fn sobol_figures(results: &Results, dir: &Path) -> Result<Vec<Figure>, ReportErr
             &title,
             |p| write_bar_chart(&bar, p),
         )?);
+        // The strongest pair's interaction plot.
+        let Some(pair) = crate::sensitivity::strongest_pair(ix) else {
+            continue;
+        };
+        let [i, l] = pair.factors;
+        let Some(lines) =
+            crate::sensitivity::interaction_profile(results, r.analysis, &r.situation, [i, l])
+        else {
+            continue;
+        };
+        let (fi, fl) = (&d.factors[i], &d.factors[l]);
+        let title = format!(
+            "Interaction of factors {} and {}: the {} critical speed, situation {}",
+            i + 1,
+            l + 1,
+            r.analysis.as_str(),
+            r.situation
+        );
+        let [below, above] = lines;
+        let chart = LineChart {
+            title: title.clone(),
+            x_label: format!("{} ({})", fi.label, fi.unit),
+            y_label: "Critical speed (km/h)".into(),
+            series: vec![
+                Series {
+                    label: format!("{} below its median", fl.label),
+                    points: below,
+                    style: SeriesStyle::LineAndPoints,
+                },
+                Series {
+                    label: format!("{} above its median", fl.label),
+                    points: above,
+                    style: SeriesStyle::LineAndPoints,
+                },
+            ],
+            vertical_markers: Vec::new(),
+        };
+        out.push(emit(
+            dir,
+            "sobol-pair",
+            &format!("sobol-pair-{}-{}", r.analysis.as_str(), r.situation),
+            &title,
+            |p| write_line_chart(&chart, p),
+        )?);
     }
     Ok(out)
 }
@@ -377,7 +421,7 @@ fn linear_detail(
     case: usize,
     situation: &str,
 ) -> Result<Option<detail::LinearDetail>, ReportError> {
-    match results.job(case, situation, "linear") {
+    match results.job(case, situation, hunting_results::Analysis::Linear) {
         Some(job) if job.status == JobStatus::Ok => {
             let path = results.detail_path(&job.job_id);
             if path.exists() {
@@ -396,7 +440,7 @@ fn nonlinear_detail(
     case: usize,
     situation: &str,
 ) -> Result<Option<detail::NonlinearDetail>, ReportError> {
-    match results.job(case, situation, "nonlinear") {
+    match results.job(case, situation, hunting_results::Analysis::Nonlinear) {
         Some(job) if job.status == JobStatus::Ok => {
             let path = results.detail_path(&job.job_id);
             if path.exists() {
@@ -461,7 +505,10 @@ fn linear_detail_figures(
         } else {
             max_re.push(no_data(s));
         }
-        if let Some(v) = results.response(case, &s.name, "linear").speed_kmh() {
+        if let Some(v) = results
+            .response(case, &s.name, hunting_results::Analysis::Linear)
+            .speed_kmh()
+        {
             markers.push((v, format!("Vc {} = {v:.0} km/h", s.name)));
         }
     }
@@ -616,13 +663,18 @@ pub fn bifurcation_chart(
         for line in shooting_lines(&det.shooting_branch, b, &s.name) {
             series.push(grouped(line, true));
         }
-        let vc = det
-            .linear_critical_speed_kmh
-            .or_else(|| results.response(case, &s.name, "linear").speed_kmh());
+        let vc = det.linear_critical_speed_kmh.or_else(|| {
+            results
+                .response(case, &s.name, hunting_results::Analysis::Linear)
+                .speed_kmh()
+        });
         if let Some(v) = vc {
             markers.push((v, format!("Vc {}", s.name)));
         }
-        if let Some(v) = results.response(case, &s.name, "nonlinear").speed_kmh() {
+        if let Some(v) = results
+            .response(case, &s.name, hunting_results::Analysis::Nonlinear)
+            .speed_kmh()
+        {
             markers.push((v, format!("Vn {}", s.name)));
         }
     }

@@ -171,11 +171,11 @@ impl Findings {
             .find(|s| is_without_wind(s))
             .map(|s| s.name.clone());
         let mut speeds = Vec::new();
-        for a in &d.analyses {
+        for a in d.critical_speed_analyses() {
             let numbers = |s: &str| -> Vec<(usize, Option<f64>)> {
                 d.cases
                     .iter()
-                    .map(|c| (c.case, results.response(c.case, s, a.as_str()).speed_kmh()))
+                    .map(|c| (c.case, results.response(c.case, s, a).speed_kmh()))
                     .collect()
             };
             let reference_numbers = reference.as_deref().map(numbers);
@@ -202,7 +202,7 @@ impl Findings {
                 };
                 let counts = analysis
                     .response(a.as_str(), &s.name)
-                    .map_or_else(|| count(results, a.as_str(), &s.name), |r| r.counts);
+                    .map_or_else(|| count(results, a, &s.name), |r| r.counts);
                 speeds.push(SpeedSummary {
                     analysis: a.as_str().to_string(),
                     situation: s.name.clone(),
@@ -307,7 +307,7 @@ fn wind_effect(base: &[(usize, Option<f64>)], wind: &[(usize, Option<f64>)]) -> 
     })
 }
 
-fn count(results: &Results, analysis: &str, situation: &str) -> Counts {
+fn count(results: &Results, analysis: hunting_results::Analysis, situation: &str) -> Counts {
     let mut c = Counts::default();
     for case in &results.design.cases {
         c.planned += 1;

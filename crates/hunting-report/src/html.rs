@@ -6,6 +6,7 @@
 mod analyses;
 mod anova;
 mod appendix;
+mod assessment;
 mod charts;
 mod design;
 mod findings;
@@ -50,11 +51,28 @@ s.textContent=bad.length||window.__errors.length?('Failed images: '+bad.join(', 
 
 /// Renders the whole page.
 pub fn render(results: &Results, analysis: &Analysis, figures: &[Figure]) -> String {
-    let findings = Findings::new(results, analysis);
-    page(results, analysis, &findings, figures).into_string()
+    render_with(results, analysis, figures, None)
 }
 
-fn page(results: &Results, analysis: &Analysis, findings: &Findings, figures: &[Figure]) -> Markup {
+/// [`render`], with an orthogonal-array study beside a Sobol' design (its ranking goes next to
+/// the indices).
+pub fn render_with(
+    results: &Results,
+    analysis: &Analysis,
+    figures: &[Figure],
+    beside: Option<&crate::Beside>,
+) -> String {
+    let findings = Findings::new(results, analysis);
+    page(results, analysis, &findings, figures, beside).into_string()
+}
+
+fn page(
+    results: &Results,
+    analysis: &Analysis,
+    findings: &Findings,
+    figures: &[Figure],
+    beside: Option<&crate::Beside>,
+) -> Markup {
     let d = &results.design;
     let title = if d.title.is_empty() {
         &d.name
@@ -63,6 +81,9 @@ fn page(results: &Results, analysis: &Analysis, findings: &Findings, figures: &[
     };
     let situations: Vec<&str> = d.situations.iter().map(|s| s.name.as_str()).collect();
     let has_stability = figures.iter().any(|f| f.group == STABILITY_GROUP);
+    // A design of on-track assessments only has no critical speed to analyse: its findings,
+    // range analysis, level means, ANOVA, S/N and ranking are left out, not shown empty.
+    let speeds = d.critical_speed_analyses().next().is_some();
     let has_sobol = d.sampling.as_ref().is_some_and(|s| s.method == "sobol");
     html! {
         (DOCTYPE)
@@ -78,26 +99,33 @@ fn page(results: &Results, analysis: &Analysis, findings: &Findings, figures: &[
                 p.sub {
                     "Design " code { (d.name) } ", " (d.array.name) ", " (d.cases.len()) " cases × "
                     (d.situations.len()) " situations (" (situations.join(", ")) ") × "
-                    (d.analyses.iter().map(|a| a.as_str()).collect::<Vec<_>>().join(" and ")) " critical speed."
+                    (lead_analyses(d)) "."
                 }
                 div #load-check {}
                 nav {
-                    @for (id, name) in NAV { a href={ "#" (id) } { (name) } }
+                    @for (id, name) in NAV {
+                        @if speeds || !CRITICAL_SPEED_SECTIONS.contains(&id) { a href={ "#" (id) } { (name) } }
+                    }
                     @if has_stability { a href="#stability" { "Stability chart" } }
+                    @if d.analyses.contains(&hunting_results::Analysis::Assessment) { a href="#assessment" { "On-track assessment" } }
                     @if has_sobol { a href="#sobol" { "Sobol' indices" } }
                 }
                 (charts::sobol_lead(results))
-                (findings::section(results, analysis, findings, figures))
+                @if let Some(lead) = assessment::lead(results) { (lead) }
+                @if speeds { (findings::section(results, analysis, findings, figures)) }
+                (assessment::section(results))
                 @if has_stability { (charts::stability_section(results, figures)) }
-                @if has_sobol { (charts::sobol_section(results, figures)) }
+                @if has_sobol { (charts::sobol_section(results, figures, beside)) }
                 (design::section(results))
-                (runs::results_section(results))
+                @if speeds { (runs::results_section(results)) }
                 (runs::methods_section(results))
-                (analyses::range_section(results, analysis, figures))
-                (analyses::level_means_section(results, analysis, figures))
-                (anova::section(results, analysis))
-                (analyses::signal_noise_section(results, analysis))
-                (analyses::ranking_section(results, analysis))
+                @if speeds {
+                    (analyses::range_section(results, analysis, figures))
+                    (analyses::level_means_section(results, analysis, figures))
+                    (anova::section(results, analysis))
+                    (analyses::signal_noise_section(results, analysis))
+                    (analyses::ranking_section(results, analysis))
+                }
                 (charts::section(figures))
                 (charts::data_section())
                 (appendix::section(results))
@@ -109,6 +137,32 @@ fn page(results: &Results, analysis: &Analysis, findings: &Findings, figures: &[
 
 /// The figure group of the stability chart (`figures::stability_figures`).
 pub(crate) const STABILITY_GROUP: &str = "stability-chart";
+
+/// The sections about critical speeds (left out of a design of on-track assessments only).
+const CRITICAL_SPEED_SECTIONS: [&str; 8] = [
+    "findings",
+    "results",
+    "methods",
+    "range",
+    "level-means",
+    "anova",
+    "signal-noise",
+    "ranking",
+];
+
+/// What the design answers, for the subtitle: `linear and nonlinear critical speed`, with
+/// `on-track assessment` where it runs one.
+fn lead_analyses(d: &hunting_results::ResolvedDesign) -> String {
+    let speeds: Vec<&str> = d.critical_speed_analyses().map(|a| a.as_str()).collect();
+    let mut parts = Vec::new();
+    if !speeds.is_empty() {
+        parts.push(format!("{} critical speed", speeds.join(" and ")));
+    }
+    if d.analyses.contains(&hunting_results::Analysis::Assessment) {
+        parts.push("on-track assessment".to_owned());
+    }
+    parts.join(", ")
+}
 
 const NAV: [(&str, &str); 12] = [
     ("findings", "Findings"),

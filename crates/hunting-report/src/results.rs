@@ -9,7 +9,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use hunting_results::{CONFIRM_JOURNAL, CONFIRM_PLAN, read_journal};
+use hunting_results::{Analysis, CONFIRM_JOURNAL, CONFIRM_PLAN, read_journal};
 pub use hunting_results::{
     ConfirmPlan, ConfirmTarget, Goal, JobRecord, JobStatus, Manifest, Response,
 };
@@ -40,7 +40,7 @@ pub struct Results {
     pub manifest: Option<Manifest>,
     pub vehicle: Option<Vec<VehicleParameter>>,
     /// The latest record per job id, keyed by (case, situation, analysis).
-    pub jobs: BTreeMap<(usize, String, String), JobRecord>,
+    pub jobs: BTreeMap<(usize, String, Analysis), JobRecord>,
     /// 1-based line of an unreadable, unterminated last line of `jobs.jsonl` (a run killed
     /// while writing), which was skipped.
     pub partial_last_line: Option<usize>,
@@ -120,11 +120,7 @@ impl Results {
             validate_job(&record, &design, &jobs_path, line)?;
             // A later record for the same job supersedes an earlier one.
             jobs.insert(
-                (
-                    record.case,
-                    record.situation.clone(),
-                    record.analysis.as_str().to_string(),
-                ),
+                (record.case, record.situation.clone(), record.analysis),
                 record,
             );
         }
@@ -142,14 +138,13 @@ impl Results {
     }
 
     /// The response of one (case, situation, analysis).
-    pub fn response(&self, case: usize, situation: &str, analysis: &str) -> Response {
+    pub fn response(&self, case: usize, situation: &str, analysis: Analysis) -> Response {
         Response::of(self.job(case, situation, analysis))
     }
 
     /// The job record of one (case, situation, analysis), if any.
-    pub fn job(&self, case: usize, situation: &str, analysis: &str) -> Option<&JobRecord> {
-        self.jobs
-            .get(&(case, situation.to_string(), analysis.to_string()))
+    pub fn job(&self, case: usize, situation: &str, analysis: Analysis) -> Option<&JobRecord> {
+        self.jobs.get(&(case, situation.to_string(), analysis))
     }
 
     /// Path of the detail file of a job (it may not exist).

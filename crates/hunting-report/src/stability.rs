@@ -1,5 +1,5 @@
-//! The stability chart (issue 29): every case's linear and nonlinear critical speed against the
-//! equivalent conicity of its wheel/rail pair (EN 15302, at 3 mm amplitude, recorded by the
+//! The stability chart (issue 29): every case's linear and nonlinear critical speed (and the
+//! on-track assessment's limit speed, where the design runs it) against the equivalent conicity of its wheel/rail pair (EN 15302, at 3 mm amplitude, recorded by the
 //! runner with each job), with the hunting mode of each case and the vehicle's approval.
 //!
 //! Vehicle engineers draw critical speed against conicity because the contact decides the
@@ -59,13 +59,13 @@ impl StabilityPoints {
 pub fn stability_points(results: &Results, situation: &str) -> StabilityPoints {
     let mut out = StabilityPoints::default();
     for c in &results.design.cases {
-        let linear = results.job(c.case, situation, Analysis::Linear.as_str());
+        let linear = results.job(c.case, situation, Analysis::Linear);
         let linear_record = linear.and_then(|j| match &j.result {
             Some(JobResult::Linear(r)) => Some(r),
             _ => None,
         });
         for &analysis in &results.design.analyses {
-            let Some(job) = results.job(c.case, situation, analysis.as_str()) else {
+            let Some(job) = results.job(c.case, situation, analysis) else {
                 out.left_out
                     .push(format!("case {} {}: not run", c.case, analysis.as_str()));
                 continue;
@@ -73,6 +73,15 @@ pub fn stability_points(results: &Results, situation: &str) -> StabilityPoints {
             let (conicity, frequency_hz) = match &job.result {
                 Some(JobResult::Linear(r)) => (r.equivalent_conicity, r.frequency_hz),
                 Some(JobResult::Nonlinear(r)) => (r.equivalent_conicity, r.frequency_hz),
+                // The f0 of the lowest run that is not stable (else of the highest run).
+                Some(JobResult::Assessment(r)) => (
+                    r.equivalent_conicity,
+                    r.runs
+                        .iter()
+                        .find(|run| !run.stable)
+                        .or(r.runs.last())
+                        .map(|run| run.f0_hz),
+                ),
                 None => (None, None),
             };
             let (speed_kmh, above_limit) = match job.response() {

@@ -7,16 +7,11 @@
 
 use std::path::Path;
 
-use hunting_results::{TableLayout, results_table, write_table_atomic};
+use hunting_results::{Analysis, TableLayout, results_table, speed_column, write_table_atomic};
 use polars::prelude::*;
 
 use crate::ReportError;
 use crate::results::Results;
-
-/// Column name of the critical speed of an analysis (`linear` → `linear_critical_speed_kmh`).
-pub fn speed_column(analysis: &str) -> String {
-    format!("{analysis}_critical_speed_kmh")
-}
 
 /// Builds the run table: the same builder, and so the same columns, as the runner's
 /// `results/<design>/table.csv`.
@@ -50,7 +45,7 @@ pub fn response_column(
     df: &DataFrame,
     factor_names: &[String],
     situation: &str,
-    analysis: &str,
+    analysis: Analysis,
 ) -> PolarsResult<ResponseColumn> {
     let mask = df.column("situation")?.str()?.equal(situation);
     let rows = df.filter(&mask)?;

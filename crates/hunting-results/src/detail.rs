@@ -9,7 +9,6 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
 use crate::ResultsError;
 
@@ -154,8 +153,8 @@ pub enum AttractorKind {
     Cycle,
     /// The motion returned to the equilibrium.
     Decayed,
-    /// The run derailed; its event as the dynamics crate writes it (SI).
-    Derailed(Value),
+    /// The run derailed: where and why.
+    Derailed(crate::DerailmentRecord),
     /// The run failed for another reason (the error message).
     Failed(String),
 }

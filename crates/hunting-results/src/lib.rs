@@ -25,6 +25,7 @@ pub use approval::{
     Approval, TEST_SPEED_FACTOR, TSI_CONICITY_SOURCE, TSI_MAX_DESIGN_CONICITY_FROM_MEMORY,
     max_design_conicity,
 };
+pub use assessment::{AssessedQuantity, AssessedRun, AssessmentOutcome, AssessmentRecord};
 pub use confirm::{
     CONFIRM_CASE, CONFIRM_JOURNAL, CONFIRM_PLAN, ConfirmPlan, ConfirmSkipped, ConfirmTarget, Goal,
     Prediction, SIGNAL_NOISE, SignalNoiseTarget, additive_prediction, confirm_job_id,
@@ -36,22 +37,26 @@ pub use detail::{
 };
 pub use error::ResultsError;
 pub use journal::{Journal, read_journal};
-pub use linear::{LinearOutcome, LinearRecord};
+pub use linear::{KinematicCheck, LinearOutcome, LinearRecord};
 pub use manifest::{JobCounts, Manifest};
 pub use nonlinear::{
-    AdoptedBranch, CheckRun, CrossCheckRecord, CycleSafety, DescentRecord, FoldBoundsRecord,
-    NonlinearMethod, NonlinearOutcome, NonlinearRecord, SearchBranch, SearchSummary,
-    ShootingCandidateRecord, ShootingSummary,
+    AdoptedBranch, BranchOutcome, CheckRun, CrossCheckRecord, CycleSafety, DerailmentRecord,
+    DescentRecord, FoldBoundsRecord, NonlinearMethod, NonlinearOutcome, NonlinearRecord,
+    SearchBranch, SearchSummary, ShootingCandidateRecord, ShootingSummary,
 };
 pub use record::{
     Analysis, FailureKind, JobFailure, JobMeta, JobOutput, JobRecord, JobResult, JobStatus,
     LineError, Response,
 };
 pub use resolved::{ArraySpec, Case, Factor, RESOLVED_DESIGN, ResolvedDesign, Sampling, Situation};
-pub use table::{TableLayout, results_table, speed_column};
-pub use write::{write_frame_atomic, write_json_atomic, write_table_atomic, write_text_atomic};
+pub use table::{ASSESSMENT_RATIO_COLUMNS, TableLayout, results_table, speed_column};
+pub use write::{
+    write_columns_csv_atomic, write_frame_atomic, write_json_atomic, write_table_atomic,
+    write_text_atomic,
+};
 
 pub mod approval;
+pub mod assessment;
 pub mod confirm;
 pub mod detail;
 mod error;

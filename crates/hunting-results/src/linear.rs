@@ -2,7 +2,19 @@
 //! part of the eigenvalues at the equilibrium crosses zero), in km/h.
 
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
+
+/// Klingel's check of a crossing mode (Wickens, *Fundamentals of Rail Vehicle Dynamics*,
+/// §2.2): the rigid bogie's kinematic frequency against the mode's. Fields in alphabetical
+/// order, as the record held them when this was free JSON.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct KinematicCheck {
+    /// Linearised conicity ½ dΔr/dy at the equilibrium, -.
+    pub equivalent_conicity: f64,
+    /// Kinematic (Klingel) frequency of the rigid bogie at the critical speed, Hz.
+    pub kinematic_frequency_hz: f64,
+    /// The mode's frequency over the kinematic one, -.
+    pub ratio: f64,
+}
 
 /// Whether the linear search found a crossing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -49,10 +61,9 @@ pub struct LinearRecord {
     /// The bodies' shares of the crossing mode's kinetic energy, largest first.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub participation: Vec<BodyShare>,
-    /// Klingel's kinematic-frequency check of the crossing mode (diagnostic; read by no
-    /// program).
+    /// Klingel's kinematic-frequency check of the crossing mode (diagnostic).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kinematic: Option<Value>,
+    pub kinematic: Option<KinematicCheck>,
     /// Largest real part of the eigenvalues at the limit when stable to it, 1/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_real_part_at_limit: Option<f64>,

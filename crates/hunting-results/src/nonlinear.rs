@@ -4,7 +4,6 @@
 //! branch, shooting and the cross-check.
 
 use serde::{Deserialize, Serialize};
-use serde_json::Value;
 
 /// Whether the nonlinear analysis found a fold.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -241,6 +240,56 @@ pub struct SearchSummary {
     pub adopted: Option<usize>,
 }
 
+/// How path following along one branch ended, in SI units (m/s, m, Hz), as the dynamics
+/// crate's `nonlinear::Outcome` reports it; tagged by `kind`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum BranchOutcome {
+    /// The cycle folds inside the range.
+    Critical {
+        /// Primary amplitude of the cycle at the lowest speed that kept it, m.
+        amplitude: f64,
+        /// [highest speed that decayed, lowest that kept the cycle], m/s.
+        bracket: [f64; 2],
+        /// Whether an end of the bracket was decided by the end-of-time trend rule.
+        by_trend: bool,
+        /// Frequency of that cycle, Hz.
+        frequency: Option<f64>,
+        /// The fold, m/s (the bracket's middle).
+        parameter: f64,
+    },
+    /// No limit cycle at the start speed.
+    NoLimitCycle {
+        /// The start speed, m/s.
+        start_parameter: f64,
+    },
+    /// The cycle held to the lowest speed of the range.
+    CycleBelowRange {
+        /// The lowest speed tried, m/s.
+        lowest_parameter: f64,
+    },
+    /// A run failed (a derailment or a solver error).
+    Failed {
+        /// The error, with its numbers.
+        error: String,
+        /// Speed of the failed run, m/s.
+        parameter: f64,
+    },
+}
+
+/// Where and why a run derailed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DerailmentRecord {
+    /// The criterion that fired.
+    pub criterion: String,
+    /// The model's message with its numbers.
+    pub detail: String,
+    /// Speed of the run, m/s.
+    pub parameter: f64,
+    /// Time of the derailment in the run, s.
+    pub time: f64,
+}
+
 /// One branch of the search, in brief.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SearchBranch {
@@ -256,8 +305,8 @@ pub struct SearchBranch {
     pub fold_kmh: Option<f64>,
     /// The branch it merged into.
     pub joins: Option<usize>,
-    /// How its path following ended, as the dynamics crate writes it (SI; diagnostic).
-    pub outcome: Value,
+    /// How its path following ended (SI units, as the dynamics crate reports it).
+    pub outcome: BranchOutcome,
     /// Primary amplitude of its lowest cycle, mm.
     pub amplitude_at_fold_mm: Option<f64>,
     /// Whether its lowest cycle touched a flange.
@@ -333,6 +382,6 @@ pub struct CheckRun {
     pub last_amplitude_mm: f64,
     /// Whether it kept oscillating.
     pub oscillating: bool,
-    /// Its derailment event, as the dynamics crate writes it (SI), if it derailed.
-    pub derailment: Option<Value>,
+    /// Its derailment event, if it derailed.
+    pub derailment: Option<DerailmentRecord>,
 }

@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use crate::ResultsError;
+use crate::assessment::{AssessmentOutcome, AssessmentRecord};
 use crate::detail::Detail;
 use crate::linear::{LinearOutcome, LinearRecord};
 use crate::nonlinear::{NonlinearOutcome, NonlinearRecord};
@@ -22,17 +23,27 @@ pub enum Analysis {
     Linear,
     /// Bifurcation (limit-cycle) critical speed; may use the linear result.
     Nonlinear,
+    /// The EN 14363-type assessment on irregular track at the settings' speeds.
+    Assessment,
 }
 
 impl Analysis {
-    /// Both analyses, in run order.
-    pub const ALL: [Analysis; 2] = [Analysis::Linear, Analysis::Nonlinear];
+    /// Every analysis, in run order.
+    pub const ALL: [Analysis; 3] = [Analysis::Linear, Analysis::Nonlinear, Analysis::Assessment];
 
-    /// `linear` or `nonlinear`.
+    /// Whether the analysis answers a critical speed (linear, nonlinear), the response of the
+    /// level means, range analysis, ANOVA and Sobol' indices; the on-track assessment answers
+    /// a verdict and its ratios to the limits instead (the report tabulates those).
+    pub fn is_critical_speed(self) -> bool {
+        matches!(self, Self::Linear | Self::Nonlinear)
+    }
+
+    /// `linear`, `nonlinear` or `assessment`.
     pub fn as_str(self) -> &'static str {
         match self {
             Self::Linear => "linear",
             Self::Nonlinear => "nonlinear",
+            Self::Assessment => "assessment",
         }
     }
 }
@@ -104,6 +115,8 @@ pub enum JobResult {
     Linear(LinearRecord),
     /// A nonlinear critical speed.
     Nonlinear(NonlinearRecord),
+    /// An on-track assessment.
+    Assessment(AssessmentRecord),
 }
 
 impl JobResult {
@@ -112,22 +125,27 @@ impl JobResult {
         match self {
             JobResult::Linear(_) => Analysis::Linear,
             JobResult::Nonlinear(_) => Analysis::Nonlinear,
+            JobResult::Assessment(_) => Analysis::Assessment,
         }
     }
 
-    /// The critical speed, km/h (`None`: stable to the search limit).
+    /// The critical speed, km/h (`None`: stable to the search limit); for an assessment the
+    /// lowest speed assessed that is not stable.
     pub fn critical_speed_kmh(&self) -> Option<f64> {
         match self {
             JobResult::Linear(r) => r.critical_speed_kmh,
             JobResult::Nonlinear(r) => r.critical_speed_kmh,
+            JobResult::Assessment(r) => r.limit_speed_kmh,
         }
     }
 
-    /// `critical` or `stable_to_limit`.
+    /// `critical` or `stable_to_limit` (and `unresolved` for a nonlinear job); `stable` or
+    /// `not_stable` for an assessment.
     pub fn outcome(&self) -> &'static str {
         match self {
             JobResult::Linear(r) => r.outcome.as_str(),
             JobResult::Nonlinear(r) => r.outcome.as_str(),
+            JobResult::Assessment(r) => r.outcome.as_str(),
         }
     }
 
@@ -140,6 +158,7 @@ impl JobResult {
                 r.outcome,
                 NonlinearOutcome::Critical | NonlinearOutcome::Unresolved
             ),
+            JobResult::Assessment(r) => r.outcome == AssessmentOutcome::NotStable,
         }
     }
 
@@ -148,6 +167,7 @@ impl JobResult {
         match self {
             JobResult::Linear(r) => r.search_limit_kmh,
             JobResult::Nonlinear(r) => r.search_limit_kmh,
+            JobResult::Assessment(r) => r.search_limit_kmh,
         }
     }
 
@@ -155,7 +175,7 @@ impl JobResult {
     /// result, `None` for a linear one (always the eigenvalue scan).
     pub fn method(&self) -> Option<&'static str> {
         match self {
-            JobResult::Linear(_) => None,
+            JobResult::Linear(_) | JobResult::Assessment(_) => None,
             JobResult::Nonlinear(r) => r.method.map(|m| m.as_str()),
         }
     }
@@ -164,7 +184,7 @@ impl JobResult {
     pub fn as_linear(&self) -> Option<&LinearRecord> {
         match self {
             JobResult::Linear(r) => Some(r),
-            JobResult::Nonlinear(_) => None,
+            _ => None,
         }
     }
 
@@ -172,23 +192,53 @@ impl JobResult {
     pub fn as_nonlinear(&self) -> Option<&NonlinearRecord> {
         match self {
             JobResult::Nonlinear(r) => Some(r),
-            JobResult::Linear(_) => None,
+            _ => None,
+        }
+    }
+
+    /// The assessment record, if this is one.
+    pub fn as_assessment(&self) -> Option<&AssessmentRecord> {
+        match self {
+            JobResult::Assessment(r) => Some(r),
+            _ => None,
         }
     }
 
     /// The contract every result keeps (docs/results-format.md): a critical outcome has a
-    /// finite speed, a stable-to-limit one has none.
+    /// finite speed, a stable-to-limit one has none, and the record reads back as written (a
+    /// NaN or infinity in a field that must hold a number is written as `null`, which the
+    /// readers would refuse: the job is failed instead, with the reason).
     pub fn check(&self) -> Result<(), String> {
         match (self.is_critical(), self.critical_speed_kmh()) {
-            (true, Some(v)) if v.is_finite() => Ok(()),
-            (true, v) => Err(format!(
-                "outcome critical without a finite critical_speed_kmh (found {v:?})"
-            )),
-            (false, None) => Ok(()),
-            (false, Some(v)) => Err(format!(
-                "outcome stable_to_limit with a critical_speed_kmh ({v})"
-            )),
+            (true, Some(v)) if v.is_finite() => {}
+            (true, v) => {
+                return Err(format!(
+                    "outcome critical without a finite critical_speed_kmh (found {v:?})"
+                ));
+            }
+            (false, None) => {}
+            (false, Some(v)) => {
+                return Err(format!(
+                    "outcome stable_to_limit with a critical_speed_kmh ({v})"
+                ));
+            }
         }
+        let written = serde_json::to_value(self).map_err(|e| format!("not writable: {e}"))?;
+        let read_back = match self {
+            JobResult::Linear(_) => serde_json::from_value::<LinearRecord>(written).map(|_| ()),
+            JobResult::Nonlinear(_) => {
+                serde_json::from_value::<NonlinearRecord>(written).map(|_| ())
+            }
+            JobResult::Assessment(_) => {
+                serde_json::from_value::<AssessmentRecord>(written).map(|_| ())
+            }
+        };
+        read_back.map_err(|e| {
+            format!(
+                "the {} record does not read back ({e}): a number that must be finite is not",
+                self.analysis().as_str()
+            )
+        })
     }
 }
 
@@ -197,6 +247,7 @@ impl Serialize for JobResult {
         match self {
             JobResult::Linear(r) => r.serialize(s),
             JobResult::Nonlinear(r) => r.serialize(s),
+            JobResult::Assessment(r) => r.serialize(s),
         }
     }
 }
@@ -296,6 +347,9 @@ impl TryFrom<RawRecord> for JobRecord {
                 ),
                 Analysis::Nonlinear => JobResult::Nonlinear(
                     serde_json::from_value(value).map_err(|e| format!("nonlinear result: {e}"))?,
+                ),
+                Analysis::Assessment => JobResult::Assessment(
+                    serde_json::from_value(value).map_err(|e| format!("assessment result: {e}"))?,
                 ),
             }),
         };
@@ -523,6 +577,23 @@ impl Response {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A NaN where the contract needs a number is written as `null`, and the readers refuse
+    /// that record (the way 4c5c306's NaN `sum_y_limit_kn` broke a report): `check` fails
+    /// such a result before it reaches the journal, and passes the same record when finite.
+    #[test]
+    fn a_result_that_would_not_read_back_fails_its_check() {
+        let mut r = LinearRecord::critical(400.0, 1600.0);
+        r.kinematic = Some(crate::KinematicCheck {
+            equivalent_conicity: 0.05,
+            kinematic_frequency_hz: 1.6,
+            ratio: 1.0,
+        });
+        assert_eq!(JobResult::Linear(r.clone()).check(), Ok(()));
+        r.kinematic.as_mut().unwrap().ratio = f64::NAN;
+        let e = JobResult::Linear(r).check().unwrap_err();
+        assert!(e.contains("does not read back"), "{e}");
+    }
 
     /// A version-1 line as 397c5e3's runner wrote it (copied from a results directory).
     const V1: &str = r#"{"job_id":"c01-A-linear","case":1,"situation":"A","analysis":"linear","levels":[1],"values":{"a.b":1.5},"input_hash":"x","status":"ok","result":{"critical_speed_kmh":300.0,"outcome":"critical","search_limit_kmh":1600.0,"bracket_kmh":[299.95,300.05],"frequency_hz":6.1,"damping_ratio":-0.0001,"mode":"bogie_hunting","participation":[],"kinematic":null},"error":null,"stats":{},"wall_time_s":0.1,"finished_at":"2026-01-01T00:00:01Z"}"#;

@@ -49,6 +49,17 @@ pub struct ResolvedDesign {
     pub sampling: Option<Sampling>,
 }
 
+impl ResolvedDesign {
+    /// The analyses that answer a critical speed (`Analysis::is_critical_speed`), in run
+    /// order: the responses of the level means, range analysis, ANOVA and Sobol' indices.
+    pub fn critical_speed_analyses(&self) -> impl Iterator<Item = Analysis> + '_ {
+        self.analyses
+            .iter()
+            .copied()
+            .filter(|a| a.is_critical_speed())
+    }
+}
+
 /// A sampling design's scheme as the report needs it to read the responses back: for
 /// `sobol`, case c is row c − 1 of Saltelli's layout of `factors.len()` factors and `n` base
 /// rows (blocks A, B, AB_1 … AB_k of `n` cases each).

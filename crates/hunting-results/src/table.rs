@@ -22,10 +22,25 @@ pub struct TableLayout {
     pub analyses: Vec<Analysis>,
 }
 
-/// Column name of the critical speed of an analysis (`linear` → `linear_critical_speed_kmh`).
+/// Column name of the speed an analysis answers: the critical speed of the linear and
+/// nonlinear analyses (`linear` → `linear_critical_speed_kmh`), the lowest speed assessed that
+/// is not stable for the on-track assessment (`assessment_limit_speed_kmh`).
 pub fn speed_column(analysis: Analysis) -> String {
-    format!("{}_critical_speed_kmh", analysis.as_str())
+    match analysis {
+        Analysis::Linear | Analysis::Nonlinear => {
+            format!("{}_critical_speed_kmh", analysis.as_str())
+        }
+        Analysis::Assessment => "assessment_limit_speed_kmh".to_owned(),
+    }
 }
+
+/// The on-track assessment's largest ratios to their limits, in column order (the `_ratio`
+/// columns of an assessment design's table).
+pub const ASSESSMENT_RATIO_COLUMNS: [&str; 3] = [
+    "assessment_max_sum_y_ratio",
+    "assessment_max_frame_acceleration_ratio",
+    "assessment_max_y_over_q_ratio",
+];
 
 /// Builds the table from the records (the latest per (case, situation, analysis) counts;
 /// records not in the layout are left out; a job without a record is `missing`).
@@ -49,6 +64,8 @@ pub fn results_table<'a>(
     // exceeds the ΣY limit, and the largest ΣY ratio of any cycle.
     let mut exceeded: Vec<Option<f64>> = Vec::new();
     let mut max_ratio: Vec<Option<f64>> = Vec::new();
+    // The assessment jobs' largest ratios (ΣY, frame acceleration, Y/Q).
+    let mut ratios: [Vec<Option<f64>>; 3] = Default::default();
     for (c, case_levels) in &layout.cases {
         for s in &layout.situations {
             case.push(*c as u32);
@@ -60,7 +77,15 @@ pub fn results_table<'a>(
                 let record = by_key.get(&(*c, s.as_str(), analysis)).copied();
                 let response = Response::of(record);
                 speed[a].push(response.speed_kmh());
-                outcome[a].push(response.outcome());
+                // An assessment's own words (`stable`, `not_stable`) rather than the critical
+                // speeds' (`critical`, `stable_to_limit`).
+                outcome[a].push(match analysis {
+                    Analysis::Assessment => record
+                        .filter(|_| response.status() == "ok")
+                        .and_then(|r| r.result.as_ref())
+                        .map(|r| r.outcome()),
+                    Analysis::Linear | Analysis::Nonlinear => response.outcome(),
+                });
                 method[a].push(
                     record
                         .filter(|_| response.status() == "ok")
@@ -78,6 +103,15 @@ pub fn results_table<'a>(
                         });
                     exceeded.push(safety.and_then(|s| s.sum_y_exceeded_kmh));
                     max_ratio.push(safety.and_then(|s| s.max_sum_y_ratio));
+                }
+                if analysis == Analysis::Assessment {
+                    let assessed = record
+                        .filter(|_| response.status() == "ok")
+                        .and_then(|r| r.result.as_ref())
+                        .and_then(|r| r.as_assessment());
+                    ratios[0].push(assessed.map(|a| a.max_sum_y_ratio));
+                    ratios[1].push(assessed.map(|a| a.max_frame_acceleration_ratio));
+                    ratios[2].push(assessed.map(|a| a.max_y_over_q_ratio));
                 }
             }
         }
@@ -117,6 +151,11 @@ pub fn results_table<'a>(
                 "nonlinear_max_sum_y_ratio".into(),
                 std::mem::take(&mut max_ratio),
             ));
+        }
+        if analysis == Analysis::Assessment {
+            for (name, values) in ASSESSMENT_RATIO_COLUMNS.iter().zip(&mut ratios) {
+                columns.push(Column::new((*name).into(), std::mem::take(values)));
+            }
         }
     }
     DataFrame::new(height, columns)

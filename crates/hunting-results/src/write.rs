@@ -90,6 +90,27 @@ pub fn write_frame_atomic(path: &Path, df: &DataFrame) -> Result<(), ResultsErro
     })
 }
 
+/// Writes named numeric columns as one CSV file through [`write_frame_atomic`], the writer of
+/// the results tables (the one-car commands' `root_locus.csv`, `bifurcation.csv`, …). Columns
+/// of unequal length are cut to the shortest; a name given twice is refused by polars.
+pub fn write_columns_csv_atomic(
+    path: &Path,
+    header: &[&str],
+    columns: &[&[f64]],
+) -> Result<(), ResultsError> {
+    let rows = columns.iter().map(|c| c.len()).min().unwrap_or(0);
+    let frame: Vec<Column> = header
+        .iter()
+        .zip(columns)
+        .map(|(name, values)| Column::new((*name).into(), &values[..rows]))
+        .collect();
+    let df = DataFrame::new_infer_height(frame).map_err(|source| ResultsError::Table {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    write_frame_atomic(path, &df)
+}
+
 /// Writes `dir/<stem>.csv` and `dir/<stem>.parquet`.
 pub fn write_table_atomic(dir: &Path, stem: &str, df: &DataFrame) -> Result<(), ResultsError> {
     for ext in ["csv", "parquet"] {

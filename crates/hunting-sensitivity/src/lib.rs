@@ -30,7 +30,7 @@ pub use sampling::{
     Block, MAX_BASE_ROWS, MAX_FACTORS, Range, SaltelliLayout, SaltelliSample, full_factorial,
     latin_hypercube, saltelli,
 };
-pub use sobol::{Bootstrap, Estimate, SobolIndices, sobol_indices};
+pub use sobol::{Bootstrap, Estimate, PairInteraction, SobolIndices, sobol_indices};
 
 mod error;
 pub mod sampling;

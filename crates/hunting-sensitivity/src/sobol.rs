@@ -14,7 +14,19 @@
 //!   Saltelli et al. 2010, Table 2, estimator (f), the one that paper recommends);
 //! - V(Y) ≈ the variance of the 2M values f(A)_j and f(B)_j of the usable rows (denominator 2M);
 //! - interaction share 1 − Σ_i S_i: the part of V(Y) that no factor explains alone
-//!   (Saltelli et al. 2008, *Global Sensitivity Analysis: The Primer*, ch. 4).
+//!   (Saltelli et al. 2008, *Global Sensitivity Analysis: The Primer*, ch. 4);
+//! - the pair's interaction Υ_ij = Σ_{u ⊇ {i,j}} V_u / V(Y), every term of the variance's
+//!   ANOVA decomposition that holds both factors (the "superset importance" of {i, j}: Liu &
+//!   Owen 2006, "Estimating mean dimensionality of analysis of variance decompositions",
+//!   J. Am. Stat. Assoc. 101), ≈ (1/N) Σ_j (f(A)_j − f(AB_i)_j)(f(A)_j − f(AB_k)_j) / V(Y) for
+//!   the pair (i, k), from the same runs. Why: A and AB_i share every column but i, so
+//!   E(f(A) f(AB_i)) = V(Y) − E_i + f0²; AB_i and AB_k share every column but i and k, so
+//!   E(f(AB_i) f(AB_k)) = V(Y) − E_ik + f0² with E_ik = E(V(Y | X_~ik)); expanding the product,
+//!   its mean is E_i + E_k − E_ik, which counts every term holding i or k once and subtracts
+//!   those holding either: what is left holds both (Saltelli 2002, "Making best use of model
+//!   evaluations to compute sensitivity indices", Comput. Phys. Commun. 145, on reusing the
+//!   AB_i blocks for pairs of factors). It is the part of S_Ti and of S_Tk that the pair
+//!   shares; for the Ishigami function Υ_13 = V13/V(Y) = S_T1 − S_1.
 //!
 //! f(B)_j in the first-order sum is centred by c, the mean of the usable f(A) and f(B) values.
 //! Since E(f(AB_i) − f(A)) = 0 this leaves the estimator's expectation as it is, and it removes
@@ -73,6 +85,18 @@ impl Estimate {
     }
 }
 
+/// The interaction of one pair of factors: the share of V(Y) in every term that holds both
+/// (module docs, Liu & Owen 2006's superset importance).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PairInteraction {
+    /// The two factors (0-based, the first below the second).
+    pub factors: [usize; 2],
+    /// The estimate with its interval; `None` when no base row had f(AB_i) and f(AB_k) both.
+    pub share: Option<Estimate>,
+    /// The base rows it rests on.
+    pub rows: usize,
+}
+
 /// The Sobol' indices of one response, factor by factor in the design's factor order (0-based).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SobolIndices {
@@ -82,6 +106,9 @@ pub struct SobolIndices {
     pub total: Vec<Estimate>,
     /// The interaction share 1 − Σ S_i.
     pub interaction: Estimate,
+    /// Every pair's interaction, pairs (0, 1), (0, 2), …, (k − 2, k − 1).
+    #[serde(default)]
+    pub pairs: Vec<PairInteraction>,
     /// The base rows N of the sample.
     pub base_rows: usize,
     /// The base rows with f(A) and f(B) both present: those of V(Y) and of the resampling.
@@ -157,7 +184,7 @@ pub fn sobol_indices(
     for row in terms.values.chunks_exact(terms.stride) {
         add(&mut sums, row);
     }
-    let counts = &sums[2 + 2 * k..];
+    let counts = &sums[2 + 2 * k..2 + 3 * k];
     if let Some(factor) = counts.iter().position(|&c| c == 0.0) {
         return Err(SensitivityError::FactorWithoutRows { factor });
     }
@@ -170,14 +197,19 @@ pub fn sobol_indices(
     if v.is_nan() || v <= 0.0 {
         return Err(SensitivityError::ZeroVariance { values: 2 * m });
     }
-    let mut point = vec![0.0; 2 * k + 1];
+    let estimates = 2 * k + 1 + terms.pairs.len();
+    let pair_rows: Vec<usize> = sums[2 + 3 * k + terms.pairs.len()..]
+        .iter()
+        .map(|&c| c as usize)
+        .collect();
+    let mut point = vec![0.0; estimates];
     indices(&sums, m, k, &mut point);
 
     // The bootstrap: estimate r of index t at draws[t * resamples + r].
     let resamples = bootstrap.resamples;
-    let mut draws = vec![0.0; (2 * k + 1) * resamples];
+    let mut draws = vec![0.0; estimates * resamples];
     let mut rng = ChaCha8Rng::seed_from_u64(bootstrap.seed);
-    let mut estimate = vec![0.0; 2 * k + 1];
+    let mut estimate = vec![0.0; estimates];
     for r in 0..resamples {
         sums.fill(0.0);
         for _ in 0..m {
@@ -194,27 +226,43 @@ pub fn sobol_indices(
     }
 
     let tail = (1.0 - confidence) / 2.0;
-    let mut out = Vec::with_capacity(2 * k + 1);
+    let mut out = Vec::with_capacity(estimates);
     for (t, column) in draws.chunks_exact_mut(resamples).enumerate() {
         // A resample can leave an index 0/0 (none of a factor's rows drawn, or all drawn rows
         // equal): it has no estimate there, and the quantiles come from the others.
         let mut finite: Vec<f64> = column.iter().copied().filter(|v| v.is_finite()).collect();
-        if finite.is_empty() {
-            return Err(SensitivityError::BootstrapDegenerate { resamples });
-        }
         finite.sort_by(f64::total_cmp);
-        out.push(Estimate {
-            value: point[t],
-            low: quantile(&finite, tail),
-            high: quantile(&finite, 1.0 - tail),
-        });
+        out.push(
+            (!finite.is_empty() && point[t].is_finite()).then(|| Estimate {
+                value: point[t],
+                low: quantile(&finite, tail),
+                high: quantile(&finite, 1.0 - tail),
+            }),
+        );
     }
+    let pairs = out
+        .split_off(2 * k + 1)
+        .into_iter()
+        .zip(&terms.pairs)
+        .zip(pair_rows)
+        .map(|((share, &factors), rows)| PairInteraction {
+            factors,
+            share,
+            rows,
+        })
+        .collect();
+    // The single-factor indices and the interaction share must all have an estimate.
+    let mut out = out
+        .into_iter()
+        .collect::<Option<Vec<Estimate>>>()
+        .ok_or(SensitivityError::BootstrapDegenerate { resamples })?;
     let interaction = out.pop().expect("2k + 1 estimates");
     let total = out.split_off(k);
     Ok(SobolIndices {
         first: out,
         total,
         interaction,
+        pairs,
         base_rows: layout.base_rows(),
         rows_used: m,
         excluded,
@@ -224,15 +272,18 @@ pub fn sobol_indices(
 }
 
 /// The per-row terms of the estimators, for the M usable base rows, row-major with `stride`
-/// = 2 + 3k values per row:
-/// `[a + b, a² + b², p_0 … p_{k−1}, q_0 … q_{k−1}, w_0 … w_{k−1}]` with a = f(A) − c,
-/// b = f(B) − c, p_i = b (f(AB_i) − f(A)) (Saltelli 2010 (b)), q_i = (f(A) − f(AB_i))²
-/// (Jansen 1999) and w_i = 1 when f(AB_i) is present; p_i = q_i = w_i = 0 when it is not.
-/// Summing rows then gives every sum the estimators need, the counts included.
+/// = 2 + 3k + 2P values per row (P = k(k − 1)/2 pairs):
+/// `[a + b, a² + b², p_0 … p_{k−1}, q_0 … q_{k−1}, w_0 … w_{k−1}, t_0 … t_{P−1}, v_0 … v_{P−1}]`
+/// with a = f(A) − c, b = f(B) − c, p_i = b (f(AB_i) − f(A)) (Saltelli 2010 (b)),
+/// q_i = (f(A) − f(AB_i))² (Jansen 1999) and w_i = 1 when f(AB_i) is present (p_i = q_i =
+/// w_i = 0 when it is not), and for pair (i, k) t = (f(A) − f(AB_i))(f(A) − f(AB_k)) and
+/// v = 1 when both are present (module docs). Summing rows then gives every sum the
+/// estimators need, the counts included.
 struct RowTerms {
     factors: usize,
     rows: usize,
     stride: usize,
+    pairs: Vec<[usize; 2]>,
     values: Vec<f64>,
 }
 
@@ -261,7 +312,11 @@ impl RowTerms {
             .map(|&j| ya[j].unwrap_or_default() + yb[j].unwrap_or_default())
             .sum::<f64>()
             / (2 * m) as f64;
-        let stride = 2 + 3 * k;
+        let pairs: Vec<[usize; 2]> = (0..k)
+            .flat_map(|i| (i + 1..k).map(move |l| [i, l]))
+            .collect();
+        let p = pairs.len();
+        let stride = 2 + 3 * k + 2 * p;
         let mut values = vec![0.0; m * stride];
         for (row, &j) in values.chunks_exact_mut(stride).zip(&usable) {
             let (fa, fb) = (ya[j].unwrap_or_default(), yb[j].unwrap_or_default());
@@ -275,11 +330,18 @@ impl RowTerms {
                     row[2 + 2 * k + i] = 1.0;
                 }
             }
+            for (t, &[i, l]) in pairs.iter().enumerate() {
+                if let (Some(fi), Some(fl)) = (block(2 + i)[j], block(2 + l)[j]) {
+                    row[2 + 3 * k + t] = (fa - fi) * (fa - fl);
+                    row[2 + 3 * k + p + t] = 1.0;
+                }
+            }
         }
         Ok(RowTerms {
             factors: k,
             rows: m,
             stride,
+            pairs,
             values,
         })
     }
@@ -293,8 +355,9 @@ fn add(sums: &mut [f64], row: &[f64]) {
     }
 }
 
-/// The 2k + 1 indices (S_0 … S_{k−1}, S_T0 … S_T{k−1}, 1 − Σ S_i) from the sums of `m` rows'
-/// terms ([`RowTerms`]). An index with no rows, or a zero variance, comes out non-finite.
+/// The 2k + 1 + P indices (S_0 … S_{k−1}, S_T0 … S_T{k−1}, 1 − Σ S_i, the P pairs' Υ) from the
+/// sums of `m` rows' terms ([`RowTerms`]). An index with no rows, or a zero variance, comes
+/// out non-finite.
 fn indices(sums: &[f64], m: usize, k: usize, out: &mut [f64]) {
     let variance = variance(sums, m);
     let mut explained = 0.0;
@@ -309,6 +372,12 @@ fn indices(sums: &[f64], m: usize, k: usize, out: &mut [f64]) {
         explained += first;
     }
     out[2 * k] = 1.0 - explained;
+    let p = (sums.len() - 2 - 3 * k) / 2;
+    debug_assert_eq!(out.len(), 2 * k + 1 + p);
+    for t in 0..p {
+        // (1/N) Σ (f(A) − f(AB_i))(f(A) − f(AB_k)) / V(Y) (module docs).
+        out[2 * k + 1 + t] = sums[2 + 3 * k + t] / sums[2 + 3 * k + p + t] / variance;
+    }
 }
 
 /// V(Y) from the sums of `m` rows' terms: the plug-in variance of their 2m values f(A) and

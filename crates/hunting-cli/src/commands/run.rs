@@ -35,13 +35,17 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         }
         // The same work, planned the same way, handed to the other scheduler.
         let array = SlurmArray::new(&args.slurm, &file, threads)?;
-        crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
+        hunting_study::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
         let submission = array.schedule(&work)?;
         let code = match crate::slurm::report_submission(out, &args.slurm, &dir, &submission)? {
             SubmissionEnd::Finished => {
                 super::collect::collect_into(out, &dir, &design, &submission.plan)?
             }
-            SubmissionEnd::DryRun | SubmissionEnd::Submitted => ExitCode::SUCCESS,
+            SubmissionEnd::DryRun => {
+                super::estimate::estimate_task_time(out, &design, &solver, &submission.plan)?;
+                ExitCode::SUCCESS
+            }
+            SubmissionEnd::Submitted => ExitCode::SUCCESS,
         };
         if let Some(reports) = &args.report {
             super::report::report(out, &dir, reports)?;
@@ -66,7 +70,7 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         version: env!("CARGO_PKG_VERSION").to_string(),
         confirm: args.confirm || design.confirm,
     };
-    crate::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
+    hunting_study::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
     quiet_worker_panics();
     let reporter = Reporter::new();
     let local = LocalPool {

@@ -2,24 +2,22 @@
 //! (the EN 14363-type on-track assessment of one car at one or more speeds).
 
 use std::io::Write;
-use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{Context, bail};
-use hunting_dynamics::assessment::{Assessment, AssessmentSettings, assess, run_on_track};
-use hunting_dynamics::track::{Band, Component, Spectrum, TrackIrregularity, realise, welch};
+use hunting_dynamics::BuiltCar;
+use hunting_dynamics::assessment::{Assessment, AssessmentSettings, run_on_track};
+use hunting_dynamics::track::{Band, Component, Spectrum, TrackIrregularity, welch};
+use hunting_results::Analysis;
+use hunting_study::{AssessedTrackRun, AssessmentSpec, DynamicsSolver, SolvedAnalysis};
 
-use super::car::BuiltCar;
 use crate::charts;
-use crate::cli::{AssessArgs, TrackArgs, TrackSource};
+use crate::cli::{AssessArgs, SimulateArgs, TrackArgs, TrackSource};
 
 use hunting_dynamics::units::KMH;
 
-/// Sample spacing of a realisation, m: 12 samples per 3 m, the shortest default wavelength.
-const TRACK_DX: f64 = 0.25;
-
 impl TrackSource {
-    fn band(&self) -> anyhow::Result<Band> {
+    fn band(&self) -> anyhow::Result<[f64; 2]> {
         let parts: Vec<&str> = self.band.split(',').collect();
         let parse = |s: &str| -> anyhow::Result<f64> {
             s.trim()
@@ -27,35 +25,40 @@ impl TrackSource {
                 .with_context(|| format!("--band {}: expected MIN,MAX in m", self.band))
         };
         match parts.as_slice() {
-            [a, b] => Ok(Band {
-                lambda_min: parse(a)?,
-                lambda_max: parse(b)?,
-            }),
+            [a, b] => Ok([parse(a)?, parse(b)?]),
             _ => bail!("--band {}: expected MIN,MAX in m, e.g. 3,150", self.band),
         }
     }
 
+    /// The track as a design's `solver.assessment` names it (the one way to a track for the
+    /// runner and the commands), with `speeds_kmh` and `f0_hz`.
+    pub fn spec(&self, speeds_kmh: Vec<f64>, f0_hz: Option<f64>) -> anyhow::Result<AssessmentSpec> {
+        Ok(AssessmentSpec {
+            track: self.track.clone(),
+            band_m: self.band()?,
+            length_km: self.length_km,
+            seed: self.seed,
+            speeds_kmh,
+            f0_hz,
+        })
+    }
+
     /// The irregularity: a realisation of the named spectrum, or the measured file.
     pub fn irregularity(&self) -> anyhow::Result<(TrackIrregularity, Option<(Spectrum, Band)>)> {
-        if let Some(spectrum) = Spectrum::from_name(&self.track) {
-            let band = self.band()?;
-            if !(self.length_km.is_finite() && self.length_km > 0.0) {
-                bail!("--length-km {}: expected a positive length", self.length_km);
-            }
-            let track = realise(spectrum, band, self.length_km * 1e3, TRACK_DX, self.seed)
-                .with_context(|| format!("--track {}", self.track))?;
-            return Ok((track, Some((spectrum, band))));
-        }
-        let path = PathBuf::from(&self.track);
-        if !path.exists() {
-            bail!(
-                "--track {}: neither a spectrum ({}) nor a file",
-                self.track,
-                Spectrum::ALL.map(|s| s.as_str()).join(", ")
-            );
-        }
-        Ok((TrackIrregularity::from_file(&path)?, None))
+        self.spec(Vec::new(), None)?
+            .irregularity()
+            .map_err(|e| anyhow::anyhow!("{}", cli_words(&format!("{e:#}"))))
     }
+}
+
+/// An assessment spec's error in the command's words (`field `length_km`` → `--length-km`).
+fn cli_words(message: &str) -> String {
+    message
+        .replace("field `solver.assessment`: ", "")
+        .replace("field `track`", "--track")
+        .replace("field `length_km`", "--length-km")
+        .replace("field `speeds_kmh`:", "--speed-kmh")
+        .replace("field `f0_hz`", "--f0-hz")
 }
 
 /// Writes the realisation and its spectrum, and prints each quantity's rms against the
@@ -178,20 +181,18 @@ pub fn track(out: &mut impl Write, args: &TrackArgs) -> anyhow::Result<ExitCode>
     Ok(ExitCode::SUCCESS)
 }
 
-/// Runs the car over the track at each speed and prints the EN 14363-type assessment.
+/// Runs the car over the track at each speed and prints the EN 14363-type assessment: an
+/// assessment job of the command's car, solved as a design's (`DynamicsSolver::solve_job`).
 pub fn assess_cmd(out: &mut impl Write, args: &AssessArgs) -> anyhow::Result<ExitCode> {
-    let spec = args.car.spec()?;
-    let params = args.car.params(&spec)?;
-    let BuiltCar::Crh2(car) = args.car.car(&params)? else {
-        bail!(
-            "hunting assess: the on-track assessment runs the CRH2-type car only (the cooperrider car has no track inputs)"
-        );
+    let mut spec = args.car.spec()?;
+    spec.assessment = args.source.spec(args.speed_kmh.clone(), args.f0_hz)?;
+    let solver = DynamicsSolver::from_spec(&spec, &[Analysis::Assessment])
+        .map_err(|e| anyhow::anyhow!("{}", cli_words(&format!("{e:#}"))))?;
+    let params = args.car.vehicle(&solver)?;
+    let Some(plan) = solver.assessment() else {
+        bail!("hunting assess: the solver holds no assessment");
     };
-    let (track, _) = args.source.irregularity()?;
-    let settings = AssessmentSettings {
-        f0: args.f0_hz,
-        ..AssessmentSettings::default()
-    };
+    let track = plan.track.clone();
     let dir = args.car.out_dir()?;
     writeln!(out, "car: {}; {}", params.kind(), args.car.situation())?;
     writeln!(
@@ -200,16 +201,18 @@ pub fn assess_cmd(out: &mut impl Write, args: &AssessArgs) -> anyhow::Result<Exi
         track.source,
         track.length() * 1e-3
     )?;
+    let started = std::time::Instant::now();
+    let solved = solver
+        .solve_job(&args.car.job(Analysis::Assessment)?, None)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let wall = started.elapsed().as_secs_f64() / plan.speeds.len() as f64;
+    let SolvedAnalysis::Assessment(runs) = solved.analysis else {
+        bail!("hunting assess: the solver answered another analysis");
+    };
     let mut all_stable = true;
     let mut results: Vec<Assessment> = Vec::new();
-    for &v in &args.speed_kmh {
-        if !(v.is_finite() && v > 0.0) {
-            bail!("--speed-kmh {v}: expected a positive speed");
-        }
-        let started = std::time::Instant::now();
-        let run = run_on_track(&car, v * KMH, &track, &settings)
-            .with_context(|| format!("the run at {v} km/h"))?;
-        let a = assess(&car, &run, &settings);
+    for AssessedTrackRun { run, assessment: a } in runs {
+        let v = run.speed / KMH;
         {
             let kn: Vec<Vec<f64>> = run
                 .signals
@@ -248,10 +251,9 @@ pub fn assess_cmd(out: &mut impl Write, args: &AssessArgs) -> anyhow::Result<Exi
                 ],
             )?;
         }
-        let wall = started.elapsed().as_secs_f64();
         writeln!(
             out,
-            "\nat {v:.1} km/h ({wall:.2} s): f0 = {:.2} Hz ({})",
+            "\nat {v:.1} km/h ({wall:.2} s per speed, building the car included): f0 = {:.2} Hz ({})",
             a.f0,
             if a.f0_given {
                 "given"
@@ -350,7 +352,8 @@ pub fn assess_cmd(out: &mut impl Write, args: &AssessArgs) -> anyhow::Result<Exi
     }
     let json = dir.join("assessment.json");
     let text = serde_json::to_string_pretty(&results).context("assessment as JSON")?;
-    std::fs::write(&json, text).with_context(|| format!("writing {}", json.display()))?;
+    hunting_results::write_text_atomic(&json, &text)
+        .with_context(|| format!("writing {}", json.display()))?;
     if args.speed_kmh.len() > 1 {
         writeln!(
             out,
@@ -379,5 +382,115 @@ pub fn assess_cmd(out: &mut impl Write, args: &AssessArgs) -> anyhow::Result<Exi
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
+    })
+}
+
+/// `hunting simulate --track`: the car over irregular track at one speed, from its
+/// equilibrium until the last wheelset has left the track; writes the wheelsets' lateral
+/// displacement relative to the track and their ΣY against distance (no assessment: that is
+/// `hunting assess`).
+pub fn simulate_on_track(
+    out: &mut impl Write,
+    args: &SimulateArgs,
+    source: &TrackSource,
+    built: &BuiltCar,
+) -> anyhow::Result<ExitCode> {
+    let BuiltCar::Crh2(car) = built else {
+        bail!(
+            "hunting simulate --track: the CRH2-type car only (the Cooperrider car has no track inputs)"
+        );
+    };
+    if !(args.speed_kmh.is_finite() && args.speed_kmh > 0.0) {
+        bail!("--speed-kmh {}: expected a positive speed", args.speed_kmh);
+    }
+    let (track, _) = source.irregularity()?;
+    let settings = AssessmentSettings::default();
+    let started = std::time::Instant::now();
+    let run = run_on_track(car, args.speed_kmh * KMH, &track, &settings)
+        .with_context(|| format!("the run at {} km/h over {}", args.speed_kmh, track.source))?;
+    let wall = started.elapsed().as_secs_f64();
+    let dir = args.car.out_dir()?;
+    let kn: Vec<Vec<f64>> = run
+        .signals
+        .sum_y
+        .iter()
+        .map(|v| v.iter().map(|f| f * 1e-3).collect())
+        .collect();
+    let mm: Vec<Vec<f64>> = run
+        .lateral
+        .iter()
+        .map(|v| v.iter().map(|y| y * 1e3).collect())
+        .collect();
+    let time: Vec<f64> = (0..run.distance.len()).map(|k| k as f64 * run.dt).collect();
+    charts::write_csv(
+        &dir.join("track_run.csv"),
+        &[
+            "time_s",
+            "car_distance_m",
+            "y1_rel_mm",
+            "y2_rel_mm",
+            "y3_rel_mm",
+            "y4_rel_mm",
+            "sum_y1_kn",
+            "sum_y2_kn",
+            "sum_y3_kn",
+            "sum_y4_kn",
+        ],
+        &[
+            &time,
+            &run.distance,
+            &mm[0],
+            &mm[1],
+            &mm[2],
+            &mm[3],
+            &kn[0],
+            &kn[1],
+            &kn[2],
+            &kn[3],
+        ],
+    )?;
+    let lines = mm
+        .iter()
+        .enumerate()
+        .map(|(i, y)| charts::line(&format!("wheelset {}", i + 1), &run.distance, y))
+        .collect();
+    let chart = charts::write(
+        dir,
+        "track_run",
+        &format!(
+            "Wheelset lateral displacement relative to the track at {} km/h ({}; {})",
+            args.speed_kmh,
+            track.source,
+            args.car.situation()
+        ),
+        "car distance (m)",
+        "lateral displacement / mm",
+        lines,
+        Vec::new(),
+    )?;
+    let largest = |v: &[Vec<f64>]| v.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+    writeln!(
+        out,
+        "ran {:.3} km of {} at {} km/h ({}) in {wall:.2} s: largest |y| relative to the track \
+         {:.2} mm, largest |ΣY| {:.2} kN",
+        track.length() * 1e-3,
+        track.source,
+        args.speed_kmh,
+        args.car.situation(),
+        largest(&mm),
+        largest(&kn)
+    )?;
+    if let Some(d) = &run.derailment {
+        writeln!(
+            out,
+            "DERAILED at {:.2} s: {} ({})",
+            d.time, d.criterion, d.detail
+        )?;
+    }
+    writeln!(out, "wrote {chart}, track_run.csv in {}", dir.display())?;
+    Ok(if run.derailment.is_some() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
     })
 }

@@ -12,7 +12,7 @@ use crate::catalog::Registry;
 /// Validates the design file and summarises it.
 pub fn validate(out: &mut impl Write, file: &Path) -> anyhow::Result<ExitCode> {
     let design = Design::from_file(file, &Registry).context("invalid design")?;
-    crate::solver::DynamicsSolver::new(&design.solver)
+    hunting_study::solver::DynamicsSolver::new(design.solver.value(), &design.analyses)
         .with_context(|| format!("{}: invalid solver settings", file.display()))?;
     summarise(out, file, &design)?;
     Ok(ExitCode::SUCCESS)
@@ -25,14 +25,21 @@ pub fn summarise(out: &mut impl Write, file: &Path, design: &Design) -> anyhow::
     // `array L9(3^4)` or the sampling method (`hunting_design::Scheme`'s Display).
     writeln!(out, "  {}, {} cases", design.scheme, design.cases.len())?;
     for f in &design.factors {
+        // A sampled factor has a range, not levels: its values are the sample's.
+        let values = match &f.range {
+            Some(r) => format!(
+                "range {}–{}{}, {} sampled values",
+                r.min(),
+                r.max(),
+                if r.is_log() { " (log)" } else { "" },
+                f.levels.len()
+            ),
+            None => format!("{} levels", f.levels.len()),
+        };
         writeln!(
             out,
-            "  column {:>2}: {} ({}, {} levels, {})",
-            f.column,
-            f.name,
-            f.parameter,
-            f.levels.len(),
-            f.unit
+            "  column {:>2}: {} ({}, {values}, {})",
+            f.column, f.name, f.parameter, f.unit
         )?;
     }
     let unused = design.unused_columns();

@@ -54,6 +54,8 @@ fn dry_run(tmp: &Path) -> PathBuf {
         "#SBATCH --partition=rail",
         "#SBATCH --account=dyn",
         "dry run: nothing submitted",
+        "expected CPU time per task:",
+        "--chunk ",
     ] {
         assert!(out.stdout.contains(line), "{line} in {}", out.stdout);
     }

@@ -55,6 +55,20 @@ fn output(analysis: Analysis, v: f64) -> JobOutput {
             0.8 * v,
             NonlinearMethod::PathFollowing,
         )),
+        // The closed form has no assessment; its confirmation designs never run one.
+        Analysis::Assessment => JobResult::Assessment(hunting_results::AssessmentRecord {
+            outcome: hunting_results::AssessmentOutcome::Stable,
+            limit_speed_kmh: None,
+            search_limit_kmh: Some(v),
+            track: "none".into(),
+            track_length_m: 0.0,
+            seed: None,
+            max_sum_y_ratio: 0.0,
+            max_frame_acceleration_ratio: 0.0,
+            max_y_over_q_ratio: 0.0,
+            runs: Vec::new(),
+            equivalent_conicity: None,
+        }),
     };
     JobOutput {
         result,

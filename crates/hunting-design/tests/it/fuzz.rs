@@ -1,20 +1,22 @@
 //! Fuzzing the design JSON and its validation (issue 14, part 5): arbitrary text, and
 //! mutations of the real designs in `designs/`. Every input gives a `Design` that keeps the
-//! invariants below or an error naming the file; none panics. `PROPTEST_CASES` sets the
-//! count (`just fuzz` runs 10⁶); the default keeps CI's share short.
+//! invariants below or an error naming the file; none panics. The mutated target also counts
+//! the designs accepted and refused, prints the counts, and fails unless both happened
+//! (`hunting_testkit::fuzz_both_ways`). `PROPTEST_CASES` sets the count (`just fuzz` runs
+//! 10⁶); the default keeps CI's share short.
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
 use hunting_design::{Design, ParameterCatalog, ParameterMeta};
-use hunting_testkit::{arbitrary_text, fuzz_config, mutated_json};
+use hunting_testkit::{Verdict, arbitrary_text, fuzz_both_ways, fuzz_config, mutated_json};
 use proptest::prelude::*;
 
 use crate::common::{NAMES, small_design, sobol_design};
 
 /// Inputs per target in a plain `cargo test` (CI). Measured on the project's 2-core VM in the
 /// test profile, one thread: 10 000 inputs of all ten fuzz targets of the workspace take
-/// about 19 s together (README "Fuzzing"), inside CI's 60 s for fuzzing.
+/// about 19 s together (docs/testing.md "Fuzzing"), inside CI's 60 s for fuzzing.
 const CI_CASES: u32 = 10_000;
 
 /// The file name errors must carry.
@@ -134,8 +136,10 @@ fn every_seed_is_a_valid_design() {
 }
 
 /// The property: an error names the file and says something; a design keeps its invariants.
-fn check(text: &str) -> Result<(), TestCaseError> {
-    match Design::from_json(text, Path::new(FILE), &FuzzCatalog) {
+fn check(text: &str) -> Result<[Verdict; 1], TestCaseError> {
+    let result = Design::from_json(text, Path::new(FILE), &FuzzCatalog);
+    let verdict = Verdict::of(&result);
+    match result {
         Err(e) => {
             let shown = e.to_string();
             prop_assert!(shown.starts_with(FILE), "error without the file: {shown}");
@@ -143,7 +147,7 @@ fn check(text: &str) -> Result<(), TestCaseError> {
         }
         Ok(d) => check_design(&d)?,
     }
-    Ok(())
+    Ok([verdict])
 }
 
 fn check_design(d: &Design) -> Result<(), TestCaseError> {
@@ -206,6 +210,8 @@ fn check_design(d: &Design) -> Result<(), TestCaseError> {
     Ok(())
 }
 
+// Arbitrary text is almost always refused, so this target checks the property only; the
+// mutated one below is held to both outcomes.
 proptest! {
     #![proptest_config(fuzz_config(CI_CASES))]
 
@@ -213,9 +219,15 @@ proptest! {
     fn fuzz_design_json_arbitrary(text in arbitrary_text(DICTIONARY)) {
         check(&text)?;
     }
+}
 
-    #[test]
-    fn fuzz_design_json_mutated(text in mutated_json(seeds(), DICTIONARY)) {
-        check(&text)?;
-    }
+#[test]
+fn fuzz_design_json_mutated() {
+    fuzz_both_ways(
+        "fuzz_design_json_mutated",
+        ["design"],
+        CI_CASES,
+        mutated_json(seeds(), DICTIONARY),
+        |text| check(&text),
+    );
 }

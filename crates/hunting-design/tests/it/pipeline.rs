@@ -68,6 +68,7 @@ impl JobSolver for Analytic {
                     NonlinearMethod::PathFollowing,
                 ))
             }
+            Analysis::Assessment => return Err(fail("the test solver has no assessment")),
         };
         let speed = result.critical_speed_kmh().unwrap_or(f64::NAN);
         // A detail file that carries the speed, so the test can find it there.
@@ -454,6 +455,12 @@ impl JobSolver for Warming {
                 250.0,
                 NonlinearMethod::PathFollowing,
             )),
+            Analysis::Assessment => {
+                return Err(JobFailure::new(
+                    FailureKind::Solver,
+                    "the test solver has no assessment",
+                ));
+            }
         };
         Ok(JobOutput {
             result,

@@ -569,9 +569,10 @@ mod tests {
         let xi = [
             1e-5, 4e-4, 8e-4, 1.2e-3, 1.6e-3, 2.0e-3, 2.4e-3, 2.8e-3, 3.2e-3, 4e-3,
         ];
-        let exact = [
-            0.00702, 0.2588, 0.4742, 0.6482, 0.7831, 0.8816, 0.9467, 0.9832, 0.9976, 0.9993,
-        ];
+        // The table's exact-theory row (0.00702, 0.2588, … 0.9993) differs from its SHE row
+        // by up to 0.039 at the knee: that is SHE's own error against exact theory, and a law
+        // within 1.5e-3 of the SHE row carries it, so it is not asserted a second time (it
+        // would follow from the check below). The chain against CONTACT is `manchester.rs`.
         let she = [
             0.0069, 0.2518, 0.4573, 0.6212, 0.7483, 0.8432, 0.9106, 0.9553, 0.9819, 0.9995,
         ];
@@ -592,13 +593,6 @@ mod tests {
                 "SHE row at {}: {ratio} vs {}",
                 xi[i],
                 she[i]
-            );
-            // Against exact theory: SHE under-predicts the knee by up to 0.039 (table §5 itself); 0.04 absolute.
-            assert!(
-                (ratio - exact[i]).abs() < 0.04,
-                "exact at {}: {ratio} vs {}",
-                xi[i],
-                exact[i]
             );
         }
     }

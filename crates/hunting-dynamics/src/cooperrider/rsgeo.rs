@@ -324,12 +324,31 @@ mod tests {
 
     #[test]
     fn a_linear_column_is_interpolated_exactly_and_knots_are_hit() {
-        let rows: Vec<String> = (-5..=5).map(|i| row(f64::from(i) * 1e-3)).collect();
+        // The rolling radius rises linearly, r = 0.425 + 0.1 y: a natural cubic spline
+        // through linear data is that line (its second derivatives, all zero, satisfy the
+        // spline's equations and the natural end conditions), so it is exact between the
+        // knots and at them, to rounding. The other columns are constants.
+        let radius = |y: f64| 0.425 + 0.1 * y;
+        let knots: Vec<f64> = (-5..=5).map(|i| f64::from(i) * 1e-3).collect();
+        let rows: Vec<String> = knots
+            .iter()
+            .map(|&y| {
+                format!(
+                    "{y:e} 66000 0.02 6e-3 6e-3 0.756 {:e} 4.1 3.5 1.3 -5e-5 7e-5 0",
+                    radius(y)
+                )
+            })
+            .collect();
         let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
         let t = RsgeoTable::parse(&table(&refs), Path::new("t.dat")).unwrap();
-        let p = t.at(1.234e-3).unwrap();
-        // A constant column: the natural spline is the constant.
-        assert!((p.rolling_radius - 0.425).abs() < 1e-15);
+        for &y in knots.iter().chain(&[1.234e-3, -4.321e-3]) {
+            let p = t.at(y).unwrap();
+            assert!(
+                (p.rolling_radius - radius(y)).abs() < 1e-15,
+                "at {y}: {p:?}"
+            );
+            assert!((p.semi_axis_a - 6e-3).abs() < 1e-18, "at {y}: {p:?}");
+        }
         assert!(t.at(6e-3).is_none());
         assert_eq!(t.max_displacement(), 5e-3);
     }

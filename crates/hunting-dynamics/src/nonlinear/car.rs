@@ -4,9 +4,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::{
-    BranchEnd, BranchPoint, HuntingModel, MotionState, NonlinearResult, NonlinearSettings,
-    Observable, ParametrisedSystem, ShootingResult, ShootingSettings, ShootingStart,
-    fold_by_shooting, fold_from_hopf, follow_branch,
+    BranchEnd, BranchPoint, HuntingModel, MotionState, NonlinearResult, Observable,
+    ParametrisedSystem, ShootingResult, ShootingSettings, ShootingStart, fold_by_shooting,
+    fold_from_hopf,
 };
 use crate::DynamicsError;
 use crate::car::{Car, state};
@@ -97,25 +97,6 @@ impl HuntingModel for Car {
     fn model_name(&self) -> &'static str {
         "crh2"
     }
-}
-
-/// The nonlinear critical speed of `car`, m/s, by path following (seed §5).
-///
-/// Start: `settings.start_parameter` if set, else `(1 + start_margin)` ×
-/// `linear_critical` (above the linear critical speed the equilibrium is
-/// unstable, so the motion cannot stay there; with the default 8 mm
-/// disturbance it reaches flange contact at once), else `max_parameter`.
-pub fn nonlinear_critical_speed<M: HuntingModel + ?Sized>(
-    car: &M,
-    linear_critical: Option<f64>,
-    settings: &NonlinearSettings,
-) -> Result<NonlinearResult, DynamicsError> {
-    let start = settings.start_parameter.unwrap_or_else(|| {
-        linear_critical
-            .map(|v| v * (1.0 + settings.start_margin))
-            .unwrap_or(settings.max_parameter)
-    });
-    follow_branch(&*car.system(), start, settings)
 }
 
 /// Time from a path-following state to the first upward crossing used by

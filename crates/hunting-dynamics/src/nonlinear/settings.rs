@@ -1,4 +1,4 @@
-//! Settings of the time integrator and of path following, with their defaults and reasons.
+//! Settings of the time integrator, path following and shooting, with their defaults and reasons.
 
 use serde::{Deserialize, Serialize};
 
@@ -399,5 +399,278 @@ fn positive(field: &'static str, value: f64) -> Result<(), DynamicsError> {
             value,
             expected: "a positive finite value",
         })
+    }
+}
+
+/// Default parameter scale of the arclength, as a fraction of |μ_start| (for the car
+/// ≈ 30 m/s at 100 m/s). Measured on the default car after issue 10 (`hunting
+/// nonlinear`, A/B/C, fold in km/h and rhs evaluations of the continuation from
+/// the Hopf point): at 0.1 377.37 / 368.42 / 351.41 with 2.4e6 / 1.5e6 / 4.2e6; at
+/// 0.3 377.33 / 368.42 / 351.39 with 1.9e6 / 1.4e6 / 2.1e6; at 0.6 B and C as at
+/// 0.3. The larger scale takes longer steps along the nearly flat stable branch
+/// and turns the sharp crosswind fold without stalling; the folds move by at most
+/// 0.04 km/h, below the 0.1 km/h of the linear search.
+pub const DEFAULT_PARAMETER_SCALE: f64 = 0.3;
+
+/// Settings of shooting and of the continuation in the parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ShootingSettings {
+    /// Integrator that adapts the mesh of the period map (`flow_map`) and
+    /// samples the amplitudes. Default DOPRI5 at rtol 1e-7, atol 1e-10 (the
+    /// car's displacements are ~1e-3 m, so atol is ~1e-7 of them): the map's
+    /// global error, hence the error of the fold, is of the order of rtol.
+    /// Measured on the default car after issue 10 (`hunting nonlinear`, A/B/C):
+    /// the folds at rtol 1e-7 and 1e-8 agree to 0.01 km/h (377.37/377.37,
+    /// 368.42/368.42, 351.41/351.42 km/h), and 1e-7 needs 35–50 % fewer rhs
+    /// evaluations (2.4e6 against 3.8e6 in A), so the mesh is accuracy-limited
+    /// at 1e-8. The sample interval sets the resolution of the amplitudes.
+    pub integrator: IntegratorSettings,
+    /// Relative finite-difference step for the monodromy matrix: component j
+    /// is perturbed by `fd_step` × (s_x + |x_j|), s_x the size of the start
+    /// orbit. Default 1e-7: the period map is smooth, so the forward
+    /// difference balances truncation O(h) against rounding O(ε/h) near
+    /// h ≈ sqrt(ε) ≈ 1.5e-8 (Seydel §7.5.1); ×7 for the rounding of the
+    /// right-hand side, which sums many terms. Measured: the trivial
+    /// multiplier of the normal form within 2e-8 of 1.
+    pub fd_step: f64,
+    /// Newton converges when the scaled max-norm residual is below this.
+    /// Scaled: the state by s_x, the period by the start period. Default 1e-7:
+    /// the order of the map's own error against the exact flow (the mesh's
+    /// global error at `integrator.rtol` 1e-7), so that solving Φ(x) = x more
+    /// closely buys nothing; far above the rounding of Φ. Measured on the L49
+    /// study (issue 12), against 1e-8 (with `floquet_residual` 1e-4 against
+    /// 1e-6): shooting's rhs evaluations 86.4 → 80.3 million; every critical
+    /// speed within 0.21 km/h (shooting's sensitivity to its continuation
+    /// path, `refine_by_shooting` docs), the same methods and branches.
+    pub newton_tolerance: f64,
+    /// Most Newton iterations per point. Default 12.
+    pub max_newton_iterations: usize,
+    /// The Jacobian is reused (with Broyden's update, `correct` docs) while
+    /// the residual shrinks by at least this factor per iteration and the
+    /// iterations that rate predicts to reach `newton_tolerance` fit in
+    /// `max_newton_iterations`; else it is rebuilt. Default 0.7: a rebuild
+    /// costs n + 2 integrations, a chord iteration one, so a slow chord that
+    /// converges within the budget is far cheaper (measured on the default
+    /// car, situation A, continuation from the Hopf point: 0.3 needed 19
+    /// rebuilds, most of them to take a residual of 1e-7 below 1e-8).
+    pub chord_contraction: f64,
+    /// The monodromy matrix for the Floquet multipliers is rebuilt at the
+    /// converged orbit unless the chord Jacobian was built where the scaled
+    /// residual was below this (its error in M, hence in the multipliers, is
+    /// of the order of that residual). Default 1e-4: 100× below the distance
+    /// from 1 of the multipliers beside a fold on the car (0.974–0.997 on the
+    /// stable side, L49 cases 10, C and 25, B) and far below
+    /// `stable_start_margin`. The
+    /// chord method's last build before convergence lies near a residual of
+    /// 1e-5 (L49 case 25, B), which 1e-6 sent to a fresh build for the
+    /// multipliers (measurement at `newton_tolerance`).
+    pub floquet_residual: f64,
+    /// Newton's matrix is rebuilt on the dominant subspace of the monodromy
+    /// matrix when its multipliers above this modulus, with `subspace_guard`
+    /// more, span at most half the state (module docs, "Subspace builds").
+    /// Default 1e-2. 0 builds every matrix column by column (n + 2
+    /// integrations), the method before the subspace builds.
+    pub subspace_threshold: f64,
+    /// Directions kept beyond those whose multipliers exceed
+    /// `subspace_threshold` (subspace iteration's guard vectors: they catch a
+    /// multiplier that grows from below the threshold). Default 4.
+    pub subspace_guard: usize,
+    /// Subspace builds on one subspace before the next matrix is built
+    /// column by column again, which finds the dominant multipliers afresh
+    /// (a multiplier below the guard's cannot grow past 1 unseen for longer
+    /// than this). Default 10.
+    pub subspace_reuse: usize,
+    /// A subspace build serves for the Floquet multipliers only when its
+    /// basis is invariant to this: ‖MV − V(VᵀMV)‖_F / ‖MV‖_F (the Ritz
+    /// values' error is of this order, Saad, *Numerical Methods for Large
+    /// Eigenvalue Problems*, 2nd ed., §4.3); else the matrix is built column
+    /// by column. Default 3e-2: measured against the column-by-column matrix at
+    /// the same orbits, the subspace build's multipliers lie within 4e-4 of its
+    /// ones up to a residual of 2.5e-2 (module docs, "Subspace builds"), far
+    /// below the trivial multiplier's distance from 1 on cycles over the
+    /// contact table's kinks (0.04, `TRIVIAL_WINDOW`). (This said 1e-3 before
+    /// issue 12's last stop; the value has been 3e-2 since the subspace builds.)
+    pub subspace_residual: f64,
+    /// Along a continuation the Floquet multipliers are computed at every
+    /// `floquet_every`-th point, at the first and last points and at the three
+    /// points around the fold; the stability of the points between is
+    /// inferred from them, and a change of stability between two computed
+    /// points away from the fold is resolved by computing the points between
+    /// (bisection). Default 4. Measured on the default car (`hunting
+    /// nonlinear`, continuation from the Hopf point, A/B/C): 0.90/0.82/1.32
+    /// million rhs evaluations against 1.46/1.35/1.72 at 1 (multipliers at
+    /// every point) and 0.83/0.73/1.23 at 8; the folds agree to 0.06 km/h
+    /// (377.36/368.42/351.38 against 377.36/368.42/351.44 km/h at 1). 1
+    /// computes them at every point. The points are counted at the coarse
+    /// cap: one at the fine cap near a fold counts as `fold_step / max_step`
+    /// of one (continuation docs, "Floquet multipliers").
+    pub floquet_every: usize,
+    /// Scale of the parameter in the arclength, in its unit (m/s for the car).
+    /// Default `None`: `DEFAULT_PARAMETER_SCALE` × max(|μ_start|, 1).
+    pub parameter_scale: Option<f64>,
+    /// First continuation step, scaled arclength. Default 0.05.
+    pub initial_step: f64,
+    /// Smallest step before continuation stops, scaled. Default 1e-4.
+    pub min_step: f64,
+    /// Largest step, scaled. Default 0.1 (the fold is located by a quadratic
+    /// through the three points around it, so its error shrinks with this).
+    pub max_step: f64,
+    /// Largest step around the fold, scaled (continuation docs). Default 0.01.
+    pub fold_step: f64,
+    /// Step growth after a point that converged in at most 3 iterations. Default 1.4.
+    pub step_growth: f64,
+    /// Most points on the branch. Default 200.
+    pub max_points: usize,
+    /// Points past the fold that must rise, each above the one before, before the
+    /// continuation stops (continuation docs, "Wiggles"). Default 3.
+    pub points_after_fold: usize,
+    /// Continuation stops below this parameter (m/s for the car). Default −∞.
+    pub min_parameter: f64,
+    /// The first orbit must be stable: its largest nontrivial multiplier below
+    /// 1 + this margin, else the start is refused (`UnstableStart`). The
+    /// branch followed is then the attractor the start came from. Default
+    /// 0.05: above the multiplier error measured on the car (the trivial
+    /// multiplier within 0.04 of 1 when the cycle runs over the contact
+    /// table's kinks, within 3e-4 otherwise).
+    pub stable_start_margin: f64,
+    /// Right-hand-side evaluations allowed for one continuation (Jacobians
+    /// included); beyond, it stops with `ShootingBudget`. Default 1e7 (≈ 25 s
+    /// on one core for the car at 2.4 µs per evaluation; measured: the
+    /// default car's crosswind fold takes 2.6e6).
+    pub max_rhs_evaluations: u64,
+    /// Continuation stops when the primary amplitude falls below this
+    /// fraction of the start's (the unstable branch shrinking to the Hopf
+    /// point, where the orbit degenerates). Default 0.05.
+    pub min_amplitude_fraction: f64,
+}
+
+impl Default for ShootingSettings {
+    fn default() -> Self {
+        Self {
+            integrator: IntegratorSettings {
+                rtol: 1e-7,
+                atol: 1e-10,
+                ..IntegratorSettings::default()
+            },
+            fd_step: 1e-7,
+            newton_tolerance: 1e-7,
+            max_newton_iterations: 12,
+            chord_contraction: 0.7,
+            floquet_residual: 1e-4,
+            subspace_threshold: 1e-2,
+            subspace_guard: 4,
+            subspace_reuse: 10,
+            subspace_residual: 3e-2,
+            floquet_every: 4,
+            parameter_scale: None,
+            initial_step: 0.05,
+            min_step: 1e-4,
+            max_step: 0.1,
+            step_growth: 1.4,
+            fold_step: 0.01,
+            max_points: 200,
+            points_after_fold: 3,
+            min_parameter: f64::NEG_INFINITY,
+            min_amplitude_fraction: 0.05,
+            stable_start_margin: 0.05,
+            max_rhs_evaluations: 10_000_000,
+        }
+    }
+}
+
+impl ShootingSettings {
+    /// Checks the ranges of every field.
+    pub fn validate(&self) -> Result<(), DynamicsError> {
+        self.integrator.validate()?;
+        positive("shooting.fd_step", self.fd_step)?;
+        positive("shooting.newton_tolerance", self.newton_tolerance)?;
+        positive("shooting.floquet_residual", self.floquet_residual)?;
+        if !(self.subspace_threshold.is_finite() && (0.0..1.0).contains(&self.subspace_threshold)) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.subspace_threshold",
+                value: self.subspace_threshold,
+                expected: "a modulus in [0, 1) (0: every column)",
+            });
+        }
+        positive("shooting.subspace_residual", self.subspace_residual)?;
+        if self.max_newton_iterations == 0 {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.max_newton_iterations",
+                value: 0.0,
+                expected: "at least one iteration",
+            });
+        }
+        if !(self.chord_contraction > 0.0 && self.chord_contraction < 1.0) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.chord_contraction",
+                value: self.chord_contraction,
+                expected: "a factor in (0, 1)",
+            });
+        }
+        if self.floquet_every == 0 {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.floquet_every",
+                value: 0.0,
+                expected: "at least 1 (every point)",
+            });
+        }
+        if let Some(scale) = self.parameter_scale {
+            positive("shooting.parameter_scale", scale)?;
+        }
+        positive("shooting.initial_step", self.initial_step)?;
+        positive("shooting.min_step", self.min_step)?;
+        positive("shooting.max_step", self.max_step)?;
+        positive("shooting.fold_step", self.fold_step)?;
+        if self.min_step > self.initial_step || self.initial_step > self.max_step {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.initial_step",
+                value: self.initial_step,
+                expected: "min_step <= initial_step <= max_step",
+            });
+        }
+        if !(self.step_growth.is_finite() && self.step_growth >= 1.0) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.step_growth",
+                value: self.step_growth,
+                expected: "a factor of at least 1",
+            });
+        }
+        if self.max_points < 3 {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.max_points",
+                value: self.max_points as f64,
+                expected: "at least 3 points",
+            });
+        }
+        if self.min_parameter.is_nan() {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.min_parameter",
+                value: self.min_parameter,
+                expected: "a number (or -infinity)",
+            });
+        }
+        if !(self.stable_start_margin.is_finite() && self.stable_start_margin >= 0.0) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.stable_start_margin",
+                value: self.stable_start_margin,
+                expected: "a non-negative margin",
+            });
+        }
+        if self.max_rhs_evaluations == 0 {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.max_rhs_evaluations",
+                value: 0.0,
+                expected: "a positive budget",
+            });
+        }
+        if !(0.0..1.0).contains(&self.min_amplitude_fraction) {
+            return Err(DynamicsError::InvalidSetting {
+                field: "shooting.min_amplitude_fraction",
+                value: self.min_amplitude_fraction,
+                expected: "a fraction in [0, 1)",
+            });
+        }
+        Ok(())
     }
 }

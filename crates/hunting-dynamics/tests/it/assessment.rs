@@ -108,3 +108,81 @@ fn mirroring_the_track_mirrors_the_guiding_forces() {
         );
     }
 }
+
+/// Issue 28: on a stable hunting cycle, the per-branch figure (`cycle_forces` from the
+/// shooting orbit's state, 4 s of whole periods) equals the ΣY rms of a long run on perfect
+/// track that reached the cycle by itself after a kick, band-passed the same way (f ± 2 Hz,
+/// `filter::band_pass`) and averaged over its last 20 s: within 2 % (the issue's bound; the
+/// two differ in the window only, whole periods of a settled cycle against 20 s of a run that
+/// may still carry a little of its transient).
+#[test]
+fn a_cycle_s_guiding_forces_from_the_shooting_orbit_match_a_long_run_after_a_kick() {
+    use hunting_dynamics::assessment::{cycle_forces, filter};
+    use hunting_dynamics::nonlinear::{
+        CarSystem, InitialState, ShootingSettings, ShootingStart, fold_by_shooting, simulate,
+    };
+    let car = car();
+    // Above the default car's linear critical speed (380.9 km/h): the equilibrium is
+    // unstable, so a kick ends on the cycle.
+    let v = 400.0 * KMH;
+    let settings = AssessmentSettings::default();
+    let system = CarSystem::new(&car);
+    let (duration, tail) = (60.0, 20.0);
+    let run = simulate(
+        &system,
+        v,
+        &InitialState::Disturbed { size: 10e-3 },
+        duration,
+        settings.sample_interval,
+        &settings.integrator,
+    )
+    .expect("the long run");
+    let last = run.states.last().expect("samples").clone();
+    let shooting = ShootingSettings::default();
+    let start = ShootingStart::by_simulation(&system, v, &last, 3.0, 5.0, &shooting.integrator)
+        .expect("a cycle to start from");
+    let branch = fold_by_shooting(&system, &start, &shooting).expect("shooting");
+    let orbit = &branch.branch[0];
+    assert!(
+        (orbit.parameter - v).abs() < 1e-9,
+        "first orbit at {} m/s",
+        orbit.parameter
+    );
+    assert!(orbit.stable, "the cycle at 400 km/h is stable");
+    let forces = cycle_forces(&car, v, &orbit.state, &settings).expect("cycle forces");
+    // The long run's ΣY per wheelset, from the rail forces of each sample.
+    let mut dx = vec![0.0; Car::STATES];
+    let mut sum_y: [Vec<f64>; 4] = Default::default();
+    for x in &run.states {
+        let f = car.rhs_and_forces(v, x, &mut dx).expect("forces");
+        for i in 0..4 {
+            let r = &f[i].rail_forces;
+            sum_y[i].push(r[0].lateral_outward - r[1].lateral_outward);
+        }
+    }
+    let dt = settings.sample_interval;
+    let frequency = 1.0 / orbit.period;
+    let keep = (tail / dt) as usize;
+    let long_rms = sum_y
+        .iter()
+        .map(|s| {
+            let f = filter::band_pass(s, dt, frequency, 2.0);
+            let t = &f[f.len() - keep..];
+            (t.iter().map(|v| v * v).sum::<f64>() / keep as f64).sqrt()
+        })
+        .fold(0.0f64, f64::max);
+    eprintln!(
+        "cycle at 400 km/h: {:.3} Hz, ΣY rms {:.3} kN (orbit) vs {:.3} kN (60 s run), \
+         amplitude {:.2} mm",
+        frequency,
+        forces.sum_y_rms * 1e-3,
+        long_rms * 1e-3,
+        orbit.amplitudes[0] * 1e3
+    );
+    assert!(
+        (forces.sum_y_rms - long_rms).abs() <= 0.02 * long_rms,
+        "ΣY rms {} N from the orbit, {} N from the long run",
+        forces.sum_y_rms,
+        long_rms
+    );
+}

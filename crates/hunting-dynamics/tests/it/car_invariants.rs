@@ -238,7 +238,17 @@ fn bad_states_are_errors_not_panics() {
 
 #[test]
 fn flange_contact_is_reported() {
-    let car = conical_car(0.1, Aerodynamics::None);
+    // The test cone marks contact beyond 8 mm as flange contact (`Cone`; a pure
+    // `ConicalContact` has no flange).
+    let p = VehicleParams::crh2_default();
+    let cone = Cone {
+        conicity: 0.1,
+        r0: p.wheel_rail.nominal_radius,
+        e: 0.7465,
+        contact_angle: 0.1f64.atan(),
+        roll_per_y: 0.1 / 0.7465,
+    };
+    let car = Car::with_contact(&p, Aerodynamics::None, Arc::new(cone), Arc::new(CREEP)).unwrap();
     let mut x = vec![0.0; Car::STATES];
     assert!(!car.flange_contact(&x));
     x[state::wheelset_lateral(2)] = 9e-3;

@@ -2,10 +2,15 @@
 
 use std::sync::Arc;
 
-use hunting_dynamics::contact::{ContactGeometry, WheelContact, WheelsetContact};
+use hunting_dynamics::contact::{ConicalContact, ContactGeometry, WheelContact, WheelsetContact};
 use hunting_dynamics::{Aerodynamics, Car, LinearCreep, VehicleParams};
 
-/// Coned wheels: r = r0 ± λ y, one contact angle, roll `roll_per_y`·y, contacts at ±e.
+/// Coned wheels with the contact angle and the roll set apart from the conicity: r = r0 ± λ y,
+/// one contact angle, roll `roll_per_y`·y, contacts at ±e. The oracles need that freedom
+/// (a cone with a zero contact angle, a roll σ of its own: `oracle.rs`, and a flat wheel,
+/// `car_invariants.rs`), which [`ConicalContact`] does not give: it ties the angle to atan λ
+/// and the roll to λ/e, as a consistent cone must. The consistent cone of the car tests is
+/// `ConicalContact` itself (`conical_car_with`).
 #[derive(Debug, Clone, Copy)]
 pub struct Cone {
     pub conicity: f64,
@@ -13,19 +18,6 @@ pub struct Cone {
     pub e: f64,
     pub contact_angle: f64,
     pub roll_per_y: f64,
-}
-
-impl Cone {
-    /// Consistent knife-edge cone: contact angle = cone angle, roll λ y / e.
-    pub fn knife_edge(conicity: f64, r0: f64, e: f64) -> Cone {
-        Cone {
-            conicity,
-            r0,
-            e,
-            contact_angle: conicity.atan(),
-            roll_per_y: conicity / e,
-        }
-    }
 }
 
 impl ContactGeometry for Cone {
@@ -72,7 +64,7 @@ pub const CREEP_NO_SPIN: LinearCreep = LinearCreep { f23: 0.0, ..CREEP };
 /// The default car on a knife-edge cone of conicity λ with a given creep law.
 pub fn conical_car_with(conicity: f64, aero: Aerodynamics, creep: LinearCreep) -> Car {
     let p = VehicleParams::crh2_default();
-    let cone = Cone::knife_edge(conicity, p.wheel_rail.nominal_radius, 0.7465);
+    let cone = ConicalContact::new(conicity, p.wheel_rail.nominal_radius, 0.7465);
     Car::with_contact(&p, aero, Arc::new(cone), Arc::new(creep)).unwrap()
 }
 

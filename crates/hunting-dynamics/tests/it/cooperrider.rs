@@ -156,15 +156,17 @@ fn the_linear_critical_speed_is_where_the_largest_real_part_changes_sign() {
     let LinearOutcome::Critical { speed, mode, .. } = &r.outcome else {
         panic!("no crossing: {:?}", r.outcome);
     };
-    // Independently: the equilibrium and the full spectrum at Vc ± 0.5 m/s.
+    // Independently: the equilibrium and the full spectrum at Vc ± the search's own
+    // tolerance (its final bracket is narrower, so both points lie outside it).
+    let tolerance = LinearSettings::default().tolerance;
     let max_re = |v: f64| {
         let (x, _) = car.equilibrium_from(v, None).unwrap();
         max_real_part(&eigenvalues(&car.jacobian(v, &x).unwrap(), v).unwrap())
     };
-    let (below, above) = (max_re(speed - 0.5), max_re(speed + 0.5));
+    let (below, above) = (max_re(speed - tolerance), max_re(speed + tolerance));
     assert!(
         below < 0.0 && above > 0.0,
-        "{below} at Vc − 0.5, {above} at Vc + 0.5 m/s"
+        "{below} at Vc − {tolerance}, {above} at Vc + {tolerance} m/s"
     );
     // The crossing mode is the one that goes unstable, a lateral bogie mode (|Re λ| at Vc
     // within the bracket: d Re λ / dV ≈ 0.04 /s per m/s measured between 100 and 120 m/s,
@@ -258,28 +260,41 @@ fn rsgeo_errors_name_file_line_and_field() {
     assert!(e.contains("no/such/RSGEO.dat"), "{e}");
 }
 
+/// The product's nonlinear critical speed (`nonlinear::critical_speed`) of the Cooperrider car
+/// with a design job's settings: the full multi-start search, about 52 s on one core
+/// (measured with `hunting nonlinear` on this code: 18 runs, two branches, 188.0 km/h on the
+/// anti-phase branch, the cross-check keeping the cycle at 190.0 and decaying at 186.0 km/h).
+/// A narrower search is not much cheaper (the path following of the two branches is most of
+/// it: 47 s from 1.05 Vc and 2.5 mm alone) and one from a single start misses the lower
+/// branch (a 10 mm start at 1.05 Vc with a 30 km/h step: 198.1 km/h), so CI runs the real one.
+/// The answer is held to the physics rather than to a number: subcritical (below Vc), on the
+/// flanges, and bracketed by the cross-check's time integration at V_n ± 2 km/h.
 #[test]
-#[ignore = "the multi-start search on the 66-state car: 18 brute-force runs and two branches, ~90 s in release (measured under load 5 on 2 cores)"]
-fn the_nonlinear_search_finds_a_flange_contact_branch_below_the_linear_critical_speed() {
-    use hunting_dynamics::nonlinear::{NonlinearSettings, search_critical};
+fn the_nonlinear_critical_speed_is_a_flange_contact_fold_below_the_linear_one() {
+    use hunting_dynamics::nonlinear::{CriticalSpeedSettings, critical_speed};
     let car = car();
     let r = linear_critical_speed(&car, &LinearSettings::default()).unwrap();
     let vc = r.outcome.critical_speed().unwrap();
-    let search = search_critical(
-        &CooperriderSystem::new(&car),
-        Some(vc),
-        &NonlinearSettings::default(),
-    )
-    .unwrap();
-    let vn = search.critical().expect("a fold");
+    let mut settings = CriticalSpeedSettings::default();
+    settings.shooting.min_parameter = settings.nonlinear.min_parameter;
+    let analysis = critical_speed(&car, Some(vc), &settings).unwrap();
+    let (vn, method) = analysis.critical().expect("a fold");
+    eprintln!(
+        "Cooperrider: Vc {vc:.2} m/s, Vn {vn:.2} m/s by {}",
+        method.as_str()
+    );
     // Subcritical: a stable cycle survives below the linear critical speed (seed §5).
     assert!(vn < vc, "Vn {vn} m/s, Vc {vc} m/s");
-    let lowest = search
-        .adopted_path()
-        .and_then(|p| p.lowest_cycle())
-        .unwrap();
+    let (path, _) = analysis.adopting();
+    let lowest = path.lowest_cycle().expect("a cycle on the adopted branch");
     assert!(
         lowest.flange_contact,
         "the adopted branch runs on the flanges"
     );
+    let check = analysis
+        .last_cross_check()
+        .expect("a cross-check ran")
+        .as_ref()
+        .expect("the cross-check integrated");
+    assert!(check.agrees, "cross-check: {check:?}");
 }

@@ -40,8 +40,9 @@ const NAMES: [&str; 8] = [
     "yaw_damper.series_stiffness",
 ];
 
-/// The factor values of cases 1, 25 and 49 of `designs/l49.json` (levels 1, 4 and 7 of
-/// every factor; the example `equivalence_data` uses the same).
+/// The factor values of cases 1, 25 and 49 of `designs/l49.json`: levels 1, 4 and 7 of the
+/// first seven factors, and level 1 of the eighth (secondary vertical stiffness) in all three
+/// (seed Table 2, rows 1, 25 and 49); the example `equivalence_data` uses the same.
 fn car(case: u32, situation: &str) -> Car {
     let values: [f64; 8] = match case {
         1 => [

@@ -1,7 +1,9 @@
 //! Fuzzing the dynamics crate's file parsers (issue 14, part 5): vehicle JSON, SIMPACK and
 //! two-column profiles, and DYTSI's RSGEO table. Each gets arbitrary text and mutations of
 //! a real file; every input parses to a value that keeps the parser's promises or to an
-//! error that says what and where; none panics. `PROPTEST_CASES` sets the count
+//! error that says what and where; none panics. Each target over mutations also counts the
+//! inputs every parser accepted and refused, prints the counts, and fails unless both
+//! happened (`hunting_testkit::fuzz_both_ways`). `PROPTEST_CASES` sets the count
 //! (`just fuzz` runs 10⁶); the default keeps CI's share short.
 
 use std::path::{Path, PathBuf};
@@ -9,14 +11,16 @@ use std::path::{Path, PathBuf};
 use hunting_dynamics::contact::{Piece, Profile, RailProfile, WheelProfile};
 use hunting_dynamics::cooperrider::RsgeoTable;
 use hunting_dynamics::{CooperriderParams, DynamicsError, VehicleParams, VehicleSpec};
-use hunting_testkit::{arbitrary_text, fuzz_config, mutated_json, mutated_text};
+use hunting_testkit::{
+    Verdict, arbitrary_text, fuzz_both_ways, fuzz_config, mutated_json, mutated_text,
+};
 use proptest::prelude::*;
 
 use crate::data;
 
 /// Inputs per target in a plain `cargo test` (CI). Measured on the project's 2-core VM in the
 /// test profile, one thread: 10 000 inputs of all ten fuzz targets of the workspace take
-/// about 19 s together (README "Fuzzing"), inside CI's 60 s for fuzzing.
+/// about 19 s together (docs/testing.md "Fuzzing"), inside CI's 60 s for fuzzing.
 const CI_CASES: u32 = 10_000;
 
 /// The (absolute) file name errors must carry.
@@ -69,8 +73,10 @@ fn every_vehicle_seed_is_valid() {
     }
 }
 
-fn check_vehicle(text: &str) -> Result<(), TestCaseError> {
-    match VehicleSpec::from_json(text, Path::new(VEHICLE_FILE)) {
+fn check_vehicle(text: &str) -> Result<[Verdict; 1], TestCaseError> {
+    let result = VehicleSpec::from_json(text, Path::new(VEHICLE_FILE));
+    let verdict = Verdict::of(&result);
+    match result {
         Err(e) => check_error(&e, VEHICLE_FILE)?,
         Ok(spec) => {
             // A parsed vehicle is valid, and writes back to the same vehicle.
@@ -83,7 +89,7 @@ fn check_vehicle(text: &str) -> Result<(), TestCaseError> {
             prop_assert_eq!(again, Some(spec));
         }
     }
-    Ok(())
+    Ok([verdict])
 }
 
 // ---------------------------------------------------------------------------------------
@@ -193,25 +199,34 @@ fn check_profile(profile: &Profile) -> Result<(), TestCaseError> {
 fn check_profile_result<T>(
     result: Result<T, DynamicsError>,
     profile: impl Fn(&T) -> &Profile,
-) -> Result<(), TestCaseError> {
+) -> Result<Verdict, TestCaseError> {
+    let verdict = Verdict::of(&result);
     match result {
-        Ok(p) => check_profile(profile(&p)),
-        Err(e) => check_error(&e, PROFILE_FILE),
+        Ok(p) => check_profile(profile(&p))?,
+        Err(e) => check_error(&e, PROFILE_FILE)?,
     }
+    Ok(verdict)
 }
 
-fn check_simpack(text: &str) -> Result<(), TestCaseError> {
+/// The parsers of a profile file, in the order of the verdicts below.
+const PROFILE_PARSERS: [&str; 2] = ["wheel", "rail"];
+
+fn check_simpack(text: &str) -> Result<[Verdict; 2], TestCaseError> {
     let path = Path::new(PROFILE_FILE);
-    check_profile_result(WheelProfile::parse_simpack(text, path, 0.07), |w| {
-        &w.profile
-    })?;
-    check_profile_result(RailProfile::parse_simpack(text, path, 0.0), |r| &r.profile)
+    Ok([
+        check_profile_result(WheelProfile::parse_simpack(text, path, 0.07), |w| {
+            &w.profile
+        })?,
+        check_profile_result(RailProfile::parse_simpack(text, path, 0.0), |r| &r.profile)?,
+    ])
 }
 
-fn check_two_column(text: &str) -> Result<(), TestCaseError> {
+fn check_two_column(text: &str) -> Result<[Verdict; 2], TestCaseError> {
     let path = Path::new(PROFILE_FILE);
-    check_profile_result(WheelProfile::parse_text(text, path, 0.07), |w| &w.profile)?;
-    check_profile_result(RailProfile::parse_text(text, path, 0.0), |r| &r.profile)
+    Ok([
+        check_profile_result(WheelProfile::parse_text(text, path, 0.07), |w| &w.profile)?,
+        check_profile_result(RailProfile::parse_text(text, path, 0.0), |r| &r.profile)?,
+    ])
 }
 
 // ---------------------------------------------------------------------------------------
@@ -245,8 +260,10 @@ fn the_rsgeo_seed_is_valid() {
     assert!(table.rows() > 30, "{} rows", table.rows());
 }
 
-fn check_rsgeo(text: &str) -> Result<(), TestCaseError> {
-    match RsgeoTable::parse(text, Path::new(RSGEO_FILE)) {
+fn check_rsgeo(text: &str) -> Result<[Verdict; 1], TestCaseError> {
+    let result = RsgeoTable::parse(text, Path::new(RSGEO_FILE));
+    let verdict = Verdict::of(&result);
+    match result {
         Err(e) => check_error(&e, RSGEO_FILE)?,
         Ok(table) => {
             // At least four rows, y = 0 inside, and finite interpolated values there and at
@@ -277,9 +294,11 @@ fn check_rsgeo(text: &str) -> Result<(), TestCaseError> {
             }
         }
     }
-    Ok(())
+    Ok([verdict])
 }
 
+// Arbitrary text: almost every input is refused (random bytes are rarely a valid file), so
+// these targets check the property only; the mutated targets below are held to both outcomes.
 proptest! {
     #![proptest_config(fuzz_config(CI_CASES))]
 
@@ -289,17 +308,7 @@ proptest! {
     }
 
     #[test]
-    fn fuzz_vehicle_json_mutated(text in mutated_json(vehicle_seeds(), VEHICLE_WORDS)) {
-        check_vehicle(&text)?;
-    }
-
-    #[test]
     fn fuzz_simpack_profile_arbitrary(text in arbitrary_text(SIMPACK_WORDS)) {
-        check_simpack(&text)?;
-    }
-
-    #[test]
-    fn fuzz_simpack_profile_mutated(text in mutated_text(simpack_seeds(), SIMPACK_WORDS)) {
         check_simpack(&text)?;
     }
 
@@ -309,17 +318,51 @@ proptest! {
     }
 
     #[test]
-    fn fuzz_two_column_profile_mutated(text in mutated_text(text_seeds(), TEXT_WORDS)) {
-        check_two_column(&text)?;
-    }
-
-    #[test]
     fn fuzz_rsgeo_table_arbitrary(text in arbitrary_text(RSGEO_WORDS)) {
         check_rsgeo(&text)?;
     }
+}
 
-    #[test]
-    fn fuzz_rsgeo_table_mutated(text in mutated_text(rsgeo_seeds(), RSGEO_WORDS)) {
-        check_rsgeo(&text)?;
-    }
+#[test]
+fn fuzz_vehicle_json_mutated() {
+    fuzz_both_ways(
+        "fuzz_vehicle_json_mutated",
+        ["vehicle"],
+        CI_CASES,
+        mutated_json(vehicle_seeds(), VEHICLE_WORDS),
+        |text| check_vehicle(&text),
+    );
+}
+
+#[test]
+fn fuzz_simpack_profile_mutated() {
+    fuzz_both_ways(
+        "fuzz_simpack_profile_mutated",
+        PROFILE_PARSERS,
+        CI_CASES,
+        mutated_text(simpack_seeds(), SIMPACK_WORDS),
+        |text| check_simpack(&text),
+    );
+}
+
+#[test]
+fn fuzz_two_column_profile_mutated() {
+    fuzz_both_ways(
+        "fuzz_two_column_profile_mutated",
+        PROFILE_PARSERS,
+        CI_CASES,
+        mutated_text(text_seeds(), TEXT_WORDS),
+        |text| check_two_column(&text),
+    );
+}
+
+#[test]
+fn fuzz_rsgeo_table_mutated() {
+    fuzz_both_ways(
+        "fuzz_rsgeo_table_mutated",
+        ["rsgeo"],
+        CI_CASES,
+        mutated_text(rsgeo_seeds(), RSGEO_WORDS),
+        |text| check_rsgeo(&text),
+    );
 }

@@ -17,7 +17,6 @@ mod manchester;
 mod nonlinear;
 mod oracle;
 mod profiles;
-mod report;
 mod table;
 
 use std::path::PathBuf;

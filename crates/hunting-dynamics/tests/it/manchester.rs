@@ -2,7 +2,8 @@
 //! rigid 2-D geometry against the CONTACT reference outputs.
 
 use hunting_dynamics::contact::{
-    ContactGeometry, ContactTable, RailProfile, TrackGeometry, WheelProfile,
+    ContactEllipse, ContactGeometry, ContactMaterial, ContactTable, Creepages, KalkerShe,
+    RailProfile, TrackGeometry, WheelContact, WheelProfile,
 };
 
 use crate::data;
@@ -19,6 +20,26 @@ struct Case {
     roll: f64,
     wheel: f64,
     rail: f64,
+    /// CONTACT's loads and creep solution of the patch (CONTACT's units: N, N/mm², and its
+    /// creepages CKSI, CETA (dimensionless) and CPHI (1/mm)).
+    patch: Patch,
+}
+
+/// The normal problem and the tangential (creep) problem of one contact patch as CONTACT
+/// solved them: exact elastic half-space theory with Coulomb friction on the actual profiles
+/// (non-Hertzian), creepages prescribed from the wheelset's motion.
+#[derive(Debug, Clone, Copy)]
+struct Patch {
+    /// Normal force, N.
+    normal: f64,
+    /// Longitudinal and lateral (in the contact plane) creep forces, N (the wheel's sign: the
+    /// force opposes the creepage, Fx = −f11 ξ in the linear range).
+    fx: f64,
+    fs: f64,
+    /// Creepages ξ, η (dimensionless) and the spin φ, 1/m.
+    creepage: [f64; 3],
+    /// Peak pressure, MPa.
+    pmax: f64,
 }
 
 /// Parses the first contact patch of every case of a `.ref_out` file.
@@ -62,12 +83,30 @@ fn parse(path: &str) -> Vec<Case> {
                 .iter()
                 .position(|s| s.contains("APPROACH"))
                 .unwrap();
-            let approach: f64 = lines[a + 1]
-                .split_whitespace()
-                .nth(3)
-                .unwrap()
-                .parse()
-                .unwrap();
+            let numbers = |line: usize| -> Vec<f64> {
+                lines[line]
+                    .split_whitespace()
+                    .map(|t| t.parse().unwrap())
+                    .collect()
+            };
+            let last = numbers(a + 1); // FN/G, FX/FSTAT/FN, FS/FSTAT/FN, APPROACH, PMAX
+            let approach = last[3];
+            let after = |label: &str| {
+                i + lines[i..]
+                    .iter()
+                    .position(|s| s.trim_start().starts_with(label))
+                    .unwrap()
+                    + 1
+            };
+            let forces = numbers(after("FN ")); // FN, FX, FS, MN, ELAST.EN., FRIC.POWER
+            let kinematic = numbers(after("CHI ")); // CHI, DQ, VELOC, CKSI, CETA, CPHI
+            let patch = Patch {
+                normal: forces[0],
+                fx: forces[1],
+                fs: forces[2],
+                creepage: [kinematic[3], kinematic[4], kinematic[5] * 1e3],
+                pmax: last[4],
+            };
             cases.push(Case {
                 shift,
                 angle: v[3],
@@ -75,6 +114,7 @@ fn parse(path: &str) -> Vec<Case> {
                 rail: v[4],
                 approach,
                 roll,
+                patch,
             });
         }
         i += 1;
@@ -236,4 +276,156 @@ fn centred_contact_lies_in_the_reference_patch() {
     assert!((s.left.wheel_profile_position * 1e3 - ref_wheel).abs() < 1.5);
     assert!((s.left.rail_profile_position * 1e3 - ref_rail).abs() < 1.5);
     assert!((s.left.contact_angle - ref_angle).abs() < 0.006);
+}
+
+/// The benchmark's material (its `.inp`: GG 82 000 N/mm², POISS 0.28, FSTAT 0.3; the same
+/// steel on both bodies).
+fn benchmark_material() -> ContactMaterial {
+    let nu = 0.28;
+    ContactMaterial {
+        young_modulus: 82e9 * 2.0 * (1.0 + nu),
+        poisson_ratio: nu,
+        friction: 0.3,
+    }
+}
+
+/// K(e), the complete elliptic integral of the first kind, of the complementary modulus
+/// k' = sqrt(1 − e²), by the arithmetic-geometric mean (Abramowitz & Stegun 17.6.1): written
+/// here, apart from the crate's, as a second implementation.
+fn elliptic_k(k_prime: f64) -> f64 {
+    let (mut a, mut b) = (1.0f64, k_prime);
+    while (a - b).abs() > 1e-15 * a {
+        (a, b) = ((a + b) / 2.0, (a * b).sqrt());
+    }
+    std::f64::consts::PI / (2.0 * a)
+}
+
+/// Hertz's approach and peak pressure for the ellipse `e` under `normal` (Johnson, *Contact
+/// Mechanics*, §3.5 and §4.2): p0 = 3N / (2π a b) and δ = p0 b K(e) / E* with b the minor
+/// semi-axis, e² = 1 − (b/a)², 1/E* = 2 (1 − ν²) / E for two equal bodies.
+fn hertz_approach_and_peak(
+    normal: f64,
+    e: ContactEllipse,
+    material: &ContactMaterial,
+) -> (f64, f64) {
+    let (major, minor) = (e.a.max(e.b), e.a.min(e.b));
+    let p0 = 3.0 * normal / (2.0 * std::f64::consts::PI * e.a * e.b);
+    let e_star = material.young_modulus / (2.0 * (1.0 - material.poisson_ratio.powi(2)));
+    (p0 * minor * elliptic_k(minor / major) / e_star, p0)
+}
+
+/// How far our Hertz ellipse's peak pressure and approach may lie from CONTACT's, relative,
+/// on a wide tread patch (both semi-axes ≥ 1 mm). Both are half-space elasticity with the
+/// same E and ν; Hertz replaces the gap between the profiles by its quadratic at the contact
+/// point, CONTACT solves on the actual gap with 0.2 mm elements. Where the gap is nearly
+/// quadratic over the patch they agree to a few tenths of a per cent (measured: ≤ 0.5 % at
+/// 1.5–4.5 mm on the right wheel and 0.5–10 mm on the left); 0.8 mm past the contact jump at
+/// 0.21 mm (right wheel, 1.0 mm) the surfaces are nearly conformal, the gap is not quadratic
+/// over the patch, and the peak pressure differs by 2.6 % (the position test allows 0.5 mm
+/// there for the same reason). 3 % covers that case, the worst the tread has.
+const HERTZ_TREAD: f64 = 0.03;
+
+/// The same on a narrow patch (a semi-axis under 1 mm: the gauge corner and the flange,
+/// 5.5–10 mm on the right wheel): the 0.7–2 mm wide patch lies across the rail's 13 mm gauge
+/// corner radius and the S1002 flange root, whose curvature changes within the patch, so
+/// the quadratic gap at the contact point is a coarser model there (measured: ≤ 2.4 % in the
+/// peak pressure, 0.6 % in the approach; 4.4 % at 6.0 mm, 0.2 mm before the jump to the
+/// flange). An estimate with a margin over those figures, not a bound from theory.
+const HERTZ_NARROW: f64 = 0.05;
+
+/// How far the Kalker + Shen–Hedrick–Elkins creep forces may lie from CONTACT's, as a share of
+/// μN, on a wide tread patch: SHE against exact Kalker theory differs by up to 0.039 μN at the
+/// knee of the pure-creepage curve (wheel-rail.md §5, the table of `creep.rs`'s test), the
+/// largest difference of the two theories there; the spin here is small (|φ| √(ab) ≤ 1e-4).
+/// Measured: ≤ 0.027 μN.
+const SHE_TREAD: f64 = 0.04;
+
+/// The same on the gauge corner and the flange, where the spin creepage is large (contact
+/// angle up to 66°, φ ≈ sin δ / r0 ≈ 2 1/m, |φ| √(ab) ≈ 3e-3, as large as the translational
+/// creepages): SHE saturates Kalker's linear spin terms together with the others, which
+/// misplaces the force direction under large spin (the reason for Polach's 2000 spin
+/// correction, Vehicle Syst. Dyn. 33 suppl.). Measured: ≤ 0.074 μN in Fx, 0.045 in Fy. An
+/// estimate with a margin over those figures, from no published bound.
+const SHE_NARROW: f64 = 0.1;
+
+/// Our chain on CONTACT's single-patch cases: CONTACT's normal force on our contact point's
+/// Hertz ellipse (curvatures of our rigid geometry) gives the approach and the peak pressure,
+/// and CONTACT's creepages through Kalker's linear theory with the Shen–Hedrick–Elkins
+/// saturation give the creep forces. Left out, as in the position test: a case less than
+/// 0.3 mm past a rigid jump of the contact (the centred one among them), where the elastic
+/// patch still spans the old and the new contact region and no single ellipse describes it.
+#[test]
+fn hertz_and_creep_forces_against_contact() {
+    let table = benchmark_table();
+    let material = benchmark_material();
+    let law = KalkerShe::new(material);
+    let mut checked = [0usize; 2];
+    for (file, right) in [
+        ("manchester-a22/mbench_a22_right.ref_out", true),
+        ("manchester-a22/mbench_a22_left.ref_out", false),
+    ] {
+        for c in parse(file) {
+            let just_after_jump = table.jumps().iter().any(|j| {
+                let y = -j.lateral_displacement * 1e3;
+                y < c.shift && c.shift - y < 0.3
+            });
+            if just_after_jump {
+                continue;
+            }
+            let s = table.at(-c.shift * 1e-3);
+            let contact: &WheelContact = if right { &s.right } else { &s.left };
+            let p = c.patch;
+            let e = law.ellipse(p.normal, contact);
+            let (approach, peak) = hertz_approach_and_peak(p.normal, e, &material);
+            let f = law.forces_on_ellipse(
+                p.normal,
+                e,
+                &Creepages {
+                    longitudinal: p.creepage[0],
+                    lateral: p.creepage[1],
+                    spin: p.creepage[2],
+                },
+            );
+            let narrow = e.a.min(e.b) < 1e-3;
+            let (hertz, she) = if narrow {
+                (HERTZ_NARROW, SHE_NARROW)
+            } else {
+                (HERTZ_TREAD, SHE_TREAD)
+            };
+            checked[usize::from(narrow)] += 1;
+            let what = format!(
+                "{} wheel at {} mm ({} patch, a {:.2} b {:.2} mm)",
+                if right { "right" } else { "left" },
+                c.shift,
+                if narrow { "narrow" } else { "wide" },
+                e.a * 1e3,
+                e.b * 1e3
+            );
+            let relative = |ours: f64, theirs: f64| (ours / theirs - 1.0).abs();
+            assert!(
+                relative(peak / 1e6, p.pmax) < hertz,
+                "{what}: peak pressure {:.0} MPa, CONTACT {:.0}",
+                peak / 1e6,
+                p.pmax
+            );
+            assert!(
+                relative(approach * 1e3, c.approach) < hertz,
+                "{what}: approach {:.5} mm, CONTACT {:.5}",
+                approach * 1e3,
+                c.approach
+            );
+            let limit = material.friction * p.normal;
+            for (name, ours, theirs) in [("Fx", f.longitudinal, p.fx), ("Fy", f.lateral, p.fs)] {
+                assert!(
+                    (ours - theirs).abs() < she * limit,
+                    "{what}: {name} {:.3} μN, CONTACT {:.3}",
+                    ours / limit,
+                    theirs / limit
+                );
+            }
+        }
+    }
+    // What was compared: the tread cases of both wheels and the right wheel's gauge corner
+    // and flange (41 of 42 cases have one patch; 4 lie just past a jump).
+    assert!(checked[0] >= 25 && checked[1] >= 8, "checked {checked:?}");
 }

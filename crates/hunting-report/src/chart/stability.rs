@@ -177,6 +177,10 @@ fn draw<DB: DrawingBackend>(
             Analysis::Nonlinear,
             "nonlinear critical speed (lowest stable cycle)",
         ),
+        (
+            Analysis::Assessment,
+            "on-track assessment: lowest speed not stable",
+        ),
     ] {
         if chart.points.iter().any(|p| p.analysis == analysis) {
             c.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
@@ -188,6 +192,9 @@ fn draw<DB: DrawingBackend>(
                     }
                     Analysis::Nonlinear => {
                         TriangleMarker::new((x + 10, y), 7, style::AXIS.filled()).into_dyn()
+                    }
+                    Analysis::Assessment => {
+                        Cross::new((x + 10, y), 6, style::AXIS.stroke_width(2)).into_dyn()
                     }
                 });
         }
@@ -226,6 +233,7 @@ fn draw<DB: DrawingBackend>(
         let marker: DynElement<DB, (f64, f64)> = match p.analysis {
             Analysis::Linear => Circle::new(at, 5, style).into_dyn(),
             Analysis::Nonlinear => TriangleMarker::new(at, 7, style).into_dyn(),
+            Analysis::Assessment => Cross::new(at, 6, style).into_dyn(),
         };
         c.draw_series(std::iter::once(marker)).map_err(e)?;
         let label = match (p.frequency_hz, p.above_limit) {

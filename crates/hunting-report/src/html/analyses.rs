@@ -41,7 +41,7 @@ pub(super) fn range_section(results: &Results, analysis: &Analysis, figures: &[F
             @if !analysis.orthogonal {
                 p.note { "The design is not an orthogonal array: level means mix the factors' effects." }
             }
-            @for a in &d.analyses {
+            @for a in d.critical_speed_analyses() {
                 h3 { (a) " critical speed" }
                 table {
                     tr {
@@ -79,7 +79,7 @@ pub(super) fn level_means_section(
         section #level-means {
             h2 { "Level means" }
             p { "Average critical speed over the runs at each level of a factor (the seed's Figs. 6–8 and 11–13), km/h, with the number of runs n that have a number (of the planned runs)." }
-            @for a in &d.analyses {
+            @for a in d.critical_speed_analyses() {
                 h3 { (a) " critical speed" }
                 table {
                     tr {

@@ -132,7 +132,11 @@ pub(super) fn stability_section(results: &Results, figures: &[Figure]) -> Markup
 /// The Sobol' indices of a sampling design: per response a chart and a table of S_i and S_Ti
 /// with their 95 % bootstrap intervals, the interaction share and how missing jobs were
 /// treated.
-pub(super) fn sobol_section(results: &Results, figures: &[Figure]) -> Markup {
+pub(super) fn sobol_section(
+    results: &Results,
+    figures: &[Figure],
+    beside: Option<&crate::Beside>,
+) -> Markup {
     let d = &results.design;
     let responses = crate::sensitivity::sobol_responses(results);
     html! {
@@ -175,6 +179,25 @@ pub(super) fn sobol_section(results: &Results, figures: &[Figure]) -> Markup {
                         @for f in figures.iter().filter(|f| f.group == "sobol" && f.title.contains(&format!("{} critical speed, situation {}", r.analysis.as_str(), r.situation))) {
                             (figure(f))
                         }
+                        @if let Some(pair) = crate::sensitivity::strongest_pair(ix) {
+                            @if let Some(share) = pair.share {
+                                p {
+                                    "The strongest pair: factors " (pair.factors[0] + 1) " (" (d.factors[pair.factors[0]].label) ") and "
+                                    (pair.factors[1] + 1) " (" (d.factors[pair.factors[1]].label) "), "
+                                    (format!("{:.3}", share.value)) " [" (format!("{:.3}", share.low)) ", " (format!("{:.3}", share.high)) "]"
+                                    " of the variance in the terms that hold both (Liu & Owen 2006's superset importance, "
+                                    "from the same runs: (1/N) Σ (f(A) − f(AB_i))(f(A) − f(AB_k)) / V(Y)), on " (pair.rows) " base rows. "
+                                    "Its plot: the mean speed over five bins of the first factor, one line per half of the second; "
+                                    "lines that are not parallel are the interaction."
+                                }
+                            }
+                        }
+                        @if let Some(b) = beside {
+                            (ranking_beside(results, r.analysis, &r.situation, ix, b))
+                        }
+                        @for f in figures.iter().filter(|f| f.group == "sobol-pair" && f.title.ends_with(&format!("{} critical speed, situation {}", r.analysis.as_str(), r.situation))) {
+                            (figure(f))
+                        }
                     }
                 }
             }
@@ -202,6 +225,49 @@ pub(super) fn sobol_lead(results: &Results) -> Markup {
                 (shares.iter().map(|(n, v)| format!("{n} {:.0} %", (100.0 * v).round() + 0.0)).collect::<Vec<_>>().join(", "))
                 " of the variance; "
                 a href="#sobol" { "the indices" } "."
+            }
+        }
+    }
+}
+
+/// The total indices' ranking beside the range ranking of an orthogonal-array study of the
+/// same factors (`hunting report --beside`).
+fn ranking_beside(
+    results: &Results,
+    analysis: hunting_results::Analysis,
+    situation: &str,
+    ix: &hunting_sensitivity::SobolIndices,
+    beside: &crate::Beside,
+) -> Markup {
+    let d = &results.design;
+    let other = &beside.results.design;
+    html! {
+        @match crate::sensitivity::ranking_beside(results, analysis, situation, ix, beside) {
+            Err(e) => p.note.beside { "No ranking beside: " (e) "." },
+            Ok((rows, rho)) => {
+                p.beside {
+                    "Beside the " (other.array.name) " study " code { (other.name) } " (its own levels of the same parameters): "
+                    "the factors both vary, ranked by S_Ti here and by the range R there. "
+                    @match rho {
+                        Some(rho) => { "Spearman's ρ of the two rankings: " (format!("{rho:.2}")) "." }
+                        None => { "The range ranking is incomplete, so no ρ." }
+                    }
+                    " The range analysis assumes the factors act one by one; S_Ti counts every interaction a factor takes part in, so where the ranks differ the interactions decide."
+                }
+                table.beside {
+                    thead { tr { th.l { "Factor" } th { "S_Ti" } th { "rank" } th { "range R (km/h), " (other.name) } th { "rank" } } }
+                    tbody {
+                        @for row in &rows {
+                            tr {
+                                td.l { (row.factor + 1) " " (d.factors[row.factor].label) }
+                                td { (format!("{:.3}", row.total)) }
+                                td { (row.total_rank) }
+                                td { (row.range.map_or("–".to_string(), |v| format!("{v:.1}"))) }
+                                td { (row.range_rank.map_or("–".to_string(), |v| v.to_string())) }
+                            }
+                        }
+                    }
+                }
             }
         }
     }

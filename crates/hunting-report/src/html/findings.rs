@@ -214,10 +214,10 @@ fn speed_table(results: &Results, findings: &Findings) -> Markup {
             caption { "Critical speed per situation (km/h)" }
             tr {
                 th.l rowspan="2" { "Situation" }
-                @for a in &d.analyses { th colspan="4" { (a) } }
+                @for a in d.critical_speed_analyses() { th colspan="4" { (a) } }
             }
             tr {
-                @for _ in &d.analyses {
+                @for _ in d.critical_speed_analyses() {
                     th title="mean over the cases with a critical speed" { "mean" }
                     th title="the lowest critical speed and its case" { "lowest (worst)" }
                     th title="the highest critical speed and its case" { "highest (best)" }
@@ -229,7 +229,7 @@ fn speed_table(results: &Results, findings: &Findings) -> Markup {
             @for s in &d.situations {
                 tr {
                     th.l { (situation_label(results, &s.name)) }
-                    @for a in &d.analyses {
+                    @for a in d.critical_speed_analyses() {
                         @match findings.speed(a.as_str(), &s.name) {
                             Some(sp) => (speed_cells(sp, reference)),
                             None => { td colspan="4" { "—" } }
@@ -434,7 +434,7 @@ fn cycle_safety_table(results: &Results) -> Markup {
             let mut lowest: Option<(f64, usize)> = None;
             for c in &d.cases {
                 let Some(JobResult::Nonlinear(r)) = results
-                    .job(c.case, &s.name, Analysis::Nonlinear.as_str())
+                    .job(c.case, &s.name, Analysis::Nonlinear)
                     .and_then(|j| j.result.as_ref())
                 else {
                     continue;

@@ -21,7 +21,7 @@ pub(super) fn results_section(results: &Results) -> Markup {
     for c in &d.cases {
         for a in &d.analyses {
             for s in &d.situations {
-                match results.response(c.case, &s.name, a.as_str()) {
+                match results.response(c.case, &s.name, *a) {
                     Response::Failed { error } => {
                         problems.push(format!("case {} {} {}: failed: {error}", c.case, s.name, a))
                     }
@@ -49,21 +49,21 @@ pub(super) fn results_section(results: &Results) -> Markup {
                 tr {
                     th rowspan="2" { "Case" }
                     th colspan=(d.factors.len()) { "Factor levels" }
-                    @for a in &d.analyses {
+                    @for a in d.critical_speed_analyses() {
                         th colspan=(d.situations.len()) { (a) " critical speed (km/h)" }
                     }
                 }
                 tr {
                     @for i in 1..=d.factors.len() { th { (i) } }
-                    @for _ in &d.analyses { @for s in &d.situations { th { (s.name) } } }
+                    @for _ in d.critical_speed_analyses() { @for s in &d.situations { th { (s.name) } } }
                 }
                 @for c in &d.cases {
                     tr {
                         td { (c.case) }
                         @for l in &c.levels { td { (l) } }
-                        @for a in &d.analyses {
+                        @for a in d.critical_speed_analyses() {
                             @for s in &d.situations {
-                                @let r = results.response(c.case, &s.name, a.as_str());
+                                @let r = results.response(c.case, &s.name, a);
                                 @let tip = match &r { Response::Failed { error } => Some(error.clone()), _ => None };
                                 td class=[cell_class(&r)] title=[tip] { (r.display()) }
                             }
@@ -110,7 +110,8 @@ pub(super) fn methods_section(results: &Results) -> Markup {
     for s in &d.situations {
         let mut m = MethodCounts::default();
         for c in &d.cases {
-            let Some(job) = results.job(c.case, &s.name, "nonlinear") else {
+            let Some(job) = results.job(c.case, &s.name, hunting_results::Analysis::Nonlinear)
+            else {
                 continue;
             };
             let Some(r) = job

@@ -62,7 +62,7 @@ fn branches_and_attractors_read_back() {
     let kinds: Vec<&AttractorKind> = det.attractors.iter().map(|a| &a.kind).collect();
     assert_eq!(kinds[0], &AttractorKind::Cycle);
     assert_eq!(kinds[3], &AttractorKind::Decayed);
-    assert!(matches!(kinds[4], AttractorKind::Derailed(v) if v["criterion"] == "nadal"));
+    assert!(matches!(kinds[4], AttractorKind::Derailed(v) if v.criterion == "nadal"));
     assert!(matches!(kinds[5], AttractorKind::Failed(m) if m.contains("step size")));
     assert_eq!(det.attractors[2].branch, Some(2));
     assert_eq!(det.attractors[3].frequency_hz, None);

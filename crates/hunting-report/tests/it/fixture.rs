@@ -398,7 +398,7 @@ fn attractors(vn: f64) -> Value {
         a(
             vn + 150.0,
             "in_phase+",
-            json!({ "derailed": { "criterion": "nadal", "time_s": 1.5 } }),
+            json!({ "derailed": { "criterion": "nadal", "detail": "Y/Q past the limit", "parameter": 125.0, "time": 1.5 } }),
             0.0,
             None
         ),

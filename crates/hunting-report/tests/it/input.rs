@@ -75,7 +75,7 @@ fn interrupted_run_without_manifest_or_jobs_still_reads() {
     let r = Results::read(&dir).unwrap();
     assert!(r.manifest.is_none());
     assert_eq!(
-        r.response(1, "A", "linear"),
+        r.response(1, "A", hunting_results::Analysis::Linear),
         hunting_report::Response::Missing
     );
 }

@@ -32,3 +32,11 @@ pub fn assert_within(what: &str, estimates: &[Estimate], truth: &[f64]) {
         );
     }
 }
+
+/// The pairs' interactions of `s` in its order (0, 1), (0, 2), …, each with an estimate.
+pub fn pairs(s: &SobolIndices) -> Vec<Estimate> {
+    s.pairs
+        .iter()
+        .map(|p| p.share.expect("every pair has rows in a complete sample"))
+        .collect()
+}

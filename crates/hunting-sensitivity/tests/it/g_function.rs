@@ -4,7 +4,7 @@
 
 use hunting_sensitivity::{Bootstrap, saltelli, sobol_indices};
 
-use crate::common::{all, assert_within, responses};
+use crate::common::{all, assert_within, pairs, responses};
 
 /// The coefficients: one dominant factor (a = 0), one of medium weight, one weak, one very
 /// weak and four negligible ones (a = 99), as in SALib's `Sobol_G` test problem. (Its comments
@@ -40,6 +40,23 @@ fn analytic() -> Vec<f64> {
         .collect()
 }
 
+/// Every pair's interaction (Liu & Owen 2006's superset importance of {i, k}): the terms of
+/// the product's ANOVA decomposition that hold both are V_i V_k Π_{l∉{i,k}} (1 + V_l)
+/// (each term of g − 1's expansion is a product of the factors' centred parts), over V(Y).
+fn analytic_pairs() -> Vec<f64> {
+    let v: Vec<f64> = COEFFICIENTS
+        .iter()
+        .map(|a| 1.0 / (3.0 * (1.0 + a).powi(2)))
+        .collect();
+    let product: f64 = v.iter().map(|vi| 1.0 + vi).product();
+    let variance = product - 1.0;
+    let k = v.len();
+    (0..k)
+        .flat_map(|i| (i + 1..k).map(move |l| (i, l)))
+        .map(|(i, l)| v[i] * v[l] * product / ((1.0 + v[i]) * (1.0 + v[l])) / variance)
+        .collect()
+}
+
 #[test]
 fn the_partial_variances_agree_with_quadrature() {
     // g is a product of independent factors g_i = (|4x − 2| + a)/(1 + a) of mean 1, so
@@ -72,6 +89,7 @@ fn every_index_lies_within_its_interval_at_n_4096() {
     let y = responses(&sample, g);
     let s = sobol_indices(sample.layout(), &y, &Bootstrap::default()).unwrap();
     assert_within("g-function N=4096", &all(&s), &analytic());
+    assert_within("g-function pairs N=4096", &pairs(&s), &analytic_pairs());
     // The ranking the coefficients imply is resolved: the intervals of the four leading
     // factors' total indices do not overlap.
     for i in 0..3 {

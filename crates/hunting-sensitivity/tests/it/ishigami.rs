@@ -8,7 +8,7 @@ use std::f64::consts::PI;
 
 use hunting_sensitivity::{Bootstrap, Range, saltelli, sobol_indices};
 
-use crate::common::{all, assert_within, responses};
+use crate::common::{all, assert_within, pairs, responses};
 
 const A: f64 = 7.0;
 const B: f64 = 0.1;
@@ -57,6 +57,14 @@ fn every_index_lies_within_its_interval_at_n_4096() {
     let y = responses(&sample, ishigami);
     let s = sobol_indices(sample.layout(), &y, &Bootstrap::default()).unwrap();
     assert_within("ishigami N=4096", &all(&s), &analytic());
+    // The pairs (1, 2), (1, 3), (2, 3): only x1 and x3 interact, by V13 (`analytic` docs), so
+    // their pair holds the whole interaction share and the others none.
+    let v13 = analytic()[6];
+    assert_within("ishigami pairs N=4096", &pairs(&s), &[0.0, v13, 0.0]);
+    assert_eq!(
+        s.pairs.iter().map(|p| p.factors).collect::<Vec<_>>(),
+        vec![[0, 1], [0, 2], [1, 2]]
+    );
     assert_eq!((s.rows_used, s.excluded.clone()), (4096, vec![0, 0, 0]));
     assert_eq!((s.resamples, s.confidence), (1000, 0.95));
 }

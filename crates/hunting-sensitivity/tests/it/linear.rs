@@ -4,7 +4,7 @@
 
 use hunting_sensitivity::{Bootstrap, Range, saltelli, sobol_indices};
 
-use crate::common::{all, assert_within, responses};
+use crate::common::{all, assert_within, pairs, responses};
 
 /// y = Σ c_i x_i.
 const COEFFICIENTS: [f64; 4] = [1.0, -2.0, 0.5, 3.0];
@@ -55,6 +55,8 @@ fn indices_of_a_linear_function_sum_to_one_and_equal_the_totals() {
     // S_i = S_Ti = the factor's share of the variance, and 1 − Σ S_i = 0.
     let truth: Vec<f64> = shares.iter().chain(&shares).copied().chain([0.0]).collect();
     assert_within("linear", &all(&s), &truth);
+    // No pair interacts: each of the six pairs' shares is 0.
+    assert_within("linear pairs", &pairs(&s), &[0.0; 6]);
     for i in 0..4 {
         assert!(
             s.total[i].contains(s.first[i].value) && s.first[i].contains(s.total[i].value),

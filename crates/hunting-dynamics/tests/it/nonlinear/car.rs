@@ -1,14 +1,15 @@
-//! The default car's nonlinear critical speed: not above the linear one, the
-//! same from different starts on the branch, converged in step and tolerance,
-//! and matched by a slow ramp-down.
+//! The default car's nonlinear critical speed through the product's one path
+//! (`nonlinear::critical_speed`): not above the linear one, the same from
+//! different starts on the branch, converged in step and tolerance, and matched
+//! by a slow ramp-down.
 //!
-//! Times below are for the test profile (hunting-dynamics at opt-level 3) on
-//! one core: one nonlinear critical speed of the default car takes ≈ 7 s.
+//! One nonlinear critical speed of the default car takes about 1 s on one core
+//! in the test profile (hunting-dynamics at opt-level 3; docs/performance.md).
 
 use hunting_dynamics::linear::{eigenvalues, max_real_part};
 use hunting_dynamics::nonlinear::{
-    CarSystem, IntegratorSettings, MotionState, NonlinearResult, NonlinearSettings, Outcome,
-    RampSettings, nonlinear_critical_speed, ramp,
+    CarSystem, CriticalMethod, CriticalSpeedSettings, IntegratorSettings, MotionState,
+    NonlinearAnalysis, Outcome, RampSettings, critical_speed, ramp,
 };
 use hunting_dynamics::{Aerodynamics, Car, LinearSettings, VehicleParams, linear_critical_speed};
 
@@ -27,20 +28,60 @@ fn linear(car: &Car) -> f64 {
         .expect("the default car has a linear critical speed")
 }
 
-fn critical(result: &NonlinearResult) -> f64 {
-    match result.outcome {
-        Outcome::Critical { parameter, .. } => parameter,
-        ref other => panic!("expected a nonlinear critical speed, got {other:?}"),
-    }
+/// The product's settings, as the runner resolves a design without `solver` settings.
+fn product_settings() -> CriticalSpeedSettings {
+    let mut s = CriticalSpeedSettings::default();
+    s.shooting.min_parameter = s.nonlinear.min_parameter;
+    s
+}
+
+fn analyse(car: &Car, vc: f64, settings: &CriticalSpeedSettings) -> NonlinearAnalysis {
+    critical_speed(car, Some(vc), settings).expect("nonlinear analysis")
+}
+
+fn critical(analysis: &NonlinearAnalysis) -> (f64, CriticalMethod) {
+    analysis.critical().unwrap_or_else(|| {
+        panic!(
+            "expected a nonlinear critical speed, got {:?}",
+            analysis.path.outcome
+        )
+    })
+}
+
+/// How far two answers of the product may differ, m/s: the resolution of the
+/// method that gave each. A shooting fold lies between the vertex of its
+/// quadratic and its lowest computed orbit, and moves by less than 0.1 km/h with
+/// rtol / 10 or the difference step × 10 (`shooting_car.rs`); a path-following
+/// fold is the middle of a bracket of width `resolution`. Two folds of one branch
+/// differ by at most the sum of the two.
+fn agreement(
+    a: &NonlinearAnalysis,
+    b: &NonlinearAnalysis,
+    settings: &CriticalSpeedSettings,
+) -> f64 {
+    let own = |x: &NonlinearAnalysis| -> f64 {
+        match critical(x).1 {
+            CriticalMethod::Shooting => {
+                let Some(Ok(s)) = x.adopting().1 else {
+                    panic!("shooting adopted without a refinement")
+                };
+                let fold = s.result.fold.as_ref().expect("a shooting fold");
+                (fold.lowest_computed - fold.parameter).max(0.0) + 0.1 * KMH
+            }
+            CriticalMethod::PathFollowing => settings.nonlinear.resolution,
+            CriticalMethod::CrossCheck => panic!("unresolved analysis"),
+        }
+    };
+    own(a) + own(b)
 }
 
 #[test]
 fn nonlinear_critical_speed_is_below_the_linear_one() {
     let car = default_car(Aerodynamics::None);
     let vc = linear(&car);
-    let result = nonlinear_critical_speed(&car, Some(vc), &NonlinearSettings::default())
-        .expect("path following");
-    let vn = critical(&result);
+    let analysis = analyse(&car, vc, &product_settings());
+    let (vn, _) = critical(&analysis);
+    let result = &analysis.path;
     // Seed §5/Fig. 3: the fold of the subcritical branch lies below the Hopf point.
     assert!(
         vn <= vc,
@@ -69,44 +110,22 @@ fn nonlinear_critical_speed_is_below_the_linear_one() {
     assert!((0.5..5.0).contains(&f), "frequency {f} Hz");
 }
 
-/// How far two path-following folds may differ: the resolution when both brackets
-/// settled by the amplitude criterion; when either needed the trend rule (the fold
-/// near the Hopf point, where transients outlast `max_time`; every L49 job after
-/// issue 10), the spread of trend-decided folds measured in the L49 study: shooting
-/// minus path following ran from −1.7 to +9.8 km/h, so two such folds lie within
-/// 11.5 km/h of each other. Shooting refines those folds (`refine_by_shooting`).
-fn agreement(a: &NonlinearResult, b: &NonlinearResult, settings: &NonlinearSettings) -> f64 {
-    let by_trend =
-        |r: &NonlinearResult| matches!(r.outcome, Outcome::Critical { by_trend: true, .. });
-    if by_trend(a) || by_trend(b) {
-        11.5 * KMH
-    } else {
-        settings.resolution
-    }
-}
-
 #[test]
-#[ignore = "≈ 30 s: three nonlinear critical speeds"]
 fn different_starts_on_the_branch_give_the_same_speed() {
     let car = default_car(Aerodynamics::None);
     let vc = linear(&car);
-    let base = NonlinearSettings::default();
-    let reference_result = nonlinear_critical_speed(&car, Some(vc), &base).expect("base");
-    let reference = critical(&reference_result);
-    // A disturbance to the other side, and a start 15 % above Vc: the motion
-    // lands on the same cycle, so the fold is the same within the resolution.
-    for settings in [
-        NonlinearSettings {
-            disturbance: -6e-3,
-            ..base.clone()
-        },
-        NonlinearSettings {
-            start_margin: 0.15,
-            ..base.clone()
-        },
-    ] {
-        let variant = nonlinear_critical_speed(&car, Some(vc), &settings).expect("variant");
-        let vn = critical(&variant);
+    let base = product_settings();
+    let reference_result = analyse(&car, vc, &base);
+    let (reference, _) = critical(&reference_result);
+    // Other start amplitudes, and start speeds 10 % and 35 % above Vc: the motion
+    // lands on the same cycle, so the fold is the same within the resolutions.
+    let mut amplitudes = base.clone();
+    amplitudes.nonlinear.search.amplitudes = vec![4e-3, 7e-3];
+    let mut speeds = base.clone();
+    speeds.nonlinear.search.start_factors = vec![1.1, 1.35];
+    for settings in [amplitudes, speeds] {
+        let variant = analyse(&car, vc, &settings);
+        let (vn, _) = critical(&variant);
         let allowed = agreement(&reference_result, &variant, &base);
         assert!(
             (vn - reference).abs() <= allowed,
@@ -119,29 +138,23 @@ fn different_starts_on_the_branch_give_the_same_speed() {
 }
 
 #[test]
-#[ignore = "≈ 30 s: three nonlinear critical speeds"]
 fn halving_the_step_and_tightening_the_tolerance_change_less_than_the_resolution() {
     let car = default_car(Aerodynamics::None);
     let vc = linear(&car);
-    let base = NonlinearSettings::default();
-    let reference_result = nonlinear_critical_speed(&car, Some(vc), &base).expect("base");
-    let reference = critical(&reference_result);
-    for settings in [
-        NonlinearSettings {
-            step: 0.5 * base.step,
-            ..base.clone()
-        },
-        NonlinearSettings {
-            integrator: IntegratorSettings {
-                rtol: 0.1 * base.integrator.rtol,
-                atol: 0.1 * base.integrator.atol,
-                ..base.integrator.clone()
-            },
-            ..base.clone()
-        },
-    ] {
-        let variant = nonlinear_critical_speed(&car, Some(vc), &settings).expect("variant");
-        let vn = critical(&variant);
+    let base = product_settings();
+    let reference_result = analyse(&car, vc, &base);
+    let (reference, _) = critical(&reference_result);
+    let mut half_step = base.clone();
+    half_step.nonlinear.step *= 0.5;
+    let mut tight = base.clone();
+    tight.nonlinear.integrator = IntegratorSettings {
+        rtol: 0.1 * base.nonlinear.integrator.rtol,
+        atol: 0.1 * base.nonlinear.integrator.atol,
+        ..base.nonlinear.integrator.clone()
+    };
+    for settings in [half_step, tight] {
+        let variant = analyse(&car, vc, &settings);
+        let (vn, _) = critical(&variant);
         let allowed = agreement(&reference_result, &variant, &base);
         assert!(
             (vn - reference).abs() <= allowed,
@@ -157,8 +170,8 @@ fn halving_the_step_and_tightening_the_tolerance_change_less_than_the_resolution
 fn slow_ramp_down_collapses_just_below_the_fold() {
     let car = default_car(Aerodynamics::None);
     let vc = linear(&car);
-    let settings = NonlinearSettings::default();
-    let result = nonlinear_critical_speed(&car, Some(vc), &settings).expect("path following");
+    let analysis = analyse(&car, vc, &product_settings());
+    let result = &analysis.path;
     let Outcome::Critical { bracket, .. } = result.outcome else {
         panic!("expected a fold, got {:?}", result.outcome);
     };

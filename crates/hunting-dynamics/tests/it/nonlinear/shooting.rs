@@ -31,6 +31,13 @@ pub(super) fn settings() -> ShootingSettings {
     }
 }
 
+/// How far the fold's μ may lie from −1/4. The fold is the vertex of the quadratic through
+/// the three orbits around the turn, spaced Δr ≤ `max_step` = 0.03: its error is
+/// ≈ |μ'''| Δr³ / 6 ≈ 8e-5 (`settings` docs); each orbit's μ is converged far below that
+/// (Newton to the corrector's tolerance). FOLD_TOLERANCE is that bound with a factor 2.5
+/// for the ratio of the actual spacing to the bound and the amplitude sampling (5e-6).
+const FOLD_TOLERANCE: f64 = 2e-4;
+
 fn start(system: &NormalForm, mu: f64) -> ShootingStart {
     let mut x = system.centre(mu).to_vec();
     x[0] += 0.3;
@@ -63,7 +70,7 @@ fn shooting_finds_the_fold_and_both_branches_of_the_subcritical_normal_form() {
     );
     // Kuznetsov §8.3: the cycles fold at μ = −1/4, r = sqrt(1/2).
     assert!(
-        (fold.parameter + 0.25).abs() < 1e-3,
+        (fold.parameter + 0.25).abs() < FOLD_TOLERANCE,
         "fold at {}",
         fold.parameter
     );
@@ -207,7 +214,7 @@ fn from_the_hopf_point_the_subcritical_branch_runs_down_to_the_fold() {
     let result = fold_from_hopf(&system, 0.0, 0.05 * gain, &settings()).expect("shooting");
     let fold = result.fold.expect("a fold");
     assert!(
-        (fold.parameter + 0.25).abs() < 1e-3,
+        (fold.parameter + 0.25).abs() < FOLD_TOLERANCE,
         "fold at {}",
         fold.parameter
     );
@@ -243,7 +250,7 @@ fn a_wiggle_of_the_branch_from_the_hopf_point_is_not_taken_for_its_fold() {
     let fold = result.fold.expect("a fold");
     // The same bound as the subcritical form's (the bump is 5.6e-9 at the fold).
     assert!(
-        (fold.parameter + 0.25).abs() < 1e-3,
+        (fold.parameter + 0.25).abs() < FOLD_TOLERANCE,
         "fold at {}",
         fold.parameter
     );
@@ -321,7 +328,7 @@ fn a_wiggle_is_not_taken_for_the_fold_when_the_branch_turns_down_within_the_poin
         let result = fold_from_hopf(&system, 0.0, 0.05 * gain, &settings).expect("shooting");
         let fold = result.fold.expect("a fold");
         assert!(
-            (fold.parameter + 0.25).abs() < 1e-3,
+            (fold.parameter + 0.25).abs() < FOLD_TOLERANCE,
             "{points_after_fold} points after the fold: fold at {}",
             fold.parameter
         );

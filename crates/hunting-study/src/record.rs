@@ -12,11 +12,12 @@ use hunting_dynamics::nonlinear::{
 use hunting_dynamics::{LinearOutcome as DynLinearOutcome, LinearResult, LinearSettings};
 use hunting_results::linear::BodyShare;
 use hunting_results::{
-    AdoptedBranch, Attractor, AttractorKind, BifurcationPoint, BranchState, CheckRun,
-    CrossCheckRecord, CycleBranch, DescentRecord, Detail, FailureKind, FoldBoundsRecord,
-    JobFailure, JobOutput, JobResult, LinearDetail, LinearOutcome, LinearRecord, MaxRealPart,
-    NonlinearDetail, NonlinearMethod, NonlinearOutcome, NonlinearRecord, SearchBranch,
-    SearchSummary, ShootingCandidateRecord, ShootingOrbit, ShootingSummary,
+    AdoptedBranch, Attractor, AttractorKind, BifurcationPoint, BranchOutcome, BranchState,
+    CheckRun, CrossCheckRecord, CycleBranch, DerailmentRecord, DescentRecord, Detail, FailureKind,
+    FoldBoundsRecord, JobFailure, JobOutput, JobResult, KinematicCheck, LinearDetail,
+    LinearOutcome, LinearRecord, MaxRealPart, NonlinearDetail, NonlinearMethod, NonlinearOutcome,
+    NonlinearRecord, SearchBranch, SearchSummary, ShootingCandidateRecord, ShootingOrbit,
+    ShootingSummary,
 };
 use serde::Serialize;
 use serde_json::Value;
@@ -63,7 +64,19 @@ pub fn linear_output(r: &LinearResult, s: &LinearSettings) -> Result<JobOutput, 
                     share: p.share,
                 })
                 .collect(),
-            kinematic: kinematic.as_ref().map(diagnostic),
+            // A diagnostic: left out, rather than failing the job, if a figure is not finite.
+            kinematic: kinematic
+                .as_ref()
+                .map(|k| KinematicCheck {
+                    equivalent_conicity: k.equivalent_conicity,
+                    kinematic_frequency_hz: k.kinematic_frequency_hz,
+                    ratio: k.ratio,
+                })
+                .filter(|k| {
+                    [k.equivalent_conicity, k.kinematic_frequency_hz, k.ratio]
+                        .iter()
+                        .all(|v| v.is_finite())
+                }),
             max_real_part_at_limit: None,
             equivalent_conicity: None,
         },
@@ -338,6 +351,45 @@ fn method_record(method: CriticalMethod) -> NonlinearMethod {
     }
 }
 
+/// A derailment event in the contract's type (the same fields, SI).
+fn derailment_record(d: &hunting_dynamics::nonlinear::DerailmentEvent) -> DerailmentRecord {
+    DerailmentRecord {
+        criterion: d.criterion.clone(),
+        detail: d.detail.clone(),
+        parameter: d.parameter,
+        time: d.time,
+    }
+}
+
+/// Path following's outcome in the contract's type (the same fields, SI).
+fn branch_outcome(o: &Outcome) -> BranchOutcome {
+    match o {
+        Outcome::Critical {
+            parameter,
+            bracket,
+            amplitude,
+            frequency,
+            by_trend,
+        } => BranchOutcome::Critical {
+            amplitude: *amplitude,
+            bracket: *bracket,
+            by_trend: *by_trend,
+            frequency: *frequency,
+            parameter: *parameter,
+        },
+        Outcome::NoLimitCycle { start_parameter } => BranchOutcome::NoLimitCycle {
+            start_parameter: *start_parameter,
+        },
+        Outcome::CycleBelowRange { lowest_parameter } => BranchOutcome::CycleBelowRange {
+            lowest_parameter: *lowest_parameter,
+        },
+        Outcome::Failed { parameter, error } => BranchOutcome::Failed {
+            error: error.clone(),
+            parameter: *parameter,
+        },
+    }
+}
+
 /// A cross-check in km/h and mm.
 fn cross_check_record(c: &CrossCheck) -> CrossCheckRecord {
     let run = |r: &DynCheckRun| CheckRun {
@@ -345,7 +397,7 @@ fn cross_check_record(c: &CrossCheck) -> CrossCheckRecord {
         first_amplitude_mm: r.first_amplitude * 1e3,
         last_amplitude_mm: r.last_amplitude * 1e3,
         oscillating: r.oscillating,
-        derailment: r.derailment.as_ref().map(diagnostic),
+        derailment: r.derailment.as_ref().map(derailment_record),
     };
     CrossCheckRecord {
         above: run(&c.above),
@@ -380,7 +432,7 @@ fn search_summary(search: &SearchResult) -> SearchSummary {
                     cycle_amplitude_mm: a.amplitude * 1e3,
                     fold_kmh: b.fold().map(|f| f / KMH),
                     joins: b.joins,
-                    outcome: diagnostic(&b.path.outcome),
+                    outcome: branch_outcome(&b.path.outcome),
                     amplitude_at_fold_mm: lowest
                         .and_then(|p| p.amplitudes.first())
                         .map(|v| v * 1e3),
@@ -453,7 +505,9 @@ pub fn nonlinear_detail(analysis: &NonlinearAnalysis, linear_kmh: Option<f64>) -
                 kind: match &a.kind {
                     DynAttractorKind::Cycle => AttractorKind::Cycle,
                     DynAttractorKind::Decayed => AttractorKind::Decayed,
-                    DynAttractorKind::Derailed(event) => AttractorKind::Derailed(diagnostic(event)),
+                    DynAttractorKind::Derailed(event) => {
+                        AttractorKind::Derailed(derailment_record(event))
+                    }
                     DynAttractorKind::Failed(e) => AttractorKind::Failed(e.clone()),
                 },
                 amplitude_mm: Some(a.amplitude * 1e3),

@@ -1,5 +1,6 @@
-//! The `JobSolver` the CLI runs: a design job mapped onto the dynamics crate's linear and
-//! nonlinear analyses, and the design's `solver` settings (km/h and mm at this edge, SI inside).
+//! The `JobSolver` every run and one-car command goes through: a design job mapped onto the
+//! dynamics crate's linear and nonlinear analyses and the on-track assessment, and the design's
+//! `solver` settings (km/h and mm at this edge, SI inside).
 //!
 //! The design's `solver` object (all keys optional, unknown keys are errors):
 //! ```json
@@ -21,26 +22,26 @@
 //! general `IntegratorSettings::default()`.
 
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
 
 use anyhow::Context;
 use hunting_design::{Analysis, JobInput, JobSolver};
-use hunting_dynamics::assessment::{AssessmentSettings, branch_safety};
-use hunting_dynamics::contact::{ContactTable, PAIR_CONICITY_AMPLITUDE, pair_conicity};
-use hunting_dynamics::cooperrider::RsgeoTable;
-use hunting_dynamics::nonlinear::{
-    ClassifySettings, CriticalSpeedSettings, IntegratorSettings, Method, NonlinearSettings, Refine,
-    SearchSettings, ShootingSettings, critical_speed,
+use hunting_dynamics::assessment::{
+    AssessmentSettings, BranchSafety, assess, branch_safety, run_on_track,
 };
-use hunting_dynamics::vehicle::WheelRailParams;
+use hunting_dynamics::contact::{PAIR_CONICITY_AMPLITUDE, pair_conicity};
+use hunting_dynamics::nonlinear::{
+    ClassifySettings, CriticalSpeedSettings, IntegratorSettings, Method, NonlinearAnalysis,
+    NonlinearSettings, Refine, SearchSettings, ShootingSettings, critical_speed,
+};
 use hunting_dynamics::{
-    Aerodynamics, Car, CooperriderCar, HuntingModel, LinearSettings, VehicleParams, VehicleSpec,
+    Aerodynamics, BuiltCar, ContactCache, LinearResult, LinearSettings, VehicleParams, VehicleSpec,
     linear_critical_speed,
 };
 use hunting_results::{FailureKind, JobFailure, JobOutput, JobResult, LinearRecord};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
+use crate::assessment::{AssessedTrackRun, AssessmentPlan, AssessmentSpec, assessment_output};
 use crate::record::{cycle_safety, linear_output, nonlinear_output};
 
 use hunting_dynamics::units::KMH;
@@ -55,6 +56,8 @@ pub struct SolverSpec {
     pub vehicle: Option<PathBuf>,
     pub linear: LinearSpec,
     pub nonlinear: NonlinearSpec,
+    /// The on-track assessment of an `assessment` job (`crate::assessment`).
+    pub assessment: AssessmentSpec,
 }
 
 /// Linear search settings at the edge (km/h).
@@ -194,7 +197,8 @@ impl SolverSpec {
              max_speed_kmh, start_speed_kmh, start_margin, disturbance_mm, integrator, classify, \
              refine: \"by_trend\" | \"always\" | \"never\", shooting, search: {start_factors, \
              start_speeds_kmh, amplitudes_mm, same_attractor_tolerance, attractor_max_time, \
-             cross_check_offset_kmh, cross_check_time, skip_mirror_images}} }",
+             cross_check_offset_kmh, cross_check_time, skip_mirror_images}}, assessment?: \
+             {track, band_m, length_km, seed, speeds_kmh, f0_hz} }",
         )?;
         spec.nonlinear.shooting_integrator = shooting_integrator;
         Ok(spec)
@@ -277,35 +281,70 @@ impl SolverSpec {
     }
 }
 
-/// The vehicle-dynamics solver for design jobs.
+/// The vehicle-dynamics solver for design jobs and for the one-car commands: every way to a
+/// solved job goes through [`DynamicsSolver::solve_job`].
 #[derive(Debug)]
 pub struct DynamicsSolver {
     base: VehicleSpec,
-    /// The Cooperrider car's RSGEO table, read once (design factors do not change it).
-    rsgeo: Option<Arc<RsgeoTable>>,
     linear: LinearSettings,
     critical: CriticalSpeedSettings,
     /// Whether a nonlinear job assesses the forces of its stable cycles.
     cycle_safety: bool,
-    /// Contact tables by wheel/rail pair: a table takes ~0.5 s to build and the design
-    /// factors rarely change the wheel/rail pair, so each is built once per run.
-    tables: Mutex<Vec<(WheelRailParams, Arc<ContactTable>)>>,
+    /// Contact tables by wheel/rail pair and the RSGEO table, built once per run.
+    contact: ContactCache,
+    /// The on-track assessment with its track realised, where the run has assessment jobs.
+    assessment: Option<AssessmentPlan>,
+}
+
+/// A solved job: the record the runner writes, with the car it was solved on and the dynamics
+/// results it was converted from (the one-car commands print and chart those).
+#[derive(Debug)]
+pub struct SolvedJob {
+    /// The job's car.
+    pub car: BuiltCar,
+    /// The EN 15302 equivalent conicity at 3 mm of the car's wheel/rail pair (`None` for the
+    /// Cooperrider car, whose RSGEO table is not a profile pair's geometry, and where Klingel's
+    /// equation has no 3 mm solution).
+    pub conicity: Option<f64>,
+    /// The analysis's dynamics result.
+    pub analysis: SolvedAnalysis,
+    /// What the runner writes: the record, its detail and statistics.
+    pub output: JobOutput,
+}
+
+/// The dynamics result a job's record was converted from.
+#[derive(Debug)]
+pub enum SolvedAnalysis {
+    /// The linear critical speed.
+    Linear(Box<LinearResult>),
+    /// The nonlinear analysis, with the safety of its stable cycles where it was assessed.
+    Nonlinear {
+        analysis: Box<NonlinearAnalysis>,
+        safety: Option<BranchSafety>,
+    },
+    /// The runs on irregular track and their assessments, by rising speed.
+    Assessment(Vec<AssessedTrackRun>),
 }
 
 impl DynamicsSolver {
-    /// A solver for the design's `solver` object (validated here, before any job runs).
-    pub fn new(solver: &Value) -> anyhow::Result<DynamicsSolver> {
-        let spec = SolverSpec::from_value(solver)?;
+    /// A solver for the design's `solver` object and the analyses it runs (validated here,
+    /// before any job runs; the assessment's track is realised only where `analyses` holds
+    /// the assessment).
+    pub fn new(solver: &Value, analyses: &[Analysis]) -> anyhow::Result<DynamicsSolver> {
+        Self::from_spec(&SolverSpec::from_value(solver)?, analyses)
+    }
+
+    /// A solver for parsed settings (`hunting linear --settings FILE` and the design's).
+    pub fn from_spec(spec: &SolverSpec, analyses: &[Analysis]) -> anyhow::Result<DynamicsSolver> {
         let base = spec.base_vehicle()?;
         base.validate()
             .context("field `solver.vehicle`: invalid vehicle")?;
-        let rsgeo = match &base {
-            VehicleSpec::Cooperrider(p) => Some(Arc::new(
-                RsgeoTable::from_file(&p.rsgeo_table)
-                    .context("field `solver.vehicle`: the RSGEO table")?,
-            )),
-            VehicleSpec::Crh2(_) => None,
-        };
+        let contact = ContactCache::default();
+        if let VehicleSpec::Cooperrider(p) = &base {
+            contact
+                .rsgeo_table(&p.rsgeo_table)
+                .context("field `solver.vehicle`: the RSGEO table")?;
+        }
         let linear = spec.linear_settings();
         let nonlinear = spec.nonlinear_settings();
         nonlinear
@@ -316,9 +355,13 @@ impl DynamicsSolver {
         shooting
             .validate()
             .context("field `solver.nonlinear.shooting`: invalid settings")?;
+        let assessment = if analyses.contains(&Analysis::Assessment) {
+            Some(AssessmentPlan::new(&spec.assessment).context("field `solver.assessment`")?)
+        } else {
+            None
+        };
         Ok(DynamicsSolver {
             base,
-            rsgeo,
             linear,
             critical: CriticalSpeedSettings {
                 nonlinear,
@@ -326,7 +369,8 @@ impl DynamicsSolver {
                 shooting,
             },
             cycle_safety,
-            tables: Mutex::new(Vec::new()),
+            contact,
+            assessment,
         })
     }
 
@@ -334,8 +378,10 @@ impl DynamicsSolver {
     /// filled in, SI): it replaces the design's `solver` object before the run, so that the
     /// input hash of `--resume` changes when a default or the base vehicle changes, and the
     /// resolved design on disk says exactly what was solved.
+    /// The assessment's settings appear only where the run has assessment jobs, so that the
+    /// hashes of a design without them do not change with them.
     pub fn resolved_settings(&self) -> Value {
-        json!({
+        let mut settings = json!({
             "vehicle": self.base,
             "linear": self.linear,
             "nonlinear": self.critical.nonlinear,
@@ -343,7 +389,16 @@ impl DynamicsSolver {
             "shooting": self.critical.shooting,
             "cycle_safety": self.cycle_safety,
             "units": "SI: speeds in m/s, lengths in m, times in s",
-        })
+        });
+        if let (Some(plan), Some(map)) = (&self.assessment, settings.as_object_mut()) {
+            map.insert("assessment".to_owned(), plan.resolved());
+        }
+        settings
+    }
+
+    /// The on-track assessment, where the solver was built for it.
+    pub fn assessment(&self) -> Option<&AssessmentPlan> {
+        self.assessment.as_ref()
     }
 
     /// The base vehicle every job starts from (before the design's parameters are applied).
@@ -351,75 +406,147 @@ impl DynamicsSolver {
         &self.base
     }
 
-    fn car(&self, job: &JobInput) -> Result<(JobCar, Option<f64>), JobFailure> {
-        self.build_car(job)
-            .map_err(|message| JobFailure::new(FailureKind::Input, message))
+    /// The linear search settings.
+    pub fn linear_settings(&self) -> &LinearSettings {
+        &self.linear
     }
 
-    /// The job's car and the EN 15302 equivalent conicity at 3 mm of its wheel/rail pair
-    /// (`None` for the Cooperrider car, whose RSGEO table is not a profile pair's geometry).
-    fn build_car(&self, job: &JobInput) -> Result<(JobCar, Option<f64>), String> {
+    /// Everything the nonlinear critical speed is set by.
+    pub fn critical_settings(&self) -> &CriticalSpeedSettings {
+        &self.critical
+    }
+
+    /// The job's vehicle: the base with the job's parameters, validated.
+    pub fn vehicle(&self, job: &JobInput) -> Result<VehicleSpec, JobFailure> {
+        let input = |message: String| JobFailure::new(FailureKind::Input, message);
         let mut spec = self.base.clone();
         for (name, value) in &job.parameters {
             spec.set(name, *value)
-                .map_err(|e| format!("parameter {name} = {value}: {e}"))?;
+                .map_err(|e| input(format!("parameter {name} = {value}: {e}")))?;
         }
         spec.validate()
-            .map_err(|e| format!("invalid vehicle: {e}"))?;
-        match &spec {
-            VehicleSpec::Crh2(params) => {
-                let table = self.table(params)?;
-                // A diagnostic of the pair: where Klingel's equation has no 3 mm solution (a
-                // table narrower than 6 mm) the record goes without it, the job does not fail.
-                let conicity = pair_conicity(table.as_ref(), PAIR_CONICITY_AMPLITUDE).ok();
-                Car::with_contact(
-                    params,
-                    aerodynamics(job.situation.crosswind_ms),
-                    table,
-                    Car::creep_law(params),
-                )
-                .map(|car| (JobCar::Crh2(Box::new(car)), conicity))
-                .map_err(|e| format!("building the car: {e}"))
+            .map_err(|e| input(format!("invalid vehicle: {e}")))?;
+        Ok(spec)
+    }
+
+    /// The job's car (`VehicleSpec::build` in the job's situation) and the EN 15302 equivalent
+    /// conicity at 3 mm of its wheel/rail pair.
+    pub fn car(&self, job: &JobInput) -> Result<(BuiltCar, Option<f64>), JobFailure> {
+        let spec = self.vehicle(job)?;
+        let input = |message: String| JobFailure::new(FailureKind::Input, message);
+        let car = spec
+            .build(aerodynamics(job.situation.crosswind_ms), &self.contact)
+            .map_err(|e| input(format!("building the car: {e}")))?;
+        let conicity = match &spec {
+            // A diagnostic of the pair: where Klingel's equation has no 3 mm solution (a
+            // table narrower than 6 mm) the record goes without it, the job does not fail.
+            VehicleSpec::Crh2(params) => self
+                .contact
+                .contact_table(params)
+                .ok()
+                .and_then(|t| pair_conicity(t.as_ref(), PAIR_CONICITY_AMPLITUDE).ok()),
+            VehicleSpec::Cooperrider(_) => None,
+        };
+        Ok((car, conicity))
+    }
+
+    /// Solves one job: the one path from a job to its record, for `hunting run`, `hunting
+    /// run-task` (through [`JobSolver::solve`]) and the one-car commands.
+    pub fn solve_job(
+        &self,
+        job: &JobInput,
+        linear: Option<&LinearRecord>,
+    ) -> Result<SolvedJob, JobFailure> {
+        let (car, conicity) = self.car(job)?;
+        let model = car.model();
+        let solver_failed = |e: hunting_dynamics::DynamicsError| {
+            JobFailure::new(FailureKind::Solver, e.to_string())
+        };
+        let (analysis, output) = match job.analysis {
+            Analysis::Linear => {
+                let result = linear_critical_speed(model, &self.linear).map_err(solver_failed)?;
+                let output = linear_output(&result, &self.linear)?;
+                (SolvedAnalysis::Linear(Box::new(result)), output)
             }
-            VehicleSpec::Cooperrider(params) => {
-                if let Some(u) = job.situation.crosswind_ms {
-                    return Err(format!(
-                        "the cooperrider model has no aerodynamic loads: situation with \
-                         crosswind {u} m/s"
-                    ));
+            Analysis::Nonlinear => {
+                let linear_kmh = linear.and_then(|r| r.critical_speed_kmh);
+                let analysis = critical_speed(model, linear_kmh.map(|v| v * KMH), &self.critical)
+                    .map_err(solver_failed)?;
+                let mut output = nonlinear_output(&analysis, linear_kmh, &self.critical.nonlinear)?;
+                // Whether a stable cycle matters is decided by its guiding forces (EN 14363),
+                // not by its amplitude: every cycle found is assessed.
+                let safety = match (self.cycle_safety, car.as_crh2()) {
+                    (true, Some(crh2)) => Some(branch_safety(
+                        crh2,
+                        &analysis,
+                        &AssessmentSettings::default(),
+                    )),
+                    _ => None,
+                };
+                if let (Some(safety), JobResult::Nonlinear(r)) = (&safety, &mut output.result) {
+                    r.cycle_safety = Some(cycle_safety(safety));
                 }
-                let table = self.rsgeo.clone().ok_or("the RSGEO table was not read")?;
-                CooperriderCar::with_table(params, table)
-                    .map(|car| (JobCar::Cooperrider(Box::new(car)), None))
-                    .map_err(|e| format!("building the cooperrider car: {e}"))
+                let analysis = SolvedAnalysis::Nonlinear {
+                    analysis: Box::new(analysis),
+                    safety,
+                };
+                (analysis, output)
             }
-        }
-    }
-
-    fn table(&self, params: &VehicleParams) -> Result<Arc<ContactTable>, String> {
-        let mut tables = self.tables.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some((_, t)) = tables.iter().find(|(wr, _)| *wr == params.wheel_rail) {
-            return Ok(t.clone());
-        }
-        let table = Car::contact_table(params).map_err(|e| format!("contact table: {e}"))?;
-        tables.push((params.wheel_rail.clone(), table.clone()));
-        Ok(table)
+            Analysis::Assessment => {
+                let runs = self.assess(&car)?;
+                let output = assessment_output(self.plan()?, &runs);
+                (SolvedAnalysis::Assessment(runs), output)
+            }
+        };
+        Ok(SolvedJob {
+            car,
+            conicity,
+            analysis,
+            output: with_conicity(output, conicity),
+        })
     }
 }
 
-/// A job's car: the CRH-type car, whose wheel forces the cycles' safety is assessed from, or
-/// the Cooperrider car.
-enum JobCar {
-    Crh2(Box<Car>),
-    Cooperrider(Box<CooperriderCar>),
-}
+impl DynamicsSolver {
+    fn plan(&self) -> Result<&AssessmentPlan, JobFailure> {
+        self.assessment.as_ref().ok_or_else(|| {
+            JobFailure::new(
+                FailureKind::Input,
+                "an assessment job on a solver built without the assessment (its analyses did \
+                 not name it): nothing was run"
+                    .to_owned(),
+            )
+        })
+    }
 
-impl JobCar {
-    fn model(&self) -> &dyn HuntingModel {
-        match self {
-            JobCar::Crh2(car) => car.as_ref(),
-            JobCar::Cooperrider(car) => car.as_ref(),
-        }
+    /// The car over the plan's track at each of its speeds, each run assessed.
+    fn assess(&self, car: &BuiltCar) -> Result<Vec<AssessedTrackRun>, JobFailure> {
+        let plan = self.plan()?;
+        let Some(crh2) = car.as_crh2() else {
+            return Err(JobFailure::new(
+                FailureKind::Input,
+                "the on-track assessment runs the CRH2-type car only: the Cooperrider model has \
+                 no track inputs"
+                    .to_owned(),
+            ));
+        };
+        plan.speeds
+            .iter()
+            .map(|&v| {
+                let run = run_on_track(crh2, v, &plan.track, &plan.settings).map_err(|e| {
+                    JobFailure::new(
+                        FailureKind::Solver,
+                        format!(
+                            "the run at {:.1} km/h over {}: {e}",
+                            v / KMH,
+                            plan.track.source
+                        ),
+                    )
+                })?;
+                let assessment = assess(crh2, &run, &plan.settings);
+                Ok(AssessedTrackRun { run, assessment })
+            })
+            .collect()
     }
 }
 
@@ -428,6 +555,7 @@ fn with_conicity(mut output: JobOutput, conicity: Option<f64>) -> JobOutput {
     match &mut output.result {
         JobResult::Linear(r) => r.equivalent_conicity = conicity,
         JobResult::Nonlinear(r) => r.equivalent_conicity = conicity,
+        JobResult::Assessment(r) => r.equivalent_conicity = conicity,
     }
     output
 }
@@ -446,42 +574,16 @@ impl JobSolver for DynamicsSolver {
         job: &JobInput,
         linear: Option<&LinearRecord>,
     ) -> Result<JobOutput, JobFailure> {
-        let (job_car, conicity) = self.car(job)?;
-        let car = job_car.model();
-        let solver_failed = |e: hunting_dynamics::DynamicsError| {
-            JobFailure::new(FailureKind::Solver, e.to_string())
-        };
-        match job.analysis {
-            Analysis::Linear => {
-                let result = linear_critical_speed(car, &self.linear).map_err(solver_failed)?;
-                linear_output(&result, &self.linear).map(|o| with_conicity(o, conicity))
-            }
-            Analysis::Nonlinear => {
-                let linear_kmh = linear.and_then(|r| r.critical_speed_kmh);
-                let analysis = critical_speed(car, linear_kmh.map(|v| v * KMH), &self.critical)
-                    .map_err(solver_failed)?;
-                let mut output = nonlinear_output(&analysis, linear_kmh, &self.critical.nonlinear)
-                    .map(|o| with_conicity(o, conicity))?;
-                // Whether a stable cycle matters is decided by its guiding forces (EN 14363),
-                // not by its amplitude: every cycle found is assessed.
-                if let (true, JobCar::Crh2(crh2), JobResult::Nonlinear(r)) =
-                    (self.cycle_safety, &job_car, &mut output.result)
-                {
-                    let safety = branch_safety(crh2, &analysis, &AssessmentSettings::default());
-                    r.cycle_safety = Some(cycle_safety(&safety));
-                }
-                Ok(output)
-            }
-        }
+        self.solve_job(job, linear).map(|solved| solved.output)
     }
 
     /// Builds the base vehicle's contact table on the run's pool before the jobs start:
-    /// built by the first job (under the tables' lock) it ran on one core while the other
+    /// built by the first job (under the cache's lock) it ran on one core while the other
     /// workers waited, the serial part of a run of short jobs (issue 12, the linear half).
     fn warm_up(&self) {
         if let VehicleSpec::Crh2(params) = &self.base {
             // An error is the jobs' to report: each asks for the table again.
-            let _ = self.table(params);
+            let _ = self.contact.contact_table(params);
         }
     }
 }
