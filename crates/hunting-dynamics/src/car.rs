@@ -133,6 +133,10 @@ impl Car {
     }
 
     /// The contact table of the wheel/rail pair of `params`.
+    ///
+    /// Not inlined: into `VehicleSpec::build`'s cache it made the table build and the
+    /// right-hand side 11 % slower (docs/performance.md, 2026-12-22, second session).
+    #[inline(never)]
     pub fn contact_table(params: &VehicleParams) -> Result<Arc<ContactTable>, DynamicsError> {
         let wr = &params.wheel_rail;
         let wheel = match wr.wheel_profile.as_str() {
@@ -178,6 +182,9 @@ impl Car {
     }
 
     /// A car with an explicit contact geometry and creep law.
+    ///
+    /// Not inlined, for the reason `contact_table` gives.
+    #[inline(never)]
     pub fn with_contact(
         params: &VehicleParams,
         aero: Aerodynamics,

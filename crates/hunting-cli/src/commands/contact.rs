@@ -96,13 +96,26 @@ pub fn contact(out: &mut impl Write, args: &ContactArgs) -> anyhow::Result<ExitC
         track.nominal_radius * 1e3,
         args.inclination
     )?;
+    // Jumps closer than the printed 0.01 mm (a contact that steps over the gauge corner to the
+    // flange in several steps within micrometres) are one entry with their count.
+    let mut shown: Vec<(String, usize)> = Vec::new();
+    for j in &report.jumps {
+        let y = format!("{:+.2}", j * 1e3);
+        match shown.last_mut() {
+            Some((last, n)) if *last == y => *n += 1,
+            _ => shown.push((y, 1)),
+        }
+    }
     writeln!(
         out,
         "contact jumps at y = {} mm",
-        report
-            .jumps
+        shown
             .iter()
-            .map(|j| format!("{:+.2}", j * 1e3))
+            .map(|(y, n)| if *n > 1 {
+                format!("{y} ({n} steps)")
+            } else {
+                y.clone()
+            })
             .collect::<Vec<_>>()
             .join(", ")
     )?;
