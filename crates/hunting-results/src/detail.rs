@@ -212,6 +212,39 @@ pub struct NonlinearDetail {
     /// The fold by shooting, km/h.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shooting_fold_kmh: Option<f64>,
+    /// The guiding forces of every stable cycle assessed (the record's `cycle_safety` is
+    /// their summary), path by path, each by rising speed.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cycle_forces: Vec<CycleForcesRecord>,
+    /// The cycles whose assessment failed: path, speed (km/h) and why.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub cycle_forces_failed: Vec<(String, f64, String)>,
+}
+
+/// The guiding forces of one stable cycle on perfect track, band-passed at the cycle's
+/// frequency ± 2 Hz (EN 14363 quantities; `hunting_dynamics::assessment::cycle_forces`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CycleForcesRecord {
+    /// The path it lies on (`branch 0`, `descent 1`, …).
+    pub path: String,
+    /// Speed, km/h.
+    pub speed_kmh: f64,
+    /// Primary amplitude, mm.
+    pub amplitude_mm: f64,
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Largest ΣY rms over the wheelsets, kN, its limit and their ratio.
+    pub sum_y_rms_kn: f64,
+    pub sum_y_limit_kn: f64,
+    pub sum_y_ratio: f64,
+    /// Largest bogie-frame lateral acceleration rms, m/s², its limit and their ratio.
+    pub frame_rms_ms2: f64,
+    pub frame_limit_ms2: f64,
+    pub frame_ratio: f64,
+    /// Largest Y/Q over the wheels.
+    pub max_quotient: f64,
+    /// Whether a flange touched.
+    pub flange_contact: bool,
 }
 
 impl NonlinearDetail {
@@ -330,6 +363,8 @@ mod tests {
             attractors: Vec::new(),
             shooting_branch: Vec::new(),
             shooting_fold_kmh: None,
+            cycle_forces: Vec::new(),
+            cycle_forces_failed: Vec::new(),
         }
     }
 

@@ -32,8 +32,8 @@ pub use confirm::{
     larger_is_better, level_means,
 };
 pub use detail::{
-    Attractor, AttractorKind, BifurcationPoint, BranchState, CycleBranch, Detail, LinearDetail,
-    MaxRealPart, NonlinearDetail, RootLocus, ShootingOrbit, read_json,
+    Attractor, AttractorKind, BifurcationPoint, BranchState, CycleBranch, CycleForcesRecord,
+    Detail, LinearDetail, MaxRealPart, NonlinearDetail, RootLocus, ShootingOrbit, read_json,
 };
 pub use error::ResultsError;
 pub use journal::{Journal, read_journal};

@@ -474,6 +474,8 @@ pub fn nonlinear_detail(analysis: &NonlinearAnalysis, linear_kmh: Option<f64>) -
         attractors: Vec::new(),
         shooting_branch: Vec::new(),
         shooting_fold_kmh: None,
+        cycle_forces: Vec::new(),
+        cycle_forces_failed: Vec::new(),
     };
     if let Some(search) = &analysis.search {
         detail.branches = search
@@ -555,6 +557,33 @@ pub fn cycle_safety(
             .map(|c| c.forces.frame_ratio)
             .max_by(f64::total_cmp),
     }
+}
+
+/// Every assessed cycle's forces for the detail, in km/h, mm and kN.
+pub fn cycle_forces_records(
+    safety: &hunting_dynamics::assessment::BranchSafety,
+) -> Vec<hunting_results::CycleForcesRecord> {
+    safety
+        .cycles
+        .iter()
+        .map(|c| {
+            let f = &c.forces;
+            hunting_results::CycleForcesRecord {
+                path: c.path.clone(),
+                speed_kmh: f.speed / KMH,
+                amplitude_mm: c.amplitude * 1e3,
+                frequency_hz: f.frequency,
+                sum_y_rms_kn: f.sum_y_rms * 1e-3,
+                sum_y_limit_kn: f.sum_y_limit * 1e-3,
+                sum_y_ratio: f.sum_y_ratio,
+                frame_rms_ms2: f.frame_rms,
+                frame_limit_ms2: f.frame_limit,
+                frame_ratio: f.frame_ratio,
+                max_quotient: f.max_quotient,
+                flange_contact: f.flange_contact,
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

@@ -37,12 +37,12 @@ use hunting_dynamics::{
     Aerodynamics, BuiltCar, ContactCache, LinearResult, LinearSettings, VehicleParams, VehicleSpec,
     linear_critical_speed,
 };
-use hunting_results::{FailureKind, JobFailure, JobOutput, JobResult, LinearRecord};
+use hunting_results::{Detail, FailureKind, JobFailure, JobOutput, JobResult, LinearRecord};
 use serde::Deserialize;
 use serde_json::{Value, json};
 
 use crate::assessment::{AssessedTrackRun, AssessmentPlan, AssessmentSpec, assessment_output};
-use crate::record::{cycle_safety, linear_output, nonlinear_output};
+use crate::record::{cycle_forces_records, cycle_safety, linear_output, nonlinear_output};
 
 use hunting_dynamics::units::KMH;
 
@@ -485,6 +485,14 @@ impl DynamicsSolver {
                 };
                 if let (Some(safety), JobResult::Nonlinear(r)) = (&safety, &mut output.result) {
                     r.cycle_safety = Some(cycle_safety(safety));
+                }
+                if let (Some(safety), Some(Detail::Nonlinear(d))) = (&safety, &mut output.detail) {
+                    d.cycle_forces = cycle_forces_records(safety);
+                    d.cycle_forces_failed = safety
+                        .failed
+                        .iter()
+                        .map(|(path, speed, e)| (path.clone(), speed / KMH, e.clone()))
+                        .collect();
                 }
                 let analysis = SolvedAnalysis::Nonlinear {
                     analysis: Box::new(analysis),

@@ -1,16 +1,13 @@
 //! `hunting nonlinear`: the nonlinear critical speed of one car (the multi-start search, path
 //! following, shooting where the trend rule decided, the cross-check), its bifurcation diagram
 //! and the guiding forces of every stable cycle. The critical speed, the CSV files and the
-//! chart come from the job's output (the record and detail `--json` prints and a run writes);
-//! the lines on the search, the work and each cycle's forces are the analysis' own diagnostics,
-//! which the record keeps only in summary.
+//! chart come from the job's output (the record and detail `--json` prints and a run writes).
 
 use std::io::Write;
 use std::process::ExitCode;
 
 use anyhow::bail;
-use hunting_dynamics::nonlinear::{CrossCheck, Outcome, Resolution};
-use hunting_results::{Analysis, BranchState, Detail};
+use hunting_results::{Analysis, BranchOutcome, BranchState, CrossCheckRecord, Detail};
 use hunting_study::SolvedAnalysis;
 
 use crate::charts;
@@ -29,9 +26,6 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
         .solve_job(&args.job(Analysis::Linear)?, None)
         .map_err(|e| anyhow::anyhow!("linear critical speed: {e}"))?;
     let linear_record = linear.output.result.as_linear();
-    let vc = linear_record
-        .and_then(|r| r.critical_speed_kmh)
-        .map(|v| v * KMH);
     let job = args.job(Analysis::Nonlinear)?;
     let clock = std::time::Instant::now();
     let solved = solver.solve_job(&job, linear_record);
@@ -39,110 +33,96 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
         return print_record(out, &job, solved.map(|s| s.output), clock);
     }
     let solved = solved.map_err(|e| anyhow::anyhow!("nonlinear critical speed: {e}"))?;
-    let SolvedAnalysis::Nonlinear { analysis, safety } = &solved.analysis else {
+    let SolvedAnalysis::Nonlinear { analysis, .. } = &solved.analysis else {
         bail!(
             "a nonlinear job returned a {} result",
             solved.output.result.analysis()
         );
     };
-    let r = &analysis.path;
+    // The text is the job's record and detail, as `--json` prints them and a run writes them
+    // (the names of the car's observables aside, from the analysis).
+    let Some(rec) = solved.output.result.as_nonlinear() else {
+        bail!("the nonlinear job's record is missing");
+    };
+    let Some(Detail::Nonlinear(detail)) = &solved.output.detail else {
+        bail!("the nonlinear job's output has no bifurcation diagram");
+    };
+    let observables = &analysis.path.observables;
     writeln!(out, "situation: {}", args.situation())?;
     if let Some(line) = pair_conicity(&solved.car) {
         writeln!(out, "{line}")?;
     }
-    match vc {
-        Some(v) => writeln!(out, "linear critical speed: {:.1} km/h", v / KMH)?,
+    match rec.linear_critical_speed_kmh {
+        Some(v) => writeln!(out, "linear critical speed: {v:.1} km/h")?,
         None => writeln!(out, "linear: stable up to the top of the search range")?,
     }
-    match &r.outcome {
-        Outcome::Critical {
-            parameter,
-            bracket,
-            amplitude,
-            frequency,
-            by_trend,
-        } => {
-            let caveat = if *by_trend {
+    match (rec.path_following_kmh, rec.bracket_kmh) {
+        (Some(v), Some([lo, hi])) => {
+            let caveat = if rec.decided_by_trend == Some(true) {
                 "; decided by the amplitude trend at the time limit, less certain"
             } else {
                 ""
             };
             writeln!(
                 out,
-                "path following: {:.1} km/h (bracket {:.1}–{:.1} km/h{caveat})",
-                parameter / KMH,
-                bracket[0] / KMH,
-                bracket[1] / KMH
+                "path following: {v:.1} km/h (bracket {lo:.1}–{hi:.1} km/h{caveat})"
             )?;
-            writeln!(
-                out,
-                "limit cycle at the fold: amplitude {:.2} mm{}",
-                amplitude * 1e3,
-                frequency
-                    .map(|f| format!(", {f:.3} Hz"))
-                    .unwrap_or_default()
-            )?;
+            // Path following's lowest cycle: the diagram's lowest point on a cycle.
+            if let Some(p) = lowest_cycle(detail) {
+                writeln!(
+                    out,
+                    "limit cycle at the fold: amplitude {:.2} mm{}",
+                    observables
+                        .first()
+                        .and_then(|name| p.amplitudes_m.get(name))
+                        .map_or(f64::NAN, |a| a * 1e3),
+                    p.frequency_hz
+                        .map(|f| format!(", {f:.3} Hz"))
+                        .unwrap_or_default()
+                )?;
+            }
         }
-        Outcome::NoLimitCycle { start_parameter } => writeln!(
+        _ => writeln!(
             out,
-            "no limit cycle at the start speed {:.1} km/h",
-            start_parameter / KMH
-        )?,
-        Outcome::CycleBelowRange { lowest_parameter } => writeln!(
-            out,
-            "the limit cycle survives down to {:.1} km/h",
-            lowest_parameter / KMH
-        )?,
-        Outcome::Failed { parameter, error } => writeln!(
-            out,
-            "path following failed at {:.1} km/h: {error}",
-            parameter / KMH
+            "path following: no fold ({})",
+            rec.note.as_deref().unwrap_or(rec.outcome.as_str())
         )?,
     }
-    if let Some(search) = &analysis.search {
+    if let Some(search) = &rec.search {
         let starts: Vec<String> = search
-            .start_parameters
+            .start_speeds_kmh
             .iter()
-            .map(|v| format!("{:.1}", v / KMH))
+            .map(|v| format!("{v:.1}"))
             .collect();
         writeln!(
             out,
             "search: {} brute-force runs at {} km/h, {} branches",
-            search.attractors.len(),
+            search.runs,
             starts.join(", "),
             search.branches.len()
         )?;
         for (i, b) in search.branches.iter().enumerate() {
-            let a = &search.attractors[b.attractor];
-            let fold = match (b.joins, b.fold()) {
+            let fold = match (b.joins, b.fold_kmh) {
                 (Some(j), _) => format!("joins branch {j}"),
-                (None, Some(f)) => format!("fold {:.1} km/h", f / KMH),
-                (None, None) => format!("{:?}", b.path.outcome),
+                (None, Some(f)) => format!("fold {f:.1} km/h"),
+                (None, None) => format!("no fold ({})", branch_end(&b.outcome)),
             };
-            let lowest = b.path.lowest_cycle();
             writeln!(
                 out,
-                "  branch {i}{}: from {} {:.1} mm at {:.1} km/h (cycle {:.2} mm{}), {fold}{}",
+                "  branch {i}{}: from {} {:.1} mm at {:.1} km/h (cycle {:.2} mm), {fold}{}",
                 if search.adopted == Some(i) {
                     " (adopted)"
                 } else {
                     ""
                 },
-                a.pattern,
-                a.start_amplitude * 1e3,
-                a.parameter / KMH,
-                a.amplitude * 1e3,
-                if a.flange_contact {
-                    ", flange contact"
-                } else {
-                    ""
-                },
-                lowest
-                    .map(|p| format!(
-                        "; lowest cycle {:.2} mm at {:.1} km/h{}",
-                        p.amplitudes.first().copied().unwrap_or(0.0) * 1e3,
-                        p.parameter / KMH,
-                        if p.flange_contact {
+                b.pattern,
+                b.start_amplitude_mm,
+                b.start_kmh,
+                b.cycle_amplitude_mm,
+                b.amplitude_at_fold_mm
+                    .map(|a| format!(
+                        "; lowest cycle {a:.2} mm{}",
+                        if b.flange_contact == Some(true) {
                             ", flange contact"
                         } else {
                             ""
@@ -151,156 +131,142 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
                     .unwrap_or_default()
             )?;
         }
-        let derailed = search
-            .attractors
-            .iter()
-            .filter(|a| {
-                matches!(
-                    a.kind,
-                    hunting_dynamics::nonlinear::AttractorKind::Derailed(_)
-                )
-            })
-            .count();
-        if derailed > 0 {
-            writeln!(out, "  {derailed} brute-force runs derailed")?;
+        if search.derailed > 0 {
+            writeln!(out, "  {} brute-force runs derailed", search.derailed)?;
         }
     }
     writeln!(
         out,
-        "path-following work: {} rhs evaluations, {} steps, {:.0} s simulated, {:.1} s wall",
-        r.stats.rhs_evaluations, r.stats.steps_accepted, r.stats.simulated_time, r.stats.wall_time
+        "search and path-following work: {}",
+        work(&solved.output.stats)
     )?;
-    match &analysis.shooting {
-        None => writeln!(out, "shooting: not run (refine = {:?})", spec.refine())?,
-        Some(Err(e)) => writeln!(out, "shooting failed, path following stands: {e}")?,
-        Some(Ok(refined)) => {
-            let sh = &refined.result;
-            for c in &refined.candidates {
+    match (&rec.shooting, &rec.shooting_error) {
+        (_, Some(e)) => writeln!(out, "shooting failed, path following stands: {e}")?,
+        (None, None) => writeln!(out, "shooting: not run (refine = {:?})", spec.refine())?,
+        (Some(sh), None) => {
+            for c in &sh.candidates {
                 writeln!(
                     out,
                     "shooting start {} at {:.1} km/h: {}",
                     c.start,
-                    c.start_parameter / KMH,
-                    match (c.fold, &c.error) {
-                        (Some(f), None) => format!("fold at {:.2} km/h", f / KMH),
+                    c.start_kmh,
+                    match (c.fold_kmh, &c.error) {
+                        (Some(f), None) => format!("fold at {f:.2} km/h"),
                         (_, Some(e)) => e.clone(),
-                        (None, None) => format!("no fold ({:?})", c.end),
+                        (None, None) => format!("no fold ({})", c.end.as_deref().unwrap_or("-")),
                     }
                 )?;
             }
-            match sh.fold {
+            match sh.fold_kmh {
                 Some(f) => writeln!(
                     out,
-                    "shooting: fold at {:.2} km/h, amplitude {:.2} mm ({} orbits, continuation \
-                     ended {:?})",
-                    f.parameter / KMH,
-                    f.amplitude * 1e3,
-                    sh.branch.len(),
+                    "shooting: fold at {f:.2} km/h, amplitude {:.2} mm ({} orbits, continuation \
+                     ended {})",
+                    sh.amplitude_at_fold_mm.unwrap_or(f64::NAN),
+                    sh.points,
                     sh.end
                 )?,
-                None => writeln!(out, "shooting: no fold (continuation ended {:?})", sh.end)?,
+                None => writeln!(out, "shooting: no fold (continuation ended {})", sh.end)?,
             }
-            writeln!(
-                out,
-                "shooting work: {} rhs evaluations, {:.1} s wall",
-                sh.stats.rhs_evaluations, sh.stats.wall_time
-            )?;
+            if let Some(w) = solved.output.stats.get("shooting") {
+                writeln!(out, "shooting work: {}", work(w))?;
+            }
         }
     }
-    if let Some(p) = r.lowest_cycle() {
-        let amplitudes: Vec<String> = r
-            .observables
+    // The adopted branch at its fold: the lowest cycle of the diagram, every observable.
+    if let Some(p) = lowest_cycle(detail) {
+        let amplitudes: Vec<String> = observables
             .iter()
-            .zip(&p.amplitudes)
-            .map(|(name, a)| format!("{name} {:.2}", a * 1e3))
+            .map(|name| {
+                format!(
+                    "{name} {:.2}",
+                    p.amplitudes_m.get(name).map_or(f64::NAN, |a| a * 1e3)
+                )
+            })
             .collect();
         writeln!(
             out,
             "branch at its fold (lowest cycle, {:.1} km/h): amplitudes {} mm; {}; flange \
              contact {}",
-            p.parameter / KMH,
+            p.speed_kmh,
             amplitudes.join(", "),
-            p.frequency
+            p.frequency_hz
                 .map_or("frequency -".to_string(), |f| format!("{f:.3} Hz")),
             if p.flange_contact { "yes" } else { "no" }
         )?;
     }
-    write_cross_check(out, &analysis.cross_check)?;
-    for d in &analysis.descents {
+    write_cross_check(
+        out,
+        rec.cross_check.as_ref(),
+        rec.cross_check_error.as_deref(),
+    )?;
+    for d in &rec.descents {
         writeln!(
             out,
             "descent from the cycle kept at {:.1} km/h (below {:.1} km/h): {}",
-            d.from_parameter / KMH,
-            d.above_critical / KMH,
-            match (&d.path.outcome, d.critical()) {
-                (_, Some((v, m))) => format!("fold at {:.1} km/h ({})", v / KMH, m.as_str()),
-                (Outcome::NoLimitCycle { .. }, None) => {
-                    "the cycle decays when classified in full (a slow transient)".to_string()
-                }
-                (Outcome::CycleBelowRange { lowest_parameter }, None) => format!(
-                    "the cycle holds down to {:.1} km/h, the lowest speed tried",
-                    lowest_parameter / KMH
-                ),
-                (Outcome::Failed { parameter, error }, None) => {
-                    format!("failed at {:.1} km/h: {error}", parameter / KMH)
-                }
-                (Outcome::Critical { .. }, None) => "no fold".to_string(),
+            d.from_kmh,
+            d.below_kmh,
+            match (d.fold_kmh, d.method) {
+                (Some(v), Some(m)) => format!("fold at {v:.1} km/h ({})", m.as_str()),
+                (Some(v), None) => format!("fold at {v:.1} km/h"),
+                (None, _) => match d.outcome.as_str() {
+                    "no_limit_cycle" => {
+                        "the cycle decays when classified in full (a slow transient)".to_string()
+                    }
+                    "cycle_below_range" => {
+                        "the cycle holds down to the lowest speed tried".to_string()
+                    }
+                    other => other.replace('_', " "),
+                },
             }
         )?;
-        if let Some(Err(e)) = &d.shooting {
+        if let Some(e) = &d.shooting_error {
             writeln!(out, "  shooting failed: {e}")?;
         }
-        write_cross_check(out, &d.cross_check)?;
+        write_cross_check(out, d.cross_check.as_ref(), None)?;
     }
-    if let Some(rec) = solved.output.result.as_nonlinear()
-        && let (Some(v), Some(method)) = (rec.critical_speed_kmh, rec.method)
-    {
+    if let (Some(v), Some(method)) = (rec.critical_speed_kmh, rec.method) {
         writeln!(
             out,
             "nonlinear critical speed: {v:.1} km/h ({})",
             method.as_str()
         )?;
     }
-    if let Some(b) = analysis.bounds() {
-        let side = |x: Option<(f64, hunting_dynamics::nonlinear::BoundingRun)>| {
-            x.map_or("none".to_string(), |(v, r)| {
-                format!("{:.1} km/h ({})", v / KMH, r.as_str())
+    if let Some(b) = &rec.bounds {
+        let side = |v: Option<f64>, by: &Option<String>| {
+            v.map_or("none".to_string(), |v| {
+                format!("{v:.1} km/h ({})", by.as_deref().unwrap_or("-"))
             })
         };
         writeln!(
             out,
             "bounded by: the highest run that decayed {}, the lowest that kept a settled cycle {}",
-            side(b.decayed),
-            side(b.cycle)
+            side(b.decayed_kmh, &b.decayed_by),
+            side(b.cycle_kmh, &b.cycle_by)
         )?;
     }
-    if let Some(safety) = safety {
-        write_branch_safety(out, safety)?;
+    if rec.cycle_safety.is_some() {
+        write_branch_safety(out, detail)?;
     }
-    if let Resolution::Unresolved { fold, lowest_cycle } = analysis.resolution() {
+    if let Some([lowest_cycle, fold]) = rec.unresolved_kmh {
         match lowest_cycle {
             Some(lowest_cycle) => writeln!(
                 out,
-                "UNRESOLVED: the fold at {:.1} km/h and a cycle kept at {:.1} km/h disagree \
-                 after {} descents; the lower speed is reported",
-                fold / KMH,
-                lowest_cycle / KMH,
-                analysis.descents.len()
+                "UNRESOLVED: the fold at {:.1} km/h and a cycle kept at {lowest_cycle:.1} km/h \
+                 disagree after {} descents; the lower speed is reported",
+                fold.unwrap_or(f64::NAN),
+                rec.descents.len()
             )?,
             None => writeln!(
                 out,
                 "UNRESOLVED: the cycle at the fold {:.1} km/h decayed in the cross-check run \
                  above it; the fold is reported",
-                fold / KMH
+                fold.unwrap_or(f64::NAN)
             )?,
         }
     }
     // The files and the chart come from the job's output (the detail a run writes), the
     // columns in the car's order of observables.
-    let Some(Detail::Nonlinear(detail)) = &solved.output.detail else {
-        bail!("the nonlinear job's output has no bifurcation diagram");
-    };
-    let record = solved.output.result.as_nonlinear();
     let dir = args.out_dir()?;
     let amplitudes_mm = |map: &std::collections::BTreeMap<String, f64>, name: &str| {
         map.get(name).map_or(f64::NAN, |a| a * 1e3)
@@ -314,7 +280,7 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
         "flange_contact".to_string(),
         "frequency_hz".to_string(),
     ];
-    header.extend(r.observables.iter().map(|o| format!("{o}_amplitude_mm")));
+    header.extend(observables.iter().map(|o| format!("{o}_amplitude_mm")));
     let state: Vec<f64> = pts
         .iter()
         .map(|p| f64::from(u8::from(p.state == BranchState::LimitCycle)))
@@ -327,8 +293,7 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
         .iter()
         .map(|p| p.frequency_hz.unwrap_or(f64::NAN))
         .collect();
-    let amps: Vec<Vec<f64>> = r
-        .observables
+    let amps: Vec<Vec<f64>> = observables
         .iter()
         .map(|name| {
             pts.iter()
@@ -340,8 +305,7 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     cols.extend(amps.iter().map(|a| a.as_slice()));
     let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
     charts::write_csv(&dir.join("bifurcation.csv"), &header_refs, &cols)?;
-    let mut series: Vec<_> = r
-        .observables
+    let mut series: Vec<_> = observables
         .iter()
         .zip(&amps)
         .take(4)
@@ -367,8 +331,7 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             .iter()
             .map(|o| o.max_multiplier.unwrap_or(f64::NAN))
             .collect();
-        let amp: Vec<Vec<f64>> = r
-            .observables
+        let amp: Vec<Vec<f64>> = observables
             .iter()
             .map(|name| {
                 orbits
@@ -383,13 +346,13 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             "frequency_hz".to_string(),
             "max_floquet_multiplier".to_string(),
         ];
-        header.extend(r.observables.iter().map(|o| format!("{o}_amplitude_mm")));
+        header.extend(observables.iter().map(|o| format!("{o}_amplitude_mm")));
         let mut cols: Vec<&[f64]> = vec![&sv, &stable, &freq, &rho];
         cols.extend(amp.iter().map(|a| a.as_slice()));
         let header_refs: Vec<&str> = header.iter().map(String::as_str).collect();
         charts::write_csv(&dir.join("shooting_branch.csv"), &header_refs, &cols)?;
         if let Some(primary) = amp.first() {
-            let name = r.observables.first().map_or("primary", String::as_str);
+            let name = observables.first().map_or("primary", String::as_str);
             series.push(charts::line(&format!("{name} (shooting)"), &sv, primary));
         }
     }
@@ -397,7 +360,7 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     if let Some(v) = detail.linear_critical_speed_kmh {
         markers.push((v, "linear V_c".to_string()));
     }
-    if let Some(v) = record.and_then(|r| r.critical_speed_kmh) {
+    if let Some(v) = rec.critical_speed_kmh {
         markers.push((v, "nonlinear V_n".to_string()));
     }
     let c = charts::write(
@@ -413,88 +376,142 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
     Ok(ExitCode::SUCCESS)
 }
 
-/// The cross-check's two runs and its verdict, one line each.
+/// The cross-check's two runs and its verdict, one line each, from the record.
 fn write_cross_check(
     out: &mut impl std::io::Write,
-    check: &Option<Result<CrossCheck, String>>,
+    check: Option<&CrossCheckRecord>,
+    error: Option<&str>,
 ) -> std::io::Result<()> {
-    match check {
-        None => {}
-        Some(Err(e)) => writeln!(out, "cross-check failed: {e}")?,
-        Some(Ok(c)) => {
-            for (r, want) in [(&c.above, "oscillate"), (&c.below, "decay")] {
-                writeln!(
-                    out,
-                    "cross-check at {:.1} km/h (must {want}): amplitude {:.2} → {:.2} mm, {}",
-                    r.parameter / KMH,
-                    r.first_amplitude * 1e3,
-                    r.last_amplitude * 1e3,
-                    if r.oscillating {
-                        "oscillating"
-                    } else {
-                        "decayed"
-                    }
-                )?;
-            }
+    if let Some(e) = error {
+        writeln!(out, "cross-check failed: {e}")?;
+    }
+    if let Some(c) = check {
+        for (r, want) in [(&c.above, "oscillate"), (&c.below, "decay")] {
             writeln!(
                 out,
-                "cross-check {}",
-                if c.agrees { "agrees" } else { "DISAGREES" }
+                "cross-check at {:.1} km/h (must {want}): amplitude {:.2} → {:.2} mm, {}",
+                r.speed_kmh,
+                r.first_amplitude_mm,
+                r.last_amplitude_mm,
+                if r.oscillating {
+                    "oscillating"
+                } else {
+                    "decayed"
+                }
             )?;
         }
+        writeln!(
+            out,
+            "cross-check {}",
+            if c.agrees { "agrees" } else { "DISAGREES" }
+        )?;
     }
     Ok(())
 }
 
+/// The adopted branch's lowest cycle: the bifurcation diagram's lowest point on a cycle.
+fn lowest_cycle(
+    detail: &hunting_results::NonlinearDetail,
+) -> Option<&hunting_results::BifurcationPoint> {
+    detail
+        .bifurcation
+        .iter()
+        .filter(|p| p.state == BranchState::LimitCycle)
+        .min_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh))
+}
+
+/// How a branch's path following ended, in words and km/h.
+fn branch_end(o: &BranchOutcome) -> String {
+    match o {
+        BranchOutcome::Critical { parameter, .. } => {
+            format!("critical at {:.1} km/h", parameter / KMH)
+        }
+        BranchOutcome::NoLimitCycle { start_parameter } => {
+            format!("no limit cycle at {:.1} km/h", start_parameter / KMH)
+        }
+        BranchOutcome::CycleBelowRange { lowest_parameter } => {
+            format!("the cycle holds down to {:.1} km/h", lowest_parameter / KMH)
+        }
+        BranchOutcome::Failed { parameter, error } => {
+            format!("failed at {:.1} km/h: {error}", parameter / KMH)
+        }
+    }
+}
+
+/// A method's work counters from the record's `stats` (free-form JSON: the integrator's
+/// counters as the dynamics crate writes them).
+fn work(stats: &serde_json::Value) -> String {
+    let n = |k: &str| stats.get(k).and_then(serde_json::Value::as_f64);
+    let mut parts = Vec::new();
+    if let Some(v) = n("rhs_evaluations") {
+        parts.push(format!("{v:.0} rhs evaluations"));
+    }
+    if let Some(v) = n("steps_accepted") {
+        parts.push(format!("{v:.0} steps"));
+    }
+    if let Some(v) = n("simulated_time") {
+        parts.push(format!("{v:.0} s simulated"));
+    }
+    if let Some(v) = n("wall_time") {
+        parts.push(format!("{v:.1} s wall"));
+    }
+    if parts.is_empty() {
+        "-".to_string()
+    } else {
+        parts.join(", ")
+    }
+}
+
 /// The guiding forces of every stable cycle the analysis kept (issue 28: the safety of every
-/// branch): ΣY and frame acceleration rms on the cycle against the EN 14363 limits, and the
-/// lowest speed at which a stable cycle exceeds the ΣY limit.
+/// branch), from the detail's `cycle_forces`: ΣY and frame acceleration rms on the cycle
+/// against the EN 14363 limits, and the lowest speed at which a stable cycle exceeds the ΣY
+/// limit.
 fn write_branch_safety(
     out: &mut impl Write,
-    safety: &hunting_dynamics::assessment::BranchSafety,
+    detail: &hunting_results::NonlinearDetail,
 ) -> anyhow::Result<()> {
-    use hunting_dynamics::assessment::AssessedCycle;
+    use hunting_results::CycleForcesRecord;
     writeln!(
         out,
         "safety of the stable cycles (on perfect track, band-passed at the cycle's frequency ± 2 Hz; \
          per branch its lowest cycle and its largest ΣY ratio):"
     )?;
-    let line = |c: &AssessedCycle| {
-        let f = &c.forces;
+    let line = |c: &CycleForcesRecord| {
         format!(
             "  {} at {:>6.1} km/h: amplitude {:.2} mm, {:.2} Hz; ΣY rms {:>6.2} kN of {:.2} \
              (ratio {:.3}); ÿ+ rms {:.2} m/s² of {:.2} (ratio {:.3}); Y/Q max {:.2}; flange {}",
             c.path,
-            f.speed / KMH,
-            c.amplitude * 1e3,
-            f.frequency,
-            f.sum_y_rms * 1e-3,
-            f.sum_y_limit * 1e-3,
-            f.sum_y_ratio,
-            f.frame_rms,
-            f.frame_limit,
-            f.frame_ratio,
-            f.max_quotient,
-            if f.flange_contact { "yes" } else { "no" }
+            c.speed_kmh,
+            c.amplitude_mm,
+            c.frequency_hz,
+            c.sum_y_rms_kn,
+            c.sum_y_limit_kn,
+            c.sum_y_ratio,
+            c.frame_rms_ms2,
+            c.frame_limit_ms2,
+            c.frame_ratio,
+            c.max_quotient,
+            if c.flange_contact { "yes" } else { "no" }
         )
     };
-    for (path, speed, e) in &safety.failed {
-        writeln!(out, "  {path} at {:.1} km/h: {e}", speed / KMH)?;
+    for (path, speed, e) in &detail.cycle_forces_failed {
+        writeln!(out, "  {path} at {speed:.1} km/h: {e}")?;
     }
+    let cycles = &detail.cycle_forces;
     // Per path (they are grouped, each by rising speed): its lowest cycle and its largest ratio.
     let mut start = 0;
-    while start < safety.cycles.len() {
-        let path = &safety.cycles[start].path;
+    while start < cycles.len() {
+        let path = &cycles[start].path;
         let end = start
-            + safety.cycles[start..]
+            + cycles[start..]
                 .iter()
                 .take_while(|c| &c.path == path)
                 .count();
-        let group = &safety.cycles[start..end];
+        let group = &cycles[start..end];
         let largest = group
             .iter()
             .enumerate()
-            .max_by(|a, b| a.1.forces.sum_y_ratio.total_cmp(&b.1.forces.sum_y_ratio))
+            .max_by(|a, b| a.1.sum_y_ratio.total_cmp(&b.1.sum_y_ratio))
             .map(|(k, _)| k);
         for (k, c) in group.iter().enumerate() {
             if k == 0 || Some(k) == largest {
@@ -503,31 +520,38 @@ fn write_branch_safety(
         }
         start = end;
     }
-    match (safety.first_sum_y_exceeded(), safety.largest_sum_y()) {
+    let lowest_above = |ratio: fn(&CycleForcesRecord) -> f64| {
+        cycles
+            .iter()
+            .filter(|c| ratio(c) > 1.0)
+            .min_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh))
+    };
+    let largest = cycles
+        .iter()
+        .max_by(|a, b| a.sum_y_ratio.total_cmp(&b.sum_y_ratio));
+    match (lowest_above(|c| c.sum_y_ratio), largest) {
         (Some(c), _) => writeln!(
             out,
             "lowest speed at which a stable cycle exceeds the ΣY limit: {:.1} km/h ({})",
-            c.forces.speed / KMH,
-            c.path
+            c.speed_kmh, c.path
         )?,
         (None, Some(c)) => writeln!(
             out,
             "no stable cycle found exceeds the ΣY limit ({} cycles; the largest ratio {:.3} \
              at {:.1} km/h, {})",
-            safety.cycles.len(),
-            c.forces.sum_y_ratio,
-            c.forces.speed / KMH,
+            cycles.len(),
+            c.sum_y_ratio,
+            c.speed_kmh,
             c.path
         )?,
         (None, None) => writeln!(out, "no stable cycle to assess")?,
     }
-    if let Some(c) = safety.first_frame_exceeded() {
+    if let Some(c) = lowest_above(|c| c.frame_ratio) {
         writeln!(
             out,
             "lowest speed at which a stable cycle exceeds the frame-acceleration limit: {:.1} km/h \
              ({})",
-            c.forces.speed / KMH,
-            c.path
+            c.speed_kmh, c.path
         )?;
     }
     Ok(())

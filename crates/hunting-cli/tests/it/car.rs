@@ -150,6 +150,56 @@ fn linear_json_is_the_runners_record_with_the_texts_speed() {
     );
 }
 
+/// `hunting nonlinear` prints from the job's output: its critical speed, its cross-check and
+/// its bifurcation CSV are those of the record and detail that `--json` prints (one solver
+/// path, issue 30), to the text's 0.1 km/h.
+#[test]
+fn nonlinear_text_and_csv_are_the_json_records() {
+    let out_dir = tempfile::tempdir().unwrap();
+    let dir = out_dir.path().to_str().unwrap();
+    let text = hunting(&root(), &["nonlinear", "--out", dir]);
+    assert_eq!(text.code, 0, "{}", text.stderr);
+    let number_after = |prefix: &str| -> f64 {
+        text.stdout
+            .lines()
+            .find_map(|l| l.strip_prefix(prefix))
+            .and_then(|l| l.split(" km/h").next())
+            .unwrap_or_else(|| panic!("no line {prefix:?} in {}", text.stdout))
+            .parse()
+            .unwrap()
+    };
+    let json = hunting(&root(), &["nonlinear", "--json"]);
+    assert_eq!(json.code, 0, "{}", json.stderr);
+    let record = hunting_results::JobRecord::from_line(json.stdout.trim()).unwrap();
+    let r = record
+        .result
+        .as_ref()
+        .and_then(|r| r.as_nonlinear())
+        .expect("a nonlinear result");
+    let vn = r.critical_speed_kmh.expect("a fold");
+    assert!((number_after("nonlinear critical speed: ") - vn).abs() <= 0.05 + 1e-9);
+    let check = r.cross_check.as_ref().expect("a cross-check");
+    assert!(
+        (number_after("cross-check at ") - check.above.speed_kmh).abs() <= 0.05 + 1e-9,
+        "{}",
+        text.stdout
+    );
+    // The CSV's rows are the detail's bifurcation points, sorted by speed.
+    let csv = std::fs::read_to_string(out_dir.path().join("bifurcation.csv")).unwrap();
+    let speeds: Vec<f64> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(!speeds.is_empty() && speeds.windows(2).all(|w| w[0] <= w[1]));
+    assert!(
+        speeds
+            .iter()
+            .any(|v| (v - r.path_following_kmh.unwrap()).abs() < 5.0),
+        "the diagram reaches path following's fold: {speeds:?}"
+    );
+}
+
 #[test]
 fn contact_json_gives_the_conicity_the_csv_has() {
     let out_dir = tempfile::tempdir().unwrap();
