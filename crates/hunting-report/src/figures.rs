@@ -580,7 +580,8 @@ fn bifurcation_figure(
 /// situation's place in the design: A 0, B 1, C 2): each branch of stable cycles the search
 /// followed that did not join another (or, in files without `branches`, the one path
 /// following), the runs the trend rule decided, and the shooting branch, solid where stable
-/// and dashed where unstable. The legend has one entry per situation and kind; the vertical
+/// and dashed where unstable; a situation without unstable cycles says why in the legend
+/// (shooting not run, failed, or found none). The legend has one entry per situation and kind; the vertical
 /// markers are the linear (`Vc`) and nonlinear (`Vn`, the adopted branch's fold) critical
 /// speeds.
 pub fn bifurcation_chart(
@@ -662,6 +663,25 @@ pub fn bifurcation_chart(
         }
         for line in shooting_lines(&det.shooting_branch, b, &s.name) {
             series.push(grouped(line, true));
+        }
+        // Without unstable cycles the diagram says why, in the legend (issue 29: a missing
+        // unstable branch is not to be read as none).
+        if !det.shooting_branch.iter().any(|o| !o.stable) {
+            let why = match results
+                .job(case, &s.name, hunting_results::Analysis::Nonlinear)
+                .and_then(|j| j.result.as_ref())
+                .and_then(|r| r.as_nonlinear())
+            {
+                Some(r) if r.shooting_error.is_some() => "shooting failed",
+                Some(r) if r.shooting.is_some() => "shooting found none",
+                _ => "shooting not run",
+            };
+            let note = Series {
+                label: format!("{} shooting: no unstable branch ({why})", s.name),
+                points: Vec::new(),
+                style: SeriesStyle::Dashed,
+            };
+            series.push(grouped(note, true));
         }
         let vc = det.linear_critical_speed_kmh.or_else(|| {
             results

@@ -201,6 +201,21 @@ fn every_series_of_a_situation_has_its_colour_and_one_legend_entry_per_kind() {
             .any(|s| s.series.style == SeriesStyle::Dashed)
     );
 
+    // A situation without unstable cycles says so and why; C, which has them, does not.
+    let notes: Vec<&str> = chart
+        .series
+        .iter()
+        .map(|s| s.series.label.as_str())
+        .filter(|l| l.contains("no unstable branch"))
+        .collect();
+    assert!(
+        notes
+            .iter()
+            .any(|l| l.starts_with("A shooting: no unstable branch (shooting")),
+        "{notes:?}"
+    );
+    assert!(!notes.iter().any(|l| l.starts_with("C ")), "{notes:?}");
+
     // No label appears twice in the legend.
     let legend: Vec<&str> = chart
         .series
@@ -228,6 +243,7 @@ fn old_format_case_draws_its_one_path_following_line() {
         .series
         .iter()
         .filter(|s| situation_of(&s.series.label) == "A")
+        .filter(|s| !s.series.label.contains("no unstable branch"))
         .collect();
     assert_eq!(a.len(), 1);
     assert_eq!(a[0].series.label, "A (no aerodynamic load), path following");
