@@ -107,11 +107,6 @@ impl SolverSettings {
             SolverSettings::Written(v) | SolverSettings::Resolved(v) => v,
         }
     }
-
-    /// Whether a solver has resolved them.
-    pub fn is_resolved(&self) -> bool {
-        matches!(self, SolverSettings::Resolved(_))
-    }
 }
 
 impl Design {

@@ -109,6 +109,8 @@ pub fn interaction_profile(
             Some((value(case, pair[0])?, value(case, pair[1])?, y))
         })
         .collect();
+    // At least two runs in every bin of each half (2 halves × BINS bins × 2): a bin mean of
+    // one run would be that run's number, not a mean.
     if runs.len() < 4 * BINS {
         return None;
     }

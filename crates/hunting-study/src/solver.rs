@@ -25,9 +25,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use hunting_design::{Analysis, JobInput, JobSolver};
-use hunting_dynamics::assessment::{
-    AssessmentSettings, BranchSafety, assess, branch_safety, run_on_track,
-};
+use hunting_dynamics::assessment::{AssessmentSettings, assess, branch_safety, run_on_track};
 use hunting_dynamics::contact::{PAIR_CONICITY_AMPLITUDE, pair_conicity};
 use hunting_dynamics::nonlinear::{
     ClassifySettings, CriticalSpeedSettings, IntegratorSettings, Method, NonlinearAnalysis,
@@ -317,11 +315,9 @@ pub struct SolvedJob {
 pub enum SolvedAnalysis {
     /// The linear critical speed.
     Linear(Box<LinearResult>),
-    /// The nonlinear analysis, with the safety of its stable cycles where it was assessed.
-    Nonlinear {
-        analysis: Box<NonlinearAnalysis>,
-        safety: Option<BranchSafety>,
-    },
+    /// The nonlinear analysis (the forces of its stable cycles, where assessed, are in the
+    /// output: the record's `cycle_safety` and the detail's `cycle_forces`).
+    Nonlinear(Box<NonlinearAnalysis>),
     /// The runs on irregular track and their assessments, by rising speed.
     Assessment(Vec<AssessedTrackRun>),
 }
@@ -483,21 +479,20 @@ impl DynamicsSolver {
                     )),
                     _ => None,
                 };
-                if let (Some(safety), JobResult::Nonlinear(r)) = (&safety, &mut output.result) {
-                    r.cycle_safety = Some(cycle_safety(safety));
+                if let Some(safety) = &safety {
+                    if let JobResult::Nonlinear(r) = &mut output.result {
+                        r.cycle_safety = Some(cycle_safety(safety));
+                    }
+                    if let Some(Detail::Nonlinear(d)) = &mut output.detail {
+                        d.cycle_forces = cycle_forces_records(safety);
+                        d.cycle_forces_failed = safety
+                            .failed
+                            .iter()
+                            .map(|(path, speed, e)| (path.clone(), speed / KMH, e.clone()))
+                            .collect();
+                    }
                 }
-                if let (Some(safety), Some(Detail::Nonlinear(d))) = (&safety, &mut output.detail) {
-                    d.cycle_forces = cycle_forces_records(safety);
-                    d.cycle_forces_failed = safety
-                        .failed
-                        .iter()
-                        .map(|(path, speed, e)| (path.clone(), speed / KMH, e.clone()))
-                        .collect();
-                }
-                let analysis = SolvedAnalysis::Nonlinear {
-                    analysis: Box::new(analysis),
-                    safety,
-                };
+                let analysis = SolvedAnalysis::Nonlinear(Box::new(analysis));
                 (analysis, output)
             }
             Analysis::Assessment => {

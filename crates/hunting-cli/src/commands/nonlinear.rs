@@ -33,7 +33,7 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
         return print_record(out, &job, solved.map(|s| s.output), clock);
     }
     let solved = solved.map_err(|e| anyhow::anyhow!("nonlinear critical speed: {e}"))?;
-    let SolvedAnalysis::Nonlinear { analysis, .. } = &solved.analysis else {
+    let SolvedAnalysis::Nonlinear(analysis) = &solved.analysis else {
         bail!(
             "a nonlinear job returned a {} result",
             solved.output.result.analysis()
@@ -245,8 +245,8 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
             side(b.cycle_kmh, &b.cycle_by)
         )?;
     }
-    if rec.cycle_safety.is_some() {
-        write_branch_safety(out, detail)?;
+    if let Some(summary) = &rec.cycle_safety {
+        write_branch_safety(out, summary, detail)?;
     }
     if let Some([lowest_cycle, fold]) = rec.unresolved_kmh {
         match lowest_cycle {
@@ -463,11 +463,12 @@ fn work(stats: &serde_json::Value) -> String {
 }
 
 /// The guiding forces of every stable cycle the analysis kept (issue 28: the safety of every
-/// branch), from the detail's `cycle_forces`: ΣY and frame acceleration rms on the cycle
+/// branch), from the detail's `cycle_forces` and the record's `cycle_safety`: ΣY and frame acceleration rms on the cycle
 /// against the EN 14363 limits, and the lowest speed at which a stable cycle exceeds the ΣY
 /// limit.
 fn write_branch_safety(
     out: &mut impl Write,
+    summary: &hunting_results::CycleSafety,
     detail: &hunting_results::NonlinearDetail,
 ) -> anyhow::Result<()> {
     use hunting_results::CycleForcesRecord;
@@ -520,38 +521,37 @@ fn write_branch_safety(
         }
         start = end;
     }
-    let lowest_above = |ratio: fn(&CycleForcesRecord) -> f64| {
+    // The summary is the record's `cycle_safety`; the detail names the path at each speed.
+    let path_at = |speed: f64| {
         cycles
             .iter()
-            .filter(|c| ratio(c) > 1.0)
-            .min_by(|a, b| a.speed_kmh.total_cmp(&b.speed_kmh))
+            .find(|c| c.speed_kmh == speed)
+            .map_or("-", |c| c.path.as_str())
     };
-    let largest = cycles
-        .iter()
-        .max_by(|a, b| a.sum_y_ratio.total_cmp(&b.sum_y_ratio));
-    match (lowest_above(|c| c.sum_y_ratio), largest) {
-        (Some(c), _) => writeln!(
+    match (summary.sum_y_exceeded_kmh, summary.max_sum_y_ratio) {
+        (Some(v), _) => writeln!(
             out,
-            "lowest speed at which a stable cycle exceeds the ΣY limit: {:.1} km/h ({})",
-            c.speed_kmh, c.path
+            "lowest speed at which a stable cycle exceeds the ΣY limit: {v:.1} km/h ({})",
+            path_at(v)
         )?,
-        (None, Some(c)) => writeln!(
-            out,
-            "no stable cycle found exceeds the ΣY limit ({} cycles; the largest ratio {:.3} \
-             at {:.1} km/h, {})",
-            cycles.len(),
-            c.sum_y_ratio,
-            c.speed_kmh,
-            c.path
-        )?,
+        (None, Some(ratio)) => {
+            let v = summary.max_sum_y_ratio_kmh.unwrap_or(f64::NAN);
+            writeln!(
+                out,
+                "no stable cycle found exceeds the ΣY limit ({} cycles; the largest ratio \
+                 {ratio:.3} at {v:.1} km/h, {})",
+                summary.cycles,
+                path_at(v)
+            )?
+        }
         (None, None) => writeln!(out, "no stable cycle to assess")?,
     }
-    if let Some(c) = lowest_above(|c| c.frame_ratio) {
+    if let Some(v) = summary.frame_exceeded_kmh {
         writeln!(
             out,
-            "lowest speed at which a stable cycle exceeds the frame-acceleration limit: {:.1} km/h \
+            "lowest speed at which a stable cycle exceeds the frame-acceleration limit: {v:.1} km/h \
              ({})",
-            c.speed_kmh, c.path
+            path_at(v)
         )?;
     }
     Ok(())

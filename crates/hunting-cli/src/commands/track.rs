@@ -214,17 +214,7 @@ pub fn assess_cmd(out: &mut impl Write, args: &AssessArgs) -> anyhow::Result<Exi
     for AssessedTrackRun { run, assessment: a } in runs {
         let v = run.speed / KMH;
         {
-            let kn: Vec<Vec<f64>> = run
-                .signals
-                .sum_y
-                .iter()
-                .map(|v| v.iter().map(|f| f * 1e-3).collect())
-                .collect();
-            let mm: Vec<Vec<f64>> = run
-                .lateral
-                .iter()
-                .map(|v| v.iter().map(|y| y * 1e3).collect())
-                .collect();
+            let (kn, mm) = signals_kn_mm(&run);
             charts::write_csv(
                 &dir.join(format!("assess_{v:.0}kmh_signals.csv")),
                 &[
@@ -410,17 +400,7 @@ pub fn simulate_on_track(
         .with_context(|| format!("the run at {} km/h over {}", args.speed_kmh, track.source))?;
     let wall = started.elapsed().as_secs_f64();
     let dir = args.car.out_dir()?;
-    let kn: Vec<Vec<f64>> = run
-        .signals
-        .sum_y
-        .iter()
-        .map(|v| v.iter().map(|f| f * 1e-3).collect())
-        .collect();
-    let mm: Vec<Vec<f64>> = run
-        .lateral
-        .iter()
-        .map(|v| v.iter().map(|y| y * 1e3).collect())
-        .collect();
+    let (kn, mm) = signals_kn_mm(&run);
     let time: Vec<f64> = (0..run.distance.len()).map(|k| k as f64 * run.dt).collect();
     charts::write_csv(
         &dir.join("track_run.csv"),
@@ -493,4 +473,15 @@ pub fn simulate_on_track(
     } else {
         ExitCode::SUCCESS
     })
+}
+
+/// A run's ΣY per wheelset in kN and its wheelsets' displacements relative to the track in mm,
+/// for the CSV files.
+fn signals_kn_mm(run: &hunting_dynamics::assessment::TrackRun) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let scaled = |rows: &[Vec<f64>], k: f64| -> Vec<Vec<f64>> {
+        rows.iter()
+            .map(|v| v.iter().map(|x| x * k).collect())
+            .collect()
+    };
+    (scaled(&run.signals.sum_y, 1e-3), scaled(&run.lateral, 1e3))
 }
