@@ -17,9 +17,31 @@
 //! All a_i > 0, so by Routh–Hurwitz the system is stable iff a3 a2 a1 > a4 a1² + a3² a0,
 //! i.e. (times V²) b3 b1 q / V² > D with D = a4 b1² + b3² a0 − b3 b1 p. For D > 0
 //! the critical speed is V_c = sqrt(b3 b1 q / D); for D ≤ 0 it is stable at every speed.
+//!
+//! With a contact angle (the consistent cone `ConicalContact`: δ0 = atan λ on both
+//! wheels, roll φ_w = σ y with σ = λ / e, no vertical motion). Linearising the same
+//! routine about the centred wheelset (θ_L = δ0 + φ_w, θ_R = δ0 − φ_w; contact points at
+//! p_y = ±e, p_z = −r0 when centred):
+//! - the lateral creepages divide by V cos θ (Garg & Dukkipati 1984 ch. 5), so
+//!   ΣF_y = −(2 f22 / cos δ0) ((1 + r0 σ) ẏ / V − ψ);
+//! - the centred normal forces are N0 = W / (2 cos δ0) (vertical row of seed Eq. (11));
+//! - the quasi-static roll row (no roll inertia) N_L a_L + N_R a_R = −(F_yL b_L + F_yR b_R),
+//!   with the lever arms a_L = −a_R = a = e cos δ0 − r0 sin δ0, b_L = b_R = e sin δ0 + r0 cos δ0,
+//!   and their first-order change δa_L = δa_R = −λ y sin δ0 (the contact points move with
+//!   the radii r0 ± λ y), gives the load transfer
+//!   N_L − N_R = (2 N0 λ y sin δ0 − b ΣF_y) / a;
+//! - the lateral resultant ΣF_y cos δ0 − W φ_w − (N_L − N_R) sin δ0 is then
+//!   (e / a) ΣF_y − (W σ + W λ sin² δ0 / (a cos δ0)) y, since cos δ0 + b sin δ0 / a = e / a.
+//! So the lateral equation becomes m ÿ + (α / V) ẏ + K_y y − c ψ = 0 with
+//!   c = 2 f22 e / (a cos δ0),  α = c (1 + r0 σ),  K_y = k_y + W σ + W λ sin² δ0 / (a cos δ0),
+//! the yaw equation is unchanged (the yaw arms are e to first order), and
+//! a0 = K_y k_ψ + c K_ψy; the rest of the Routh–Hurwitz condition is as above. At
+//! δ0 = 0 it is the zero-angle oracle (a = e, c = 2 f22). The contact-angle terms are
+//! not small: at λ = 0.2, e / (a cos δ0) = 1.175 (r0 = 0.43 m, e = 0.7465 m).
 
 use std::sync::Arc;
 
+use hunting_dynamics::contact::ConicalContact;
 use hunting_dynamics::linear::{
     LinearSettings, StabilityModel, eigenvalues, linear_critical_speed,
 };
@@ -40,31 +62,50 @@ struct Oracle {
     r0: f64,
     lambda: f64,
     sigma: f64,
+    /// Contact angle δ0 of both wheels, rad: 0 for the decoupled `Cone`, atan λ for
+    /// `ConicalContact` (module docs).
+    delta: f64,
 }
 
 impl Oracle {
     fn critical_speed(&self) -> Option<f64> {
-        let alpha = 2.0 * self.f22 * (1.0 + self.r0 * self.sigma);
+        let (sin_d, cos_d) = self.delta.sin_cos();
+        let arm = self.e * cos_d - self.r0 * sin_d;
+        let c = 2.0 * self.f22 * self.e / (arm * cos_d);
+        let alpha = c * (1.0 + self.r0 * self.sigma);
         let gamma = 2.0 * self.f11 * self.e * self.e;
-        let k_y = self.ky + self.w * self.sigma;
+        let k_y =
+            self.ky + self.w * self.sigma + self.w * self.lambda * sin_d * sin_d / (arm * cos_d);
         let k_psiy = 2.0 * self.f11 * self.e * self.lambda / self.r0;
         let b3 = self.m * gamma + self.i * alpha;
         let p = self.m * self.kpsi + self.i * k_y;
         let q = alpha * gamma;
         let b1 = alpha * self.kpsi + gamma * k_y;
-        let a0 = k_y * self.kpsi + 2.0 * self.f22 * k_psiy;
+        let a0 = k_y * self.kpsi + c * k_psiy;
         let d = self.m * self.i * b1 * b1 + b3 * b3 * a0 - b3 * b1 * p;
         (d > 0.0).then(|| (b3 * b1 * q / d).sqrt())
     }
 
+    /// The wheelset on the decoupled `Cone` (zero contact angle, roll σ of its own).
     fn model(&self) -> SingleWheelset {
-        let cone = Cone {
+        assert_eq!(self.delta, 0.0, "the decoupled cone has no contact angle");
+        self.on(Arc::new(Cone {
             conicity: self.lambda,
             r0: self.r0,
             e: self.e,
             contact_angle: 0.0,
             roll_per_y: self.sigma,
-        };
+        }))
+    }
+
+    /// The wheelset on the consistent cone `ConicalContact` (δ0 = atan λ, σ = λ / e).
+    fn conical_model(&self) -> SingleWheelset {
+        assert_eq!(self.delta, self.lambda.atan());
+        assert_eq!(self.sigma, self.lambda / self.e);
+        self.on(Arc::new(ConicalContact::new(self.lambda, self.r0, self.e)))
+    }
+
+    fn on(&self, geometry: Arc<dyn hunting_dynamics::contact::ContactGeometry>) -> SingleWheelset {
         SingleWheelset {
             mass: self.m,
             yaw_inertia: self.i,
@@ -72,7 +113,7 @@ impl Oracle {
             lateral_stiffness: self.ky,
             yaw_stiffness: self.kpsi,
             vertical_load: self.w,
-            geometry: Arc::new(cone),
+            geometry,
             creep: Arc::new(LinearCreep {
                 f11: self.f11,
                 f22: self.f22,
@@ -96,7 +137,35 @@ fn oracle(ky: f64, kpsi: f64, sigma: f64) -> Oracle {
         r0: 0.43,
         lambda: 0.15,
         sigma,
+        delta: 0.0,
     }
+}
+
+/// The same wheelset on `ConicalContact` of conicity `lambda`.
+fn conical_oracle(ky: f64, kpsi: f64, lambda: f64) -> Oracle {
+    Oracle {
+        lambda,
+        sigma: lambda / 0.7465,
+        delta: lambda.atan(),
+        ..oracle(ky, kpsi, 0.0)
+    }
+}
+
+/// The linear critical speed of `model` by the product's search, bracketed to 1e-3 m/s
+/// (well inside the 0.1 % asked of the match: ≥ 0.03 m/s at these speeds).
+fn searched_critical_speed(model: &SingleWheelset, what: &str) -> f64 {
+    let settings = LinearSettings {
+        speed_min: 5.0,
+        speed_max: 300.0,
+        speed_step: 5.0,
+        tolerance: 1e-3,
+        ..Default::default()
+    };
+    let result = linear_critical_speed(model, &settings).unwrap();
+    let LinearOutcome::Critical { speed, .. } = result.outcome else {
+        panic!("expected a crossing for {what}, got {:?}", result.outcome);
+    };
+    speed
 }
 
 #[test]
@@ -110,26 +179,43 @@ fn sprung_wheelset_matches_the_routh_hurwitz_critical_speed() {
         let exact = o
             .critical_speed()
             .expect("these springs give a finite critical speed");
-        let settings = LinearSettings {
-            speed_min: 5.0,
-            speed_max: 300.0,
-            speed_step: 5.0,
-            // 1e-3 m/s bracket: well inside the 0.1 % (≥ 0.03 m/s) asked of the match.
-            tolerance: 1e-3,
-            ..Default::default()
-        };
-        let result = linear_critical_speed(&o.model(), &settings).unwrap();
-        let LinearOutcome::Critical { speed, .. } = result.outcome else {
-            panic!(
-                "expected a crossing for k_y = {ky}, got {:?}",
-                result.outcome
-            );
-        };
+        let speed = searched_critical_speed(&o.model(), &format!("k_y = {ky}"));
         // Issue 4: match the closed form to 0.1 %.
         assert!(
             (speed - exact).abs() < 1e-3 * exact,
             "k_y {ky}: {speed} m/s vs exact {exact} m/s"
         );
+    }
+}
+
+#[test]
+fn wheelset_on_conical_contact_matches_the_routh_hurwitz_critical_speed() {
+    // Issue 29: the oracle with the contact-angle terms (module docs) at conicities 0.05,
+    // 0.1 and 0.2, each with a soft and a stiff spring pair, on the product's
+    // `ConicalContact`. Matched to 0.1 % as the zero-angle oracle (issue 4); the angle
+    // terms move the speed by far more than that at 0.2 (checked below), so the match
+    // holds the angle terms, not only the leading order.
+    for lambda in [0.05, 0.1, 0.2] {
+        for (ky, kpsi) in [(1.0e6, 2.0e6), (2.0e6, 5.0e6)] {
+            let o = conical_oracle(ky, kpsi, lambda);
+            let exact = o
+                .critical_speed()
+                .expect("these springs give a finite critical speed");
+            let what = format!("λ = {lambda}, k_y = {ky}");
+            let speed = searched_critical_speed(&o.conical_model(), &what);
+            assert!(
+                (speed - exact).abs() < 1e-3 * exact,
+                "{what}: {speed} m/s vs exact {exact} m/s"
+            );
+            if lambda == 0.2 {
+                // The same oracle without the angle terms misses by more than the tolerance.
+                let leading = Oracle { delta: 0.0, ..o }.critical_speed().unwrap();
+                assert!(
+                    (leading - exact).abs() > 1e-2 * exact,
+                    "{what}: angle terms move V_c only {leading} → {exact} m/s"
+                );
+            }
+        }
     }
 }
 
