@@ -74,6 +74,51 @@ pub struct GroupedLineChart {
     pub vertical_markers: Vec<(f64, String)>,
 }
 
+/// One panel of a [`PanelledChart`]: its own series, legend and vertical markers.
+#[derive(Debug, Clone)]
+pub struct Panel {
+    /// The panel's caption (e.g. the situation).
+    pub title: String,
+    pub series: Vec<GroupedSeries>,
+    /// Vertical lines at `x` with a short label (e.g. a critical speed).
+    pub vertical_markers: Vec<(f64, String)>,
+}
+
+/// Panels stacked one above the other on one x axis and one y range (so that their
+/// amplitudes compare at a glance), each with its own legend: the bifurcation diagram with
+/// one panel per situation (issue 29: one legend of a dozen entries covered the data).
+#[derive(Debug, Clone)]
+pub struct PanelledChart {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub panels: Vec<Panel>,
+}
+
+impl PanelledChart {
+    /// Every panel's series, panel by panel.
+    pub fn series(&self) -> impl Iterator<Item = &GroupedSeries> {
+        self.panels.iter().flat_map(|p| &p.series)
+    }
+
+    /// Every panel's vertical markers, panel by panel.
+    pub fn vertical_markers(&self) -> impl Iterator<Item = &(f64, String)> {
+        self.panels.iter().flat_map(|p| &p.vertical_markers)
+    }
+
+    /// Panel `k` as a chart of its own (the panel's caption as title).
+    fn panel_chart(&self, k: usize) -> GroupedLineChart {
+        let p = &self.panels[k];
+        GroupedLineChart {
+            title: p.title.clone(),
+            x_label: self.x_label.clone(),
+            y_label: self.y_label.clone(),
+            series: p.series.clone(),
+            vertical_markers: p.vertical_markers.clone(),
+        }
+    }
+}
+
 impl From<LineChart> for GroupedLineChart {
     /// Each series its own group (its index) and a legend entry when it has a label.
     fn from(c: LineChart) -> Self {
@@ -141,6 +186,84 @@ pub fn write_grouped_line_chart(
     )
     .map_err(|m| chart_err(&svg, m))?;
     Ok(vec![png, svg])
+}
+
+/// Height of one panel of a [`PanelledChart`], px (the width is [`SIZE`]'s).
+const PANEL_HEIGHT: u32 = 330;
+/// Height of a panelled chart's title band, px.
+const PANELLED_TITLE_HEIGHT: u32 = 40;
+
+/// Writes `<stem>.png` and `<stem>.svg` of a panelled chart and returns their paths (PNG
+/// first). Every panel spans the x range and y range of all panels' data and markers; empty
+/// panels (no finite point) are drawn with their caption and legend, so a situation without
+/// data still says so.
+pub fn write_panelled_chart(
+    chart: &PanelledChart,
+    path_stem: &Path,
+) -> Result<Vec<PathBuf>, ReportError> {
+    style::ensure_font()?;
+    let (png, svg) = style::stem_paths(path_stem);
+    let panels: Vec<GroupedLineChart> = (0..chart.panels.len())
+        .map(|k| chart.panel_chart(k))
+        .collect();
+    let ranges: Vec<_> = panels.iter().filter_map(bounds).collect();
+    let Some(first) = ranges.first().cloned() else {
+        return Err(ReportError::EmptyChart {
+            path: png,
+            title: chart.title.clone(),
+        });
+    };
+    let union =
+        |a: &std::ops::Range<f64>, b: &std::ops::Range<f64>| a.start.min(b.start)..a.end.max(b.end);
+    let (xr, yr) = ranges
+        .iter()
+        .skip(1)
+        .fold(first, |(x, y), (bx, by)| (union(&x, bx), union(&y, by)));
+    if let Some(parent) = png.parent() {
+        std::fs::create_dir_all(parent).map_err(|e| ReportError::io(parent, e))?;
+    }
+    let size = (
+        SIZE.0,
+        PANELLED_TITLE_HEIGHT + PANEL_HEIGHT * chart.panels.len() as u32,
+    );
+    let chart_err = |path: &Path, message: String| ReportError::Chart {
+        path: path.to_path_buf(),
+        message,
+    };
+    draw_panels(
+        BitMapBackend::new(&png, size).into_drawing_area(),
+        &chart.title,
+        &panels,
+        &xr,
+        &yr,
+    )
+    .map_err(|m| chart_err(&png, m))?;
+    draw_panels(
+        SVGBackend::new(&svg, size).into_drawing_area(),
+        &chart.title,
+        &panels,
+        &xr,
+        &yr,
+    )
+    .map_err(|m| chart_err(&svg, m))?;
+    Ok(vec![png, svg])
+}
+
+fn draw_panels<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    title: &str,
+    panels: &[GroupedLineChart],
+    xr: &std::ops::Range<f64>,
+    yr: &std::ops::Range<f64>,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    root.fill(&WHITE).map_err(e)?;
+    let body = root.titled(title, (FONT, 22)).map_err(e)?;
+    for (area, panel) in body.split_evenly((panels.len(), 1)).into_iter().zip(panels) {
+        draw_plot(&area, panel, xr.clone(), yr.clone(), 17)?;
+    }
+    root.present().map_err(e)?;
+    Ok(())
 }
 
 fn finite(p: &(f64, f64)) -> bool {
@@ -212,6 +335,20 @@ fn draw<DB: DrawingBackend>(
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     root.fill(&WHITE).map_err(e)?;
+    draw_plot(&root, chart, xr, yr, 22)?;
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// One plot of `chart` on `root` (already filled), its title in `title_size` px.
+fn draw_plot<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    chart: &GroupedLineChart,
+    xr: std::ops::Range<f64>,
+    yr: std::ops::Range<f64>,
+    title_size: u32,
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
     let (y_lo, y_hi) = (yr.start, yr.end);
     let legend_at = style::emptiest_corner(
         chart
@@ -222,8 +359,8 @@ fn draw<DB: DrawingBackend>(
         &xr,
         &yr,
     );
-    let mut c = ChartBuilder::on(&root)
-        .caption(&chart.title, (FONT, 22))
+    let mut c = ChartBuilder::on(root)
+        .caption(&chart.title, (FONT, title_size))
         .margin(14)
         .x_label_area_size(48)
         .y_label_area_size(78)
@@ -283,24 +420,20 @@ fn draw<DB: DrawingBackend>(
         }
     }
 
-    for (k, (x, label)) in chart.vertical_markers.iter().enumerate() {
-        if !x.is_finite() {
-            continue;
-        }
+    // Marker lines under the legend, their labels over it (a legend in the corner where a
+    // marker's label would sit must not hide which critical speed the line is).
+    for x in chart
+        .vertical_markers
+        .iter()
+        .map(|m| m.0)
+        .filter(|x| x.is_finite())
+    {
         c.draw_series(DashedLineSeries::new(
-            vec![(*x, y_lo), (*x, y_hi)],
+            vec![(x, y_lo), (x, y_hi)],
             6,
             4,
             style::MARKER.stroke_width(1),
         ))
-        .map_err(e)?;
-        // Stagger the labels downwards so that markers close together stay readable.
-        let y = y_hi - (y_hi - y_lo) * (0.03 + 0.05 * k as f64);
-        c.draw_series(std::iter::once(Text::new(
-            format!(" {label}"),
-            (*x, y),
-            (FONT, 13).into_font().color(&style::MARKER),
-        )))
         .map_err(e)?;
     }
 
@@ -313,7 +446,19 @@ fn draw<DB: DrawingBackend>(
             .draw()
             .map_err(e)?;
     }
-    root.present().map_err(e)?;
+    for (k, (x, label)) in chart.vertical_markers.iter().enumerate() {
+        if !x.is_finite() {
+            continue;
+        }
+        // Stagger the labels downwards so that markers close together stay readable.
+        let y = y_hi - (y_hi - y_lo) * (0.03 + 0.05 * k as f64);
+        c.draw_series(std::iter::once(Text::new(
+            format!(" {label}"),
+            (*x, y),
+            (FONT, 13).into_font().color(&style::MARKER),
+        )))
+        .map_err(e)?;
+    }
     Ok(())
 }
 

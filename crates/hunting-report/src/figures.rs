@@ -7,8 +7,8 @@ use crate::analysis::Analysis;
 use crate::chart::bar::{BarChart, write_bar_chart};
 use crate::chart::stability::{StabilityChart, write_stability_chart};
 use crate::chart::{
-    GroupedLineChart, GroupedSeries, LineChart, Series, SeriesStyle, write_grouped_line_chart,
-    write_line_chart,
+    GroupedSeries, LineChart, Panel, PanelledChart, Series, SeriesStyle, write_line_chart,
+    write_panelled_chart,
 };
 use crate::detail::{self, BifurcationPoint, BranchState, ShootingOrbit};
 use crate::results::{JobStatus, Results, Situation};
@@ -569,30 +569,37 @@ fn bifurcation_figure(
         "bifurcation",
         &format!("bifurcation-case{case:02}"),
         &chart.title,
-        |p| write_grouped_line_chart(&chart, p),
+        |p| write_panelled_chart(&chart, p),
     )?))
 }
 
-/// The bifurcation diagram of one case (seed Fig. 3), built but not drawn; `None` when no
-/// situation has nonlinear detail.
+/// The bifurcation diagram of one case (seed Fig. 3), one panel per situation, built but not
+/// drawn; `None` when no situation has nonlinear detail.
 ///
 /// Every series of a situation is in that situation's colour (its colour group is the
 /// situation's place in the design: A 0, B 1, C 2): each branch of stable cycles the search
 /// followed that did not join another (or, in files without `branches`, the one path
 /// following), the runs the trend rule decided, and the shooting branch, solid where stable
 /// and dashed where unstable; a situation without unstable cycles says why in the legend
-/// (shooting not run, failed, or found none). The legend has one entry per situation and kind; the vertical
-/// markers are the linear (`Vc`) and nonlinear (`Vn`, the adopted branch's fold) critical
-/// speeds.
+/// (shooting not run, failed, or found none). Each panel's legend has one entry per kind; its
+/// vertical markers are the situation's linear (`Vc`) and nonlinear (`Vn`, the adopted
+/// branch's fold) critical speeds. Labels keep the situation's name, so that a panel read
+/// alone (or the CSV) still says whose it is.
 pub fn bifurcation_chart(
     results: &Results,
     case: usize,
-) -> Result<Option<GroupedLineChart>, ReportError> {
+) -> Result<Option<PanelledChart>, ReportError> {
     let d = &results.design;
-    let mut series = Vec::new();
-    let mut markers = Vec::new();
+    let mut panels = Vec::new();
     let mut body = None;
     for (group, s) in d.situations.iter().enumerate() {
+        let mut series = Vec::new();
+        let mut markers = Vec::new();
+        let panel = |series, vertical_markers| Panel {
+            title: format!("{} ({})", s.name, s.label),
+            series,
+            vertical_markers,
+        };
         let grouped = |series: Series, legend: bool| GroupedSeries {
             series,
             colour_group: group,
@@ -600,6 +607,7 @@ pub fn bifurcation_chart(
         };
         let Some(det) = nonlinear_detail(results, case, &s.name)? else {
             series.push(grouped(no_data(s), true));
+            panels.push(panel(series, markers));
             continue;
         };
         let keys: Vec<&String> = det
@@ -613,6 +621,7 @@ pub fn bifurcation_chart(
         }
         let Some(b) = &body else {
             series.push(grouped(no_data(s), true));
+            panels.push(panel(series, markers));
             continue;
         };
         // The path-following branches: those that merged into another are that other's
@@ -697,18 +706,21 @@ pub fn bifurcation_chart(
         {
             markers.push((v, format!("Vn {}", s.name)));
         }
+        panels.push(panel(series, markers));
     }
-    if series.iter().all(|s| s.series.points.is_empty()) {
-        return Ok(None);
-    }
-    let body = body.unwrap_or_default();
-    Ok(Some(GroupedLineChart {
+    let chart = PanelledChart {
         title: format!("Bifurcation diagram, case {case}"),
         x_label: "Running speed (km/h)".into(),
-        y_label: format!("Lateral amplitude of {} (mm)", body.replace('_', " ")),
-        series,
-        vertical_markers: markers,
-    }))
+        y_label: format!(
+            "Lateral amplitude of {} (mm)",
+            body.unwrap_or_default().replace('_', " ")
+        ),
+        panels,
+    };
+    if chart.series().all(|s| s.series.points.is_empty()) {
+        return Ok(None);
+    }
+    Ok(Some(chart))
 }
 
 /// The amplitude of `body` at a run in mm: its limit-cycle amplitude, 0 when it decayed

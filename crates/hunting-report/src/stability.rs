@@ -31,6 +31,9 @@ pub struct ChartPoint {
     pub speed_kmh: f64,
     /// Stable up to the search limit: the critical speed is above `speed_kmh`.
     pub above_limit: bool,
+    /// A nonlinear job whose cross-check still disagreed after its descents
+    /// (`NonlinearOutcome::Unresolved`): `speed_kmh` is the safe side of the disagreement.
+    pub unresolved: bool,
     /// The hunting mode of the case's linear crossing (`car_body`, `bogie`), when known.
     pub mode: Option<String>,
     /// Frequency of the crossing mode (linear) or of the lowest stable cycle (nonlinear), Hz.
@@ -126,6 +129,11 @@ pub fn stability_points(results: &Results, situation: &str) -> StabilityPoints {
                 conicity,
                 speed_kmh,
                 above_limit,
+                unresolved: matches!(
+                    &job.result,
+                    Some(JobResult::Nonlinear(r))
+                        if r.outcome == hunting_results::NonlinearOutcome::Unresolved
+                ),
                 mode: linear_record.and_then(|r| r.mode.clone()),
                 frequency_hz,
             });

@@ -78,13 +78,15 @@ pub fn results_table<'a>(
                 let response = Response::of(record);
                 speed[a].push(response.speed_kmh());
                 // An assessment's own words (`stable`, `not_stable`) rather than the critical
-                // speeds' (`critical`, `stable_to_limit`).
+                // speeds' (`critical`, `stable_to_limit`); a nonlinear job's own word too, so that
+                // an `unresolved` one (its speed the safe side of a disagreement) is not
+                // printed as `critical`.
                 outcome[a].push(match analysis {
-                    Analysis::Assessment => record
+                    Analysis::Assessment | Analysis::Nonlinear => record
                         .filter(|_| response.status() == "ok")
                         .and_then(|r| r.result.as_ref())
                         .map(|r| r.outcome()),
-                    Analysis::Linear | Analysis::Nonlinear => response.outcome(),
+                    Analysis::Linear => response.outcome(),
                 });
                 method[a].push(
                     record
@@ -243,5 +245,35 @@ mod tests {
             .f64()
             .unwrap();
         assert_eq!((ratio.get(0), ratio.get(1)), (Some(1.3), None));
+        let outcome = df.column("nonlinear_outcome").unwrap().str().unwrap();
+        assert_eq!((outcome.get(0), outcome.get(1)), (Some("critical"), None));
+    }
+
+    #[test]
+    fn an_unresolved_nonlinear_job_says_so_with_its_safe_side_speed() {
+        let layout = TableLayout {
+            factors: vec!["k".into()],
+            cases: vec![(1, vec![1])],
+            situations: vec!["A".into()],
+            analyses: vec![Analysis::Nonlinear],
+        };
+        let mut r = NonlinearRecord::critical(543.6, NonlinearMethod::PathFollowing);
+        r.outcome = crate::NonlinearOutcome::Unresolved;
+        let nl = JobRecord::ok(
+            "c1-A-nonlinear",
+            1,
+            "A",
+            Analysis::Nonlinear,
+            JobResult::Nonlinear(r),
+        );
+        let df = results_table(&layout, [&nl]).unwrap();
+        let outcome = df.column("nonlinear_outcome").unwrap().str().unwrap();
+        assert_eq!(outcome.get(0), Some("unresolved"));
+        let speed = df
+            .column("nonlinear_critical_speed_kmh")
+            .unwrap()
+            .f64()
+            .unwrap();
+        assert_eq!(speed.get(0), Some(543.6));
     }
 }

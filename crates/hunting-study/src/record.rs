@@ -168,6 +168,25 @@ pub fn nonlinear_output(
             )),
             ..NonlinearRecord::critical(0.0, NonlinearMethod::PathFollowing)
         },
+        // The starts were capped below the Hopf point (`nonlinear.max_speed_kmh` under the
+        // linear critical speed): the equilibrium is stable there, so no cycle from any start
+        // is a finding of the search (no stable cycle up to the cap), not a failure.
+        Outcome::NoLimitCycle { start_parameter }
+            if linear_kmh.is_some_and(|v| start_parameter / KMH < v) =>
+        {
+            NonlinearRecord {
+                critical_speed_kmh: None,
+                outcome: NonlinearOutcome::StableToLimit,
+                method: None,
+                search_limit_kmh: Some(start_parameter / KMH),
+                note: Some(format!(
+                    "no limit cycle from any start at {:.0} km/h, the top of the search                      (nonlinear.max_speed_kmh), below the linear critical speed {:.1} km/h",
+                    start_parameter / KMH,
+                    linear_kmh.unwrap_or(f64::NAN)
+                )),
+                ..NonlinearRecord::critical(0.0, NonlinearMethod::PathFollowing)
+            }
+        }
         Outcome::NoLimitCycle { start_parameter } => {
             return Err(JobFailure::new(
                 FailureKind::Solver,
@@ -729,5 +748,54 @@ mod tests {
             nonlinear_output(&analysis, Some(310.0), &NonlinearSettings::default()).unwrap_err();
         assert_eq!(err.kind, FailureKind::OutOfRange);
         assert!(err.message.contains("50.0 km/h"), "{err}");
+    }
+
+    fn no_cycle_from(start_kmh: f64) -> NonlinearAnalysis {
+        let mut p = path(false);
+        p.outcome = Outcome::NoLimitCycle {
+            start_parameter: start_kmh * KMH,
+        };
+        NonlinearAnalysis {
+            search: None,
+            cross_check: None,
+            descents: Vec::new(),
+            path: p,
+            shooting: None,
+        }
+    }
+
+    #[test]
+    fn no_cycle_below_the_hopf_point_is_stable_to_the_search_top_and_above_it_a_failure() {
+        // Starts capped at 600 km/h under a linear critical speed of 1000 km/h: the
+        // equilibrium is stable there, so no cycle is the search's finding.
+        let out = nonlinear_output(
+            &no_cycle_from(600.0),
+            Some(1000.0),
+            &NonlinearSettings::default(),
+        )
+        .unwrap();
+        let (r, _) = nonlinear(&out);
+        assert_eq!(r.outcome, NonlinearOutcome::StableToLimit);
+        assert_eq!(r.critical_speed_kmh, None);
+        assert!(close(r.search_limit_kmh, 600.0), "{r:?}");
+        assert!(
+            r.note
+                .as_deref()
+                .unwrap()
+                .contains("below the linear critical speed 1000.0")
+        );
+        // Above the Hopf point the equilibrium is unstable: no cycle there is a failure.
+        let err = nonlinear_output(
+            &no_cycle_from(1050.0),
+            Some(1000.0),
+            &NonlinearSettings::default(),
+        )
+        .unwrap_err();
+        assert_eq!(err.kind, FailureKind::Solver);
+        assert!(
+            err.message
+                .contains("above the linear critical speed 1000.0"),
+            "{err}"
+        );
     }
 }

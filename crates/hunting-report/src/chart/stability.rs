@@ -40,8 +40,27 @@ const BAND_OPACITY: f64 = 0.13;
 const LABEL_WIDTH_SHARE: f64 = 0.075;
 const LABEL_HEIGHT_SHARE: f64 = 0.035;
 
-/// The y range's top as a multiple of the highest point: 1/(1 − 0.32), the legend's share.
-const LEGEND_HEADROOM: f64 = 1.47;
+/// Share of the plot height one legend entry takes (≈ 22 px of ≈ 480 px), and the share
+/// of the legend's margins: six entries take 0.33 of the plot.
+const LEGEND_ENTRY_SHARE: f64 = 0.046;
+const LEGEND_MARGIN_SHARE: f64 = 0.05;
+
+/// Legend entries of `chart`: the approval's two, one per analysis and per mode present,
+/// and the hollow and ringed markers' when some point is drawn so.
+fn legend_entries(chart: &StabilityChart) -> usize {
+    let mut analyses: Vec<Analysis> = chart.points.iter().map(|p| p.analysis).collect();
+    analyses.dedup();
+    analyses.sort_by_key(|a| a.as_str());
+    analyses.dedup();
+    let mut modes: Vec<Option<&str>> = chart.points.iter().map(|p| p.mode.as_deref()).collect();
+    modes.sort();
+    modes.dedup();
+    2 * usize::from(chart.approval.is_some())
+        + analyses.len()
+        + modes.len()
+        + usize::from(chart.points.iter().any(|p| p.above_limit))
+        + usize::from(chart.points.iter().any(|p| p.unresolved))
+}
 
 /// Writes `<stem>.png` and `<stem>.svg`.
 pub(crate) fn write_stability_chart(
@@ -74,10 +93,11 @@ pub(crate) fn write_stability_chart(
         )
         .fold(0.0, f64::max);
     // From zero on both axes: a stability chart is read against the origin. The headroom
-    // keeps the top 30 % of the plot free for the legend (six entries), so that it never
-    // hides a point.
+    // keeps the top of the plot free for the legend (a third for six entries), so that it
+    // never hides a point.
+    let share = (LEGEND_MARGIN_SHARE + LEGEND_ENTRY_SHARE * legend_entries(chart) as f64).min(0.6);
     let xr = 0.0..x_hi * 1.12;
-    let yr = 0.0..y_hi * LEGEND_HEADROOM;
+    let yr = 0.0..y_hi / (1.0 - share);
     for (path, result) in [
         (
             &png,
@@ -230,12 +250,25 @@ fn draw<DB: DrawingBackend>(
             colour.filled()
         };
         let at = (p.conicity, p.speed_kmh);
-        let marker: DynElement<DB, (f64, f64)> = match p.analysis {
-            Analysis::Linear => Circle::new(at, 5, style).into_dyn(),
-            Analysis::Nonlinear => TriangleMarker::new(at, 7, style).into_dyn(),
-            Analysis::Assessment => Cross::new(at, 6, style).into_dyn(),
-        };
-        c.draw_series(std::iter::once(marker)).map_err(e)?;
+        if p.analysis == Analysis::Nonlinear && p.above_limit {
+            // plotters' TriangleMarker is always filled: a hollow one is its outline.
+            c.draw_series(std::iter::once(
+                EmptyElement::at(at)
+                    + PathElement::new(vec![(0, -7), (-6, 4), (6, 4), (0, -7)], style),
+            ))
+            .map_err(e)?;
+        } else {
+            let marker: DynElement<DB, (f64, f64)> = match p.analysis {
+                Analysis::Linear => Circle::new(at, 5, style).into_dyn(),
+                Analysis::Nonlinear => TriangleMarker::new(at, 7, style).into_dyn(),
+                Analysis::Assessment => Cross::new(at, 6, style).into_dyn(),
+            };
+            c.draw_series(std::iter::once(marker)).map_err(e)?;
+        }
+        if p.unresolved {
+            c.draw_series(std::iter::once(Circle::new(at, 11, colour.stroke_width(1))))
+                .map_err(e)?;
+        }
         let label = match (p.frequency_hz, p.above_limit) {
             (_, true) => "> limit".to_string(),
             (Some(f), false) => format!("{f:.1} Hz"),
@@ -259,6 +292,13 @@ fn draw<DB: DrawingBackend>(
             .map_err(e)?
             .label("hollow: stable to the search limit (drawn at it)")
             .legend(|(x, y)| Circle::new((x + 10, y), 5, style::AXIS.stroke_width(2)).into_dyn());
+    }
+
+    if chart.points.iter().any(|p| p.unresolved) {
+        c.draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(e)?
+            .label("ringed: unresolved (cross-check disagrees; the safe-side speed)")
+            .legend(|(x, y)| Circle::new((x + 10, y), 8, style::AXIS.stroke_width(1)).into_dyn());
     }
 
     c.configure_series_labels()

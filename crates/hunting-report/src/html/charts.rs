@@ -105,7 +105,7 @@ pub(super) fn stability_section(results: &Results, figures: &[Figure]) -> Markup
                     table {
                         thead { tr {
                             th { "Case" } th { "Analysis" } th { "Conicity (-)" }
-                            th { "Critical speed (km/h)" } th { "Frequency (Hz)" } th { "Mode (linear crossing)" }
+                            th { "Critical speed (km/h)" } th { "Frequency (Hz)" } th { "Mode (linear crossing)" } th { "Note" }
                         } }
                         tbody {
                             @for p in &pts.points {
@@ -116,6 +116,7 @@ pub(super) fn stability_section(results: &Results, figures: &[Figure]) -> Markup
                                     td { @if p.above_limit { "> " } (format!("{:.1}", p.speed_kmh)) }
                                     td { @if let Some(f) = p.frequency_hz { (format!("{f:.2}")) } }
                                     td { (mode_label(p.mode.as_deref())) }
+                                    td { @if p.unresolved { "unresolved: the cross-check still disagrees; the safe-side speed" } }
                                 }
                             }
                         }

@@ -139,7 +139,7 @@ fn every_series_of_a_situation_has_its_colour_and_one_legend_entry_per_kind() {
         .unwrap()
         .expect("the case has detail");
     let mut groups: BTreeMap<&str, BTreeSet<usize>> = BTreeMap::new();
-    for s in &chart.series {
+    for s in chart.series() {
         groups
             .entry(situation_of(&s.series.label))
             .or_default()
@@ -157,8 +157,7 @@ fn every_series_of_a_situation_has_its_colour_and_one_legend_entry_per_kind() {
 
     // Two own branches per situation (the joining one is not drawn), one legend entry.
     let a_lines: Vec<_> = chart
-        .series
-        .iter()
+        .series()
         .filter(|s| s.series.label.starts_with("A (") && s.series.label.contains("path following"))
         .collect();
     assert_eq!(a_lines.len(), 2, "{:?}", a_lines);
@@ -179,8 +178,7 @@ fn every_series_of_a_situation_has_its_colour_and_one_legend_entry_per_kind() {
     );
     // Its trend-decided run is a marker of its own, not on the line.
     let trend = chart
-        .series
-        .iter()
+        .series()
         .find(|s| s.series.label == "A path following, decided by trend")
         .expect("trend markers");
     assert_eq!(trend.series.style, SeriesStyle::Points);
@@ -189,8 +187,7 @@ fn every_series_of_a_situation_has_its_colour_and_one_legend_entry_per_kind() {
     // C's shooting branch: stable solid, unstable dashed, both in C's colour.
     let c_group = groups["C"].iter().next().copied().unwrap();
     let shooting: Vec<_> = chart
-        .series
-        .iter()
+        .series()
         .filter(|s| s.series.label.starts_with("C shooting"))
         .collect();
     assert_eq!(shooting.len(), 2);
@@ -203,8 +200,7 @@ fn every_series_of_a_situation_has_its_colour_and_one_legend_entry_per_kind() {
 
     // A situation without unstable cycles says so and why; C, which has them, does not.
     let notes: Vec<&str> = chart
-        .series
-        .iter()
+        .series()
         .map(|s| s.series.label.as_str())
         .filter(|l| l.contains("no unstable branch"))
         .collect();
@@ -218,8 +214,7 @@ fn every_series_of_a_situation_has_its_colour_and_one_legend_entry_per_kind() {
 
     // No label appears twice in the legend.
     let legend: Vec<&str> = chart
-        .series
-        .iter()
+        .series()
         .filter(|s| s.legend)
         .map(|s| s.series.label.as_str())
         .collect();
@@ -228,10 +223,50 @@ fn every_series_of_a_situation_has_its_colour_and_one_legend_entry_per_kind() {
     // The adopted fold is marked through the results as before.
     assert!(
         chart
-            .vertical_markers
-            .iter()
+            .vertical_markers()
             .any(|(v, l)| l == "Vn A" && *v == vn(fixture::BRANCHES_CASE, 0))
     );
+}
+
+#[test]
+fn each_situation_has_a_panel_of_its_own_with_its_markers_and_legend() {
+    // Issue 29: one legend of a dozen entries covered the data; now each situation is a
+    // panel, with only its own series (one colour), its own Vc / Vn and a short legend.
+    let (_t, dir) = fixture_dir();
+    let results = Results::read(&dir).unwrap();
+    let chart = bifurcation_chart(&results, fixture::BRANCHES_CASE)
+        .unwrap()
+        .expect("the case has detail");
+    let names: Vec<&str> = chart
+        .panels
+        .iter()
+        .map(|p| situation_of(&p.title))
+        .collect();
+    assert_eq!(names, fixture::SITUATIONS);
+    for p in &chart.panels {
+        let name = situation_of(&p.title);
+        assert!(
+            p.series
+                .iter()
+                .all(|s| situation_of(&s.series.label) == name),
+            "panel {name}: {:?}",
+            p.series.iter().map(|s| &s.series.label).collect::<Vec<_>>()
+        );
+        let colours: BTreeSet<usize> = p.series.iter().map(|s| s.colour_group).collect();
+        assert_eq!(colours.len(), 1, "panel {name}: {colours:?}");
+        assert!(
+            p.vertical_markers.iter().all(|(_, l)| l.ends_with(name)),
+            "panel {name}: {:?}",
+            p.vertical_markers
+        );
+        assert!(
+            p.vertical_markers
+                .iter()
+                .any(|(_, l)| l == &format!("Vn {name}"))
+        );
+        let entries = p.series.iter().filter(|s| s.legend).count();
+        assert!(entries <= 4, "panel {name} has {entries} legend entries");
+    }
 }
 
 #[test]
@@ -240,8 +275,7 @@ fn old_format_case_draws_its_one_path_following_line() {
     let results = Results::read(&dir).unwrap();
     let chart = bifurcation_chart(&results, 2).unwrap().unwrap();
     let a: Vec<_> = chart
-        .series
-        .iter()
+        .series()
         .filter(|s| situation_of(&s.series.label) == "A")
         .filter(|s| !s.series.label.contains("no unstable branch"))
         .collect();
@@ -262,4 +296,28 @@ fn bifurcation_figure_of_the_branches_case_is_written() {
     // One legend entry per situation and kind, naming the count of branches.
     assert_eq!(svg.matches("path following (2 branches)").count(), 3);
     assert!(svg.contains("C shooting, unstable cycle"));
+    // A panel per situation, captioned with it: three plots, each with its own axes.
+    for caption in [
+        "A (no aerodynamic load)",
+        "B (crosswind 5.4 m/s)",
+        "C (crosswind 10.7 m/s)",
+    ] {
+        // plotters writes a text element's content on a line of its own.
+        assert!(
+            svg.contains(&format!(">\n{caption}\n</text>")),
+            "no caption {caption}"
+        );
+    }
+    let png = image_size(&dir.join(format!("{stem}.png")));
+    assert!(
+        png.1 > png.0,
+        "three stacked panels are taller than wide: {png:?}"
+    );
+}
+
+/// Width and height of a PNG file, px (its IHDR chunk: bytes 16–23, big-endian).
+fn image_size(path: &Path) -> (u32, u32) {
+    let bytes = std::fs::read(path).unwrap();
+    let be = |at: usize| u32::from_be_bytes(bytes[at..at + 4].try_into().unwrap());
+    (be(16), be(20))
 }
