@@ -86,6 +86,20 @@ impl Piece {
         }
     }
 
+    /// Moves the piece up by `dz` mm (nothing when `dz` is 0, so a piece that already meets
+    /// its neighbour keeps its bits).
+    fn shift(&mut self, dz: f64) {
+        if dz == 0.0 {
+            return;
+        }
+        match self {
+            Piece::Arc { centre_z, .. } => *centre_z += dz,
+            Piece::Line { z_start, .. } => *z_start += dz,
+            Piece::Polynomial { coefficients, .. } => coefficients[0] += dz,
+            Piece::Cubic { coefficients, .. } => coefficients[0] += dz,
+        }
+    }
+
     /// (z, dz/du, d²z/du²) in mm, –, 1/mm at `u` (mm).
     fn eval_mm(&self, u: f64) -> (f64, f64, f64) {
         match self {
@@ -144,12 +158,35 @@ pub struct Profile {
 
 impl Profile {
     /// A profile from contiguous pieces in increasing `u` (mm). The caller guarantees order.
-    pub fn from_pieces(name: impl Into<String>, pieces: Vec<Piece>) -> Self {
+    ///
+    /// The pieces are made to meet: each is shifted vertically by its mismatch with its
+    /// neighbour, outward from the piece that holds u = 0 (the taping line of a wheel, the
+    /// crown of a rail), which keeps its place. Arcs given by rounded published centres do
+    /// not meet exactly (LMA: steps up to 0.22 µm, at −38.05 mm; S1002's polynomials 0.12 µm
+    /// at −35 mm; 60E1 7 nm), and a step in the profile is a step in the wheel/rail gap: where
+    /// two touch candidates lie within it the contact point hops between them and Δr(y) dips
+    /// (1.4 µm on LMA / 60E1 1:60, gauge 1440 mm, flange back 1356 mm, at y = −7.44 mm, where
+    /// the 22 nm step at LMA's R90 / R450 joint decided the touch).
+    pub fn from_pieces(name: impl Into<String>, mut pieces: Vec<Piece>) -> Self {
         debug_assert!(
             pieces
                 .windows(2)
                 .all(|w| (w[0].end() - w[1].start()).abs() < 1e-6)
         );
+        let anchor = pieces
+            .iter()
+            .position(|p| p.start() <= 0.0 && 0.0 <= p.end())
+            .unwrap_or(0);
+        for k in anchor + 1..pieces.len() {
+            let u = pieces[k].start();
+            let step = pieces[k - 1].eval_mm(u).0 - pieces[k].eval_mm(u).0;
+            pieces[k].shift(step);
+        }
+        for k in (0..anchor).rev() {
+            let u = pieces[k].end();
+            let step = pieces[k + 1].eval_mm(u).0 - pieces[k].eval_mm(u).0;
+            pieces[k].shift(step);
+        }
         Self {
             name: name.into(),
             pieces,
@@ -380,20 +417,27 @@ mod tests {
 
     /// Spot values of the LMA coordinate file (wheel-rail.md §1a), mm. The arc fit
     /// reproduces the file to ~1e-7 mm; the centres are given to 1e-4 mm, which
-    /// bounds the agreement to about 1e-4 mm.
+    /// bounds the agreement to about 1e-4 mm (2e-4 held). Toward the flange the pieces
+    /// are shifted onto each other (`Profile::from_pieces`) by the steps the rounded
+    /// centres leave at the joints between u and the taping line, measured before the
+    /// shift: 2.2e-5 mm at −10.75, 2.4e-5 at −28.47, 2.24e-4 at −38.05, 3.7e-5 at −52.56,
+    /// 3.2e-5 at −62.31 mm; so a spot at u is held to 2e-4 mm plus those steps (rounded up).
     #[test]
     fn lma_matches_spot_values() {
         let w = WheelProfile::lma();
-        for (u, z) in [
-            (-54.0, 28.0),
-            (-40.0, 17.423243),
-            (-30.0, 3.8260335),
-            (-10.0, 0.45605727),
-            (10.0, -0.2701267),
-            (30.0, -0.7701267),
+        for (u, z, steps) in [
+            (-54.0, 28.0, 3.1e-4),
+            (-40.0, 17.423243, 2.8e-4),
+            (-30.0, 3.8260335, 5e-5),
+            (-10.0, 0.45605727, 0.0),
+            (10.0, -0.2701267, 0.0),
+            (30.0, -0.7701267, 0.0),
         ] {
             let got = w.profile.eval(u * 1e-3).z * 1e3;
-            assert!((got - z).abs() < 2e-4, "LMA z({u}) = {got}, reference {z}");
+            assert!(
+                (got - z).abs() < 2e-4 + steps,
+                "LMA z({u}) = {got}, reference {z}"
+            );
         }
         // z(0) = 0 by definition, to the 1e-4 mm precision of the printed centres.
         assert!(w.profile.eval(0.0).z.abs() < 1e-7);
@@ -414,13 +458,46 @@ mod tests {
         }
     }
 
+    /// Every built-in profile is continuous at every joint to rounding: `from_pieces` shifts
+    /// the pieces onto each other (before: LMA 2.2e-4 mm at −38.05 mm, S1002 1.2e-4 mm at
+    /// −35 mm, 60E1 7e-6 mm). Tolerance 1e-9 mm: the sums of mm values below 100 round at
+    /// ≈ 1e-14 mm, so this holds the shift, not the printed centres (1e-4 mm).
+    #[test]
+    fn built_in_profiles_meet_at_every_joint() {
+        for profile in [
+            WheelProfile::lma().profile,
+            WheelProfile::s1002().profile,
+            RailProfile::uic60().profile,
+        ] {
+            for p in profile.pieces().windows(2) {
+                let u = p[0].end();
+                let step = p[1].eval_mm(u).0 - p[0].eval_mm(u).0;
+                assert!(
+                    step.abs() < 1e-9,
+                    "{}: step {step} mm at {u} mm",
+                    profile.name()
+                );
+            }
+        }
+        // The shift starts from the piece holding u = 0, which keeps its place (the taping
+        // line's z = 0 is held by `lma_matches_spot_values` and `s1002_flange_tip_and_taping_line`).
+    }
+
     #[test]
     fn s1002_flange_tip_and_taping_line() {
         let w = WheelProfile::s1002();
-        assert!((w.profile.eval(-0.055).z * 1e3 - 28.0).abs() < 1e-6);
+        // The flange tip at 28 mm (EN 13715's polynomials, 1e-6 mm), moved by the steps the
+        // standard's printed coefficients leave at the joints between it and the taping
+        // line, which `Profile::from_pieces` closes: 1.18e-4 mm at −35 mm, 3.7e-5 at −26 mm
+        // (measured before the shift; the others are below 1e-7 mm).
+        assert!((w.profile.eval(-0.055).z * 1e3 - 28.0).abs() < 1e-6 + 1.6e-4);
         assert!(w.profile.eval(0.0).z.abs() < 1e-12);
-        // Section A at S = 40: AA − BA·40.
-        assert!((w.profile.eval(0.040).z * 1e3 - (1.364323640 - 0.066666667 * 40.0)).abs() < 1e-12);
+        // Section A at S = 40: AA − BA·40, shifted by the 3.0e-10 mm step the printed
+        // coefficients leave at the joint at 32.158 mm (measured before the shift).
+        assert!(
+            (w.profile.eval(0.040).z * 1e3 - (1.364323640 - 0.066666667 * 40.0)).abs()
+                < 1e-12 + 3.1e-10
+        );
     }
 
     /// The 60E1 arcs meet at the end points listed in wheel-rail.md §2a (to their 1e-5 mm print precision, ×10).

@@ -468,11 +468,40 @@ impl ContactTable {
     }
 }
 
+/// The state at −y from the state at y: the wheels swap sides (each keeps its own rolling
+/// radius, contact angle, profile positions and Hertz shape; the contact's lateral position
+/// changes sign), the roll changes sign and the vertical displacement does not.
+#[inline]
+fn mirrored(c: WheelsetContact) -> WheelsetContact {
+    let flip = |w: WheelContact| WheelContact {
+        lateral_position: -w.lateral_position,
+        ..w
+    };
+    WheelsetContact {
+        left: flip(c.right),
+        right: flip(c.left),
+        roll: -c.roll,
+        vertical: c.vertical,
+    }
+}
+
+/// The table holds one wheel profile on one rail profile, mirrored to the other side, so
+/// the geometry is mirror-symmetric: the state at y < 0 is the mirror image of the state at
+/// −y ([`mirrored`]). The table reads it so, from its half y ≥ 0: the nodes and knots of the
+/// other half are solved and refined on their own and agree with the mirror image only to
+/// the touch point's resolution at the nodes and the interpolation error between them
+/// (≈ 5e-7 m), which made the car's f(Mx) = M f(x) hold only to 4e-9 of |f| in flange
+/// contact (`car_invariants.rs`); by construction it now holds to rounding.
 impl ContactGeometry for ContactTable {
     /// The interpolant's own derivative for the slopes (one lookup instead of three);
-    /// beyond the range the held end state has zero slope.
+    /// beyond the range the held end state has zero slope. For y < 0 from the mirror image
+    /// (module docs): dz/dy changes sign, dφ/dy does not.
     #[inline]
     fn at_with_slopes(&self, y: f64) -> (WheelsetContact, f64, f64) {
+        if y < 0.0 {
+            let (c, vertical, roll) = self.at_with_slopes(-y);
+            return (mirrored(c), -vertical, roll);
+        }
         let (piece, t, inside) = self.piece(y);
         let slope = |c: &[f64; 4]| {
             if inside {
@@ -488,6 +517,9 @@ impl ContactGeometry for ContactTable {
 
     #[inline]
     fn at(&self, y: f64) -> WheelsetContact {
+        if y < 0.0 {
+            return mirrored(self.at(-y));
+        }
         let (piece, t, _) = self.piece(y);
         evaluate(piece, t)
     }
@@ -495,6 +527,10 @@ impl ContactGeometry for ContactTable {
     /// The contact angles' cubics only (indices 1 and 11 of `pack`), as `evaluate` computes them.
     #[inline]
     fn on_flange(&self, y: f64) -> [bool; 2] {
+        if y < 0.0 {
+            let [left, right] = self.on_flange(-y);
+            return [right, left];
+        }
         let (piece, t, _) = self.piece(y);
         [1, 11].map(|i| {
             let c = piece.cubic(i);

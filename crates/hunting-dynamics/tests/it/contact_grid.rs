@@ -23,8 +23,9 @@ const MIRROR_TOUCH: f64 = 5e-8;
 /// - Both flanges are reached within its lateral range: the left wheel as the wheelset moves
 ///   left, the right wheel as it moves right (beyond flange contact the table goes on over
 ///   the flange's climb, where the contact angle falls again).
-/// - Mirror symmetry, an invariant of a symmetric wheelset on a symmetric track: Δr(−y) =
-///   −Δr(y) at the table's nodes to [`MIRROR_TOUCH`]·tan γ.
+/// - Mirror symmetry, an invariant of a symmetric wheelset on a symmetric track: the direct
+///   contact at −y is the mirror image of the table's at y, at the table's nodes, to
+///   [`MIRROR_TOUCH`]·tan γ (the table reads y < 0 as that mirror image).
 /// - Δr(y) never decreases as the wheelset moves left (a wheel that climbs toward its flange
 ///   rolls on a larger radius: the profiles are convex toward the flange), to 1e-9 m.
 /// - A centred wheelset has Δr = 0 and no roll, and the pair has an EN 15302 equivalent
@@ -50,9 +51,13 @@ fn check(wheel_name: &str, wheel: &WheelProfile, rail: &RailProfile, track: &Tra
     let n = (hi / 2e-5).floor() as i64;
     let mut last = f64::NEG_INFINITY;
     let mut flange = [false; 2];
+    let mut clearance = f64::INFINITY;
     for k in -n..=n {
         let y = k as f64 * 2e-5;
         let p = table.at(y);
+        if y > 0.0 && p.left.on_flange {
+            clearance = clearance.min(y);
+        }
         flange[0] |= y > 0.0 && p.left.on_flange;
         flange[1] |= y < 0.0 && p.right.on_flange;
         let dr = p.rolling_radius_difference();
@@ -63,21 +68,33 @@ fn check(wheel_name: &str, wheel: &WheelProfile, rail: &RailProfile, track: &Tra
         );
         last = dr;
     }
-    // At the table's nodes (every PAIR_CONICITY_STEP), which are contact solutions: mirror
-    // symmetry to [`MIRROR_TOUCH`]·tan γ. Between nodes each side's cubic has its own knot
-    // refinement, so there the sides agree only within the interpolation error (5e-7 m,
-    // `table.rs`).
+    // Mirror symmetry: the table reads y < 0 as the mirror image of −y (`table.rs`), so it is
+    // exact there by construction; what is physics is that the mirror image is the contact at
+    // −y. At the table's nodes (every PAIR_CONICITY_STEP, contact solutions of the positive
+    // half), the direct solution at −y agrees with the table's mirror image to
+    // [`MIRROR_TOUCH`]·tan γ.
     let nodes = (hi / PAIR_CONICITY_STEP).floor() as i64;
+    let mut roll = 0.0;
     for k in 0..=nodes {
         let y = k as f64 * PAIR_CONICITY_STEP;
-        let (p, m) = (table.at(y), table.at(-y));
-        let gamma = p.left.contact_angle.max(p.right.contact_angle);
+        let m = table.at(-y);
+        let direct = table
+            .solver()
+            .solve(-y, roll)
+            .unwrap_or_else(|e| panic!("{what}: no direct contact at −{y} m: {e}"));
+        roll = direct.roll;
+        let gamma = m.left.contact_angle.max(m.right.contact_angle);
         assert!(
-            (p.rolling_radius_difference() + m.rolling_radius_difference()).abs()
+            (m.rolling_radius_difference() - direct.rolling_radius_difference()).abs()
                 <= MIRROR_TOUCH * gamma.tan() + 1e-12,
-            "{what}: Δr not mirror-symmetric at ±{y} m: {} and {}",
-            p.rolling_radius_difference(),
-            m.rolling_radius_difference()
+            "{what}: Δr at −{y} m: mirror image {} against the direct contact {}",
+            m.rolling_radius_difference(),
+            direct.rolling_radius_difference()
+        );
+        assert_eq!(
+            m.rolling_radius_difference(),
+            -table.at(y).rolling_radius_difference(),
+            "{what}: the table's mirror at ±{y} m"
         );
     }
     assert_eq!(
@@ -88,14 +105,20 @@ fn check(wheel_name: &str, wheel: &WheelProfile, rail: &RailProfile, track: &Tra
     );
     let conicity = pair_conicity(&table as &dyn ContactGeometry, PAIR_CONICITY_AMPLITUDE)
         .unwrap_or_else(|e| panic!("{what}: no equivalent conicity at 3 mm: {e}"));
+    // Below 1 on the tread. Where the flange is reached within the 3 mm amplitude (a narrow
+    // gauge with a wide flange back: S1002 on 1:10 at 1430 mm with 1363 mm has 1.5 mm of
+    // clearance) the amplitude spans the flange and Δr/2y exceeds 1; EN 15302 defines the
+    // equivalent conicity within the flange clearance only.
     assert!(
-        conicity > 0.0 && conicity < 1.0,
-        "{what}: conicity {conicity}"
+        conicity > 0.0 && (conicity < 1.0 || clearance < PAIR_CONICITY_AMPLITUDE),
+        "{what}: conicity {conicity}, flange clearance {:.2} mm",
+        clearance * 1e3
     );
     eprintln!(
-        "{what}: range {:.2}…{:.2} mm, conicity {conicity:.3}",
+        "{what}: range {:.2}…{:.2} mm, conicity {conicity:.3}, flange clearance {:.2} mm",
         lo * 1e3,
-        hi * 1e3
+        hi * 1e3,
+        clearance * 1e3
     );
 }
 
@@ -124,10 +147,22 @@ fn every_table_of_the_ci_grid_reaches_both_flanges() {
             }
         }
     }
+    // The long grid's first failure, kept in CI: LMA / 60E1 1:60, gauge 1440 mm, flange back
+    // 1356 mm, where Δr fell by 1.4 µm at y = −7.44 mm. The cause was a 22 nm step of the
+    // LMA profile at its R90 / R450 joint (arcs of rounded published centres), which put the
+    // right wheel's touch on one side of the step, then the other; `Profile::from_pieces` now
+    // makes the pieces meet.
+    let track = TrackGeometry {
+        gauge: 1.440,
+        rail_inclination: (1.0f64 / 60.0).atan(),
+        flange_back_spacing: 1.356,
+        ..TrackGeometry::default()
+    };
+    check("LMA", &WheelProfile::lma(), &rail, &track);
 }
 
 #[test]
-#[ignore = "the long grid, 2 × 6 × 4 × 3 tables (about two minutes): cargo test -- --ignored"]
+#[ignore = "the long grid, 2 × 6 × 4 × 3 tables (23 s in the debug profile): cargo test -- --ignored"]
 fn every_table_of_the_long_grid_reaches_both_flanges() {
     let rail = RailProfile::uic60();
     for (name, wheel, flange_back) in wheels() {
