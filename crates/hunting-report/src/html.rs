@@ -31,6 +31,8 @@ caption{text-align:left;font-weight:bold;padding:.1em 0;font-size:.95em}\
 #findings table{font-size:.85em;margin:.3em 0}\
 #findings small{color:#555}#findings td{white-space:nowrap}th[colspan]{text-align:center}\
 .pair{display:flex;flex-wrap:wrap;gap:0 1.5em;align-items:flex-start}\
+.beside{display:flex;gap:0 1.5em;align-items:flex-start}.beside>.side{flex:1 1 0;min-width:300px;max-width:640px}\
+.beside figure{margin:.3em 0;display:block}.beside figure img{width:100%;height:auto}.beside figcaption{max-width:none}\
 .lead{margin:.3em 0}\
 .legend{font-size:.8em;color:#444;margin:.2em 0}\
 .note{background:#fff6dd;border-left:4px solid #e0a000;padding:.3em .8em;margin:.4em 0}\

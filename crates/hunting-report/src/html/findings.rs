@@ -25,9 +25,17 @@ pub(super) fn section(
             (aero_note(results))
             (cycle_safety_table(results))
             (left_out(findings))
-            div.pair {
-                (dominant_table(findings))
-                (best_table(results, analysis, findings))
+            // The tables in a column, the main effects of the dominant factors beside them:
+            // the first screen's one picture, no taller than the tables it pictures, so it
+            // pushes none of them down (the browser test holds them on the first screen).
+            div.beside {
+                div {
+                    (dominant_table(findings))
+                    (best_table(results, analysis, findings))
+                }
+                @for f in figures.iter().filter(|f| f.group == "main-effects" && f.png.is_some()) {
+                    div.side { (super::charts::figure(f)) }
+                }
             }
             p.legend {
                 "R: range of the level means, km/h (dB for S/N); † not balanced: runs without a number are left out, so the level means mix in other factors' effects (no ANOVA, no prediction). Best level: the level of each factor with the highest mean; predicted: ŷ = ȳ + Σ (ȳ_best − ȳ), to be confirmed by a run."
@@ -36,11 +44,6 @@ pub(super) fn section(
                     @if i > 0 { " · " }
                     strong { (factor_tag(i)) } " " (f.label)
                 }
-            }
-            // The main effects of the dominant factors, right after the tables it pictures (on
-            // the first screen the tables come first: the browser test holds them there).
-            @for f in figures.iter().filter(|f| f.group == "main-effects" && f.png.is_some()) {
-                (super::charts::figure(f))
             }
             @if !findings.confirmations.is_empty()
                 || !findings.signal_noise_confirmations.is_empty()

@@ -148,6 +148,8 @@ const PROBE: &str = r#"<script>window.addEventListener('load',function(){
 var W=document.documentElement.clientWidth,H=800,texts=[],over=[];
 document.querySelectorAll('td,th,caption,p,h1,h2,h3,li').forEach(function(e){
 var b=e.getBoundingClientRect();if(b.height>0&&b.bottom+window.scrollY<=H)texts.push(e.innerText.replace(/\s+/g,' ').trim());});
+document.querySelectorAll('img').forEach(function(e){var b=e.getBoundingClientRect();
+if(b.height>0&&b.top+window.scrollY+b.height/2<=H)texts.push('image '+e.getAttribute('src'));});
 document.querySelectorAll('table').forEach(function(t,i){var b=t.getBoundingClientRect(),c=t.parentElement.getBoundingClientRect();
 if(b.right>c.right+0.5||b.left<c.left-0.5)over.push((t.id||('table '+i))+' '+Math.round(b.width)+'px in '+Math.round(c.width)+'px');});
 if(document.documentElement.scrollWidth>W)over.push('page '+document.documentElement.scrollWidth+'px wide');
@@ -288,6 +290,12 @@ fn first_screen_shows_the_findings_and_no_table_overflows() {
     assert!(
         shown("3 of 294 jobs have no critical speed"),
         "the left-out jobs are counted"
+    );
+    // Issue 29: the first screen's one picture, the main effects of the dominant factors, at
+    // least half of it above the fold.
+    assert!(
+        shown("image charts/main-effects.png"),
+        "the main-effects picture on the first screen: {first_screen:#?}"
     );
 
     let shot =
