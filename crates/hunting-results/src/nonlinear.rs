@@ -40,15 +40,20 @@ pub enum NonlinearMethod {
     Shooting,
     /// An unresolved job: the lowest speed at which a cross-check run kept its cycle.
     CrossCheck,
+    /// A supercritical Hopf bifurcation: the stable cycles begin at the linear critical
+    /// speed, the answer (shooting from the Hopf point found no fold and no run kept a cycle
+    /// below it; docs/results-format.md).
+    Hopf,
 }
 
 impl NonlinearMethod {
-    /// `path_following`, `shooting` or `cross_check`.
+    /// `path_following`, `shooting`, `cross_check` or `hopf`.
     pub fn as_str(self) -> &'static str {
         match self {
             NonlinearMethod::PathFollowing => "path_following",
             NonlinearMethod::Shooting => "shooting",
             NonlinearMethod::CrossCheck => "cross_check",
+            NonlinearMethod::Hopf => "hopf",
         }
     }
 }

@@ -338,6 +338,19 @@ pub fn nonlinear_output(
             _ => {}
         }
     }
+    if let Resolution::Supercritical { hopf, fold } = analysis.resolution() {
+        record.critical_speed_kmh = Some(hopf / KMH);
+        record.method = Some(NonlinearMethod::Hopf);
+        // The cycle's amplitude vanishes at a supercritical Hopf point.
+        record.amplitude_at_fold_mm = Some(0.0);
+        record.note = Some(format!(
+            "supercritical Hopf bifurcation: the stable cycles begin at the linear critical \
+             speed {:.1} km/h (shooting from it found no fold; path following's {:.1} km/h was \
+             a slow decay the trend rule took for a cycle, and the cross-check above it decayed)",
+            hopf / KMH,
+            fold / KMH
+        ));
+    }
     if let Resolution::Unresolved { fold, lowest_cycle } = analysis.resolution() {
         record.outcome = NonlinearOutcome::Unresolved;
         record.unresolved_kmh = Some([lowest_cycle.map(|v| v / KMH), Some(fold / KMH)]);
@@ -367,6 +380,7 @@ fn method_record(method: CriticalMethod) -> NonlinearMethod {
         CriticalMethod::PathFollowing => NonlinearMethod::PathFollowing,
         CriticalMethod::Shooting => NonlinearMethod::Shooting,
         CriticalMethod::CrossCheck => NonlinearMethod::CrossCheck,
+        CriticalMethod::Hopf => NonlinearMethod::Hopf,
     }
 }
 
@@ -748,6 +762,78 @@ mod tests {
             nonlinear_output(&analysis, Some(310.0), &NonlinearSettings::default()).unwrap_err();
         assert_eq!(err.kind, FailureKind::OutOfRange);
         assert!(err.message.contains("50.0 km/h"), "{err}");
+    }
+
+    fn check_run(speed_kmh: f64, oscillating: bool) -> hunting_dynamics::nonlinear::CheckRun {
+        hunting_dynamics::nonlinear::CheckRun {
+            parameter: speed_kmh * KMH,
+            first_amplitude: 0.4e-3,
+            last_amplitude: if oscillating { 0.4e-3 } else { 0.1e-3 },
+            oscillating,
+            derailment: None,
+            final_state: Vec::new(),
+        }
+    }
+
+    /// Path following's fold at 300 km/h decided by trend, shooting from the Hopf point at
+    /// 310 km/h supercritical (no fold), and the cross-check at 302 / 298 km/h: `below_keeps`
+    /// says whether the run below kept its cycle.
+    fn supercritical(below_keeps: bool) -> NonlinearAnalysis {
+        let mut result = shooting(305.0);
+        result.fold = None;
+        result.end = BranchEnd::Supercritical;
+        NonlinearAnalysis {
+            search: None,
+            cross_check: Some(Ok(hunting_dynamics::nonlinear::CrossCheck {
+                above: check_run(302.0, false),
+                below: check_run(298.0, below_keeps),
+                agrees: false,
+            })),
+            descents: Vec::new(),
+            path: path(true),
+            shooting: Some(Ok(CarShooting {
+                result,
+                candidates: vec![ShootingCandidate {
+                    start: "hopf".into(),
+                    start_parameter: 310.0 * KMH,
+                    fold: None,
+                    end: Some(BranchEnd::Supercritical),
+                    error: None,
+                }],
+            })),
+        }
+    }
+
+    #[test]
+    fn a_supercritical_hopf_point_is_adopted_where_the_cross_check_only_decays() {
+        // The run above path following's fold decayed and shooting from the Hopf point found
+        // no fold: the stable cycles begin at the Hopf point (S1002 on 60E1 1:30, 1434 mm).
+        let out = nonlinear_output(
+            &supercritical(false),
+            Some(310.0),
+            &NonlinearSettings::default(),
+        )
+        .unwrap();
+        let (r, _) = nonlinear(&out);
+        assert_eq!(r.outcome, NonlinearOutcome::Critical);
+        assert_eq!(r.method, Some(NonlinearMethod::Hopf));
+        assert!(close(r.critical_speed_kmh, 310.0), "{r:?}");
+        assert!(
+            r.note.as_deref().unwrap().contains("supercritical"),
+            "{r:?}"
+        );
+        assert_eq!(r.unresolved_kmh, None);
+        // A run below that kept its cycle is a cycle below the fold: no Hopf answer, the
+        // safe side of an unresolved disagreement instead.
+        let out = nonlinear_output(
+            &supercritical(true),
+            Some(310.0),
+            &NonlinearSettings::default(),
+        )
+        .unwrap();
+        let (r, _) = nonlinear(&out);
+        assert_eq!(r.outcome, NonlinearOutcome::Unresolved);
+        assert!(close(r.critical_speed_kmh, 298.0), "{r:?}");
     }
 
     fn no_cycle_from(start_kmh: f64) -> NonlinearAnalysis {

@@ -22,6 +22,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::BranchEnd;
 use super::HuntingModel;
 use super::classify::EXTENSION_FACTOR;
 use super::path_following::{classify_run, follow_from};
@@ -68,6 +69,9 @@ pub enum CriticalMethod {
     /// An unresolved analysis (`Resolution::Unresolved`): the lowest speed at which a
     /// cross-check run kept its cycle, below every fold found.
     CrossCheck,
+    /// A supercritical Hopf bifurcation (`Resolution::Supercritical`): the stable cycles
+    /// begin at the linear critical speed, which is the answer.
+    Hopf,
 }
 
 impl CriticalMethod {
@@ -77,6 +81,7 @@ impl CriticalMethod {
             CriticalMethod::PathFollowing => "path_following",
             CriticalMethod::Shooting => "shooting",
             CriticalMethod::CrossCheck => "cross_check",
+            CriticalMethod::Hopf => "hopf",
         }
     }
 }
@@ -196,6 +201,21 @@ pub enum Resolution {
         /// did (the disagreement is a run above the fold that decayed).
         lowest_cycle: Option<f64>,
     },
+    /// The cross-check disagrees only by a decay above the fold, and the Hopf bifurcation
+    /// is supercritical: shooting from the Hopf point found no fold (its branch rose with
+    /// the amplitude), no start gave one, and no run settled on a cycle below the Hopf
+    /// point. A supercritical branch has its stable cycles only above the Hopf point, so
+    /// the fold path following reported below it was a slow decay the trend rule took for
+    /// a cycle, and the run above it rightly decayed; the Hopf point is the answer.
+    /// Measured: the default car on S1002, 60E1 1:30, gauge 1434 mm (path following
+    /// 543.6 km/h by trend, the cross-check at 545.6 km/h decayed, the Hopf point 553.4 km/h,
+    /// the lowest stable orbit 555.3 km/h).
+    Supercritical {
+        /// The Hopf point (the linear critical speed), m/s.
+        hopf: f64,
+        /// Path following's fold that it replaces, m/s.
+        fold: f64,
+    },
 }
 
 impl NonlinearAnalysis {
@@ -207,6 +227,7 @@ impl NonlinearAnalysis {
     pub fn critical(&self) -> Option<(f64, CriticalMethod)> {
         let fold = self.fold();
         match (self.resolution(), fold) {
+            (Resolution::Supercritical { hopf, .. }, _) => Some((hopf, CriticalMethod::Hopf)),
             (
                 Resolution::Unresolved {
                     lowest_cycle: Some(lowest_cycle),
@@ -241,7 +262,10 @@ impl NonlinearAnalysis {
                     .filter(|r| r.oscillating)
                     .map(|r| r.parameter)
                     .min_by(f64::total_cmp);
-                Resolution::Unresolved { fold, lowest_cycle }
+                match (lowest_cycle, self.supercritical_hopf()) {
+                    (None, Some(hopf)) if hopf > fold => Resolution::Supercritical { hopf, fold },
+                    _ => Resolution::Unresolved { fold, lowest_cycle },
+                }
             }
             _ => Resolution::Agreed,
         }
@@ -303,6 +327,36 @@ impl NonlinearAnalysis {
             .rev()
             .find(|d| d.critical().is_some())
             .map_or((&self.path, &self.shooting), |d| (&d.path, &d.shooting))
+    }
+
+    /// The Hopf point, m/s, when the adopted shooting shows the bifurcation supercritical
+    /// (see [`Resolution::Supercritical`]): its result has no fold and ended
+    /// `Supercritical`, no start gave a fold, and neither path following (a run settled by
+    /// the amplitude criterion, not by trend) nor a cross-check kept a cycle below it.
+    fn supercritical_hopf(&self) -> Option<f64> {
+        let (path, shooting) = self.adopting();
+        let Some(Ok(refined)) = shooting else {
+            return None;
+        };
+        if refined.result.fold.is_some()
+            || refined.result.end != BranchEnd::Supercritical
+            || refined.candidates.iter().any(|c| c.fold.is_some())
+        {
+            return None;
+        }
+        let hopf = refined
+            .candidates
+            .iter()
+            .find(|c| c.start == "hopf")?
+            .start_parameter;
+        let settled_below = path.bifurcation.iter().any(|p| {
+            p.state == MotionState::LimitCycle && !p.decided_by_trend && p.parameter < hopf
+        });
+        let kept_below = self
+            .cross_checks()
+            .flat_map(|c| [&c.above, &c.below])
+            .any(|r| r.oscillating && r.parameter < hopf);
+        (!settled_below && !kept_below).then_some(hopf)
     }
 
     /// Every cross-check that ran: the first, then the descents'.

@@ -70,6 +70,8 @@ fn agreement(
             }
             CriticalMethod::PathFollowing => settings.nonlinear.resolution,
             CriticalMethod::CrossCheck => panic!("unresolved analysis"),
+            // The Hopf point is the linear critical speed, bracketed to its search tolerance.
+            CriticalMethod::Hopf => hunting_dynamics::linear::LinearSettings::default().tolerance,
         }
     };
     own(a) + own(b)

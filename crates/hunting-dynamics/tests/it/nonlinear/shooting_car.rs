@@ -93,6 +93,8 @@ fn check_situation(aero: Aerodynamics, label: &str) {
         CriticalMethod::Shooting => shooting_resolution(shoot.expect("shooting ran")),
         CriticalMethod::PathFollowing => resolution,
         CriticalMethod::CrossCheck => panic!("{label}: unresolved analysis"),
+        // The Hopf point is the linear critical speed, bracketed to its search tolerance.
+        CriticalMethod::Hopf => hunting_dynamics::linear::LinearSettings::default().tolerance,
     };
     eprintln!(
         "{label}: Vc {:.2} km/h, Vn {:.2} km/h by {} (its resolution {:.3} km/h), path \
