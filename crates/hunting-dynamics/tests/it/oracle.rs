@@ -32,6 +32,7 @@
 //!   N_L − N_R = (2 N0 λ y sin δ0 − b ΣF_y) / a;
 //! - the lateral resultant ΣF_y cos δ0 − W φ_w − (N_L − N_R) sin δ0 is then
 //!   (e / a) ΣF_y − (W σ + W λ sin² δ0 / (a cos δ0)) y, since cos δ0 + b sin δ0 / a = e / a.
+//!
 //! So the lateral equation becomes m ÿ + (α / V) ẏ + K_y y − c ψ = 0 with
 //!   c = 2 f22 e / (a cos δ0),  α = c (1 + r0 σ),  K_y = k_y + W σ + W λ sin² δ0 / (a cos δ0),
 //! the yaw equation is unchanged (the yaw arms are e to first order), and
