@@ -1,6 +1,7 @@
-//! The analytic oracle (a sprung single wheelset, Routh–Hurwitz) and the
-//! Klingel check of a free wheelset, both through the same wheelset force
-//! routine and the same linear-stability code as the car.
+//! The analytic oracle (a sprung single wheelset, Routh–Hurwitz, on the decoupled cone and
+//! on `ConicalContact`) and the Klingel checks of a free wheelset and of a rigid two-axle
+//! bogie, all through the same wheelset force routine and the same linear-stability code as
+//! the car.
 //!
 //! Oracle derivation. A wheelset (mass m, yaw inertia I, no spin inertia) on a
 //! lateral spring k_y and a yaw spring k_ψ to the ground, load W, wheels with
@@ -283,6 +284,133 @@ fn free_wheelset_oscillates_at_the_klingel_wavelength() {
         assert!(
             (kinematic - expected).abs() < 1e-3 * expected,
             "{v} m/s: {kinematic} Hz vs {expected} Hz"
+        );
+    }
+}
+
+/// A rigid two-axle bogie: two wheelsets at ±a along a rigid frame, states [y, ψ, ẏ, ψ̇] of
+/// the frame, each wheelset's forces from the product's `wheelset_forces`.
+struct RigidBogie {
+    mass: f64,
+    yaw_inertia: f64,
+    half_wheelbase: f64,
+    load_per_wheelset: f64,
+    geometry: Cone,
+    creep: LinearCreep,
+}
+
+impl StabilityModel for RigidBogie {
+    fn state_count(&self) -> usize {
+        4
+    }
+
+    fn rhs(
+        &self,
+        speed: f64,
+        x: &[f64],
+        dx: &mut [f64],
+    ) -> Result<(), hunting_dynamics::DynamicsError> {
+        use hunting_dynamics::wheelset::{
+            WheelsetKinematics, WheelsetMotion, WheelsetSupport, wheelset_forces,
+        };
+        let (mut lateral, mut yaw) = (0.0, 0.0);
+        for side in [1.0, -1.0] {
+            let arm = side * self.half_wheelbase;
+            let motion = WheelsetMotion {
+                y: x[0] + arm * x[1],
+                yaw: x[1],
+                y_dot: x[2] + arm * x[3],
+                yaw_dot: x[3],
+            };
+            let kin = WheelsetKinematics::at(&self.geometry, motion.y);
+            let support = WheelsetSupport {
+                lateral: 0.0,
+                vertical: -self.load_per_wheelset,
+                roll: 0.0,
+                rolling_radius: self.geometry.r0,
+                spin_inertia: 0.0,
+                mass: self.mass / 2.0,
+                roll_inertia: 0.0,
+            };
+            let f = wheelset_forces(&kin, &motion, speed, &support, &self.creep);
+            lateral += f.lateral;
+            yaw += f.yaw + arm * f.lateral;
+        }
+        dx[0] = x[2];
+        dx[1] = x[3];
+        dx[2] = lateral / self.mass;
+        dx[3] = yaw / self.yaw_inertia;
+        Ok(())
+    }
+
+    fn equilibrium_near(
+        &self,
+        _speed: f64,
+        _guess: Option<&[f64]>,
+    ) -> Result<(Vec<f64>, usize), hunting_dynamics::DynamicsError> {
+        Ok((vec![0.0; 4], 0))
+    }
+
+    fn bodies(&self) -> Vec<hunting_dynamics::linear::ModeBody> {
+        Vec::new()
+    }
+}
+
+#[test]
+fn rigid_bogie_oscillates_at_the_klingel_bogie_wavelength() {
+    // vehicle.md §5: a rigid two-axle bogie (half wheelbase a) with large, equal creep
+    // coefficients moves kinematically with wavelength 2π sqrt((r0 e / λ)(1 + a²/e²)).
+    // Derivation (Wickens, *Fundamentals of Rail Vehicle Dynamics* §2): with the creep forces
+    // alone, the lateral balance Σ f22 (ẏ_i / V − ψ) = 0 gives ψ = ẏ / V, and the yaw balance
+    // −4 f11 e (λ y / r0 + e ψ̇ / V) − 4 f22 a² ψ̇ / V = 0 then gives
+    // ω² = V² λ / (r0 e (1 + (f22 / f11) a² / e²)). Zero contact angle and no roll (the
+    // decoupled cone), so no gravitational stiffness enters. With f = 1e11 N the creep
+    // "springs" are ~1e4× stiffer than the inertia terms at 60 m/s (m ω² ≈ 7900·21² ≈ 3.5e6
+    // N/m against f λ / r0 ≈ 3.5e10); the inertia moves the kinematic frequency at second
+    // order in that ratio, ~1e-8 (measured: ≤ 1.1e-9 at 10, 30, 60 m/s): test to 1e-6.
+    let (r0, e, lambda, a) = (0.43, 0.7465, 0.15, 1.25);
+    let bogie = RigidBogie {
+        // CRH-type bogie frame and two wheelsets (vehicle.md §3), yaw inertia with the
+        // wheelsets' m a² (estimate; the kinematic frequency does not depend on it).
+        mass: 3500.0 + 2.0 * 2200.0,
+        yaw_inertia: 3100.0 + 2.0 * (990.0 + 2200.0 * a * a),
+        half_wheelbase: a,
+        load_per_wheelset: 1.2e5,
+        geometry: Cone {
+            conicity: lambda,
+            r0,
+            e,
+            contact_angle: 0.0,
+            roll_per_y: 0.0,
+        },
+        creep: LinearCreep {
+            f11: 1e11,
+            f22: 1e11,
+            f23: 0.0,
+            f33: 0.0,
+        },
+    };
+    let wavelength =
+        2.0 * std::f64::consts::PI * ((r0 * e / lambda) * (1.0 + a * a / (e * e))).sqrt();
+    // The single wheelset's wavelength, to show the bogie's is the one measured.
+    let single = 2.0 * std::f64::consts::PI * (r0 * e / lambda).sqrt();
+    assert!(wavelength > 1.9 * single);
+    for v in [10.0, 30.0, 60.0] {
+        let jac = bogie.jacobian(v, &[0.0; 4]).unwrap();
+        let values = eigenvalues(&jac, v).unwrap();
+        // The kinematic mode: the oscillatory eigenvalue of smallest modulus (the others are
+        // the fast creep modes, |λ| ~ f / (m V)).
+        let kinematic = values
+            .iter()
+            .filter(|l| l.im > 0.0)
+            .min_by(|p, q| p.re.hypot(p.im).total_cmp(&q.re.hypot(q.im)))
+            .map(|l| l.frequency_hz())
+            .expect("an oscillatory mode");
+        let expected = v / wavelength;
+        assert!(
+            (kinematic - expected).abs() < 1e-6 * expected,
+            "{v} m/s: {kinematic} Hz vs {expected} Hz (single wheelset {} Hz)",
+            v / single
         );
     }
 }
