@@ -180,7 +180,8 @@ pub fn nonlinear_output(
                 method: None,
                 search_limit_kmh: Some(start_parameter / KMH),
                 note: Some(format!(
-                    "no limit cycle from any start at {:.0} km/h, the top of the search                      (nonlinear.max_speed_kmh), below the linear critical speed {:.1} km/h",
+                    "no limit cycle from any start at {:.0} km/h, the top of the search \
+                     (nonlinear.max_speed_kmh), below the linear critical speed {:.1} km/h",
                     start_parameter / KMH,
                     linear_kmh.unwrap_or(f64::NAN)
                 )),
@@ -338,26 +339,30 @@ pub fn nonlinear_output(
             _ => {}
         }
     }
-    if let Resolution::Supercritical { hopf, fold } = analysis.resolution() {
-        record.critical_speed_kmh = Some(hopf / KMH);
-        record.method = Some(NonlinearMethod::Hopf);
-        // The cycle's amplitude vanishes at a supercritical Hopf point.
-        record.amplitude_at_fold_mm = Some(0.0);
-        record.note = Some(format!(
-            "supercritical Hopf bifurcation: the stable cycles begin at the linear critical \
-             speed {:.1} km/h (shooting from it found no fold; path following's {:.1} km/h was \
-             a slow decay the trend rule took for a cycle, and the cross-check above it decayed)",
-            hopf / KMH,
-            fold / KMH
-        ));
-    }
-    if let Resolution::Unresolved { fold, lowest_cycle } = analysis.resolution() {
-        record.outcome = NonlinearOutcome::Unresolved;
-        record.unresolved_kmh = Some([lowest_cycle.map(|v| v / KMH), Some(fold / KMH)]);
-        if let Some((vn, method)) = analysis.critical() {
-            record.critical_speed_kmh = Some(vn / KMH);
-            record.method = Some(method_record(method));
+    match analysis.resolution() {
+        Resolution::Supercritical { hopf, fold } => {
+            record.critical_speed_kmh = Some(hopf / KMH);
+            record.method = Some(NonlinearMethod::Hopf);
+            // The cycle's amplitude vanishes at a supercritical Hopf point.
+            record.amplitude_at_fold_mm = Some(0.0);
+            record.note = Some(format!(
+                "supercritical Hopf bifurcation: the stable cycles begin at the linear critical \
+                 speed {:.1} km/h (shooting from it found no fold; path following's {:.1} km/h \
+                 was a slow decay the trend rule took for a cycle, and the cross-check above it \
+                 decayed)",
+                hopf / KMH,
+                fold / KMH
+            ));
         }
+        Resolution::Unresolved { fold, lowest_cycle } => {
+            record.outcome = NonlinearOutcome::Unresolved;
+            record.unresolved_kmh = Some([lowest_cycle.map(|v| v / KMH), Some(fold / KMH)]);
+            if let Some((vn, method)) = analysis.critical() {
+                record.critical_speed_kmh = Some(vn / KMH);
+                record.method = Some(method_record(method));
+            }
+        }
+        Resolution::Agreed => {}
     }
     record.bounds = analysis.bounds().map(|b| FoldBoundsRecord {
         decayed_kmh: b.decayed.map(|(v, _)| v / KMH),
@@ -864,11 +869,14 @@ mod tests {
         assert_eq!(r.outcome, NonlinearOutcome::StableToLimit);
         assert_eq!(r.critical_speed_kmh, None);
         assert!(close(r.search_limit_kmh, 600.0), "{r:?}");
+        let note = r.note.as_deref().unwrap();
         assert!(
-            r.note
-                .as_deref()
-                .unwrap()
-                .contains("below the linear critical speed 1000.0")
+            note.contains("below the linear critical speed 1000.0"),
+            "{note}"
+        );
+        assert!(
+            note.contains("the top of the search (nonlinear.max_speed_kmh)"),
+            "{note}"
         );
         // Above the Hopf point the equilibrium is unstable: no cycle there is a failure.
         let err = nonlinear_output(

@@ -204,9 +204,12 @@ pub enum Resolution {
     /// The cross-check disagrees only by a decay above the fold, and the Hopf bifurcation
     /// is supercritical: shooting from the Hopf point found no fold (its branch rose with
     /// the amplitude), no start gave one, and no run settled on a cycle below the Hopf
-    /// point. A supercritical branch has its stable cycles only above the Hopf point, so
-    /// the fold path following reported below it was a slow decay the trend rule took for
-    /// a cycle, and the run above it rightly decayed; the Hopf point is the answer.
+    /// point. A supercritical branch has its stable cycles only above the Hopf point
+    /// (Kuznetsov, *Elements of Applied Bifurcation Theory*, 3rd ed., §3.5: the cycle is born
+    /// at the bifurcation with amplitude ∝ √(μ − μ₀) on the side where the equilibrium is
+    /// unstable), so the fold path following reported below it was a slow decay the trend
+    /// rule took for a cycle, and the run above it rightly decayed; the Hopf point is the
+    /// answer.
     /// Measured: the default car on S1002, 60E1 1:30, gauge 1434 mm (path following
     /// 543.6 km/h by trend, the cross-check at 545.6 km/h decayed, the Hopf point 553.4 km/h,
     /// the lowest stable orbit 555.3 km/h).
@@ -331,8 +334,9 @@ impl NonlinearAnalysis {
 
     /// The Hopf point, m/s, when the adopted shooting shows the bifurcation supercritical
     /// (see [`Resolution::Supercritical`]): its result has no fold and ended
-    /// `Supercritical`, no start gave a fold, and neither path following (a run settled by
-    /// the amplitude criterion, not by trend) nor a cross-check kept a cycle below it.
+    /// `Supercritical`, no start gave a fold, and path following settled no cycle (by the
+    /// amplitude criterion, not by trend) below it. That no cross-check run kept a cycle is
+    /// the caller's condition ([`Self::resolution`]: no `lowest_cycle`).
     fn supercritical_hopf(&self) -> Option<f64> {
         let (path, shooting) = self.adopting();
         let Some(Ok(refined)) = shooting else {
@@ -352,11 +356,7 @@ impl NonlinearAnalysis {
         let settled_below = path.bifurcation.iter().any(|p| {
             p.state == MotionState::LimitCycle && !p.decided_by_trend && p.parameter < hopf
         });
-        let kept_below = self
-            .cross_checks()
-            .flat_map(|c| [&c.above, &c.below])
-            .any(|r| r.oscillating && r.parameter < hopf);
-        (!settled_below && !kept_below).then_some(hopf)
+        (!settled_below).then_some(hopf)
     }
 
     /// Every cross-check that ran: the first, then the descents'.

@@ -48,9 +48,8 @@ const LEGEND_MARGIN_SHARE: f64 = 0.05;
 /// Legend entries of `chart`: the approval's two, one per analysis and per mode present,
 /// and the hollow and ringed markers' when some point is drawn so.
 fn legend_entries(chart: &StabilityChart) -> usize {
-    let mut analyses: Vec<Analysis> = chart.points.iter().map(|p| p.analysis).collect();
-    analyses.dedup();
-    analyses.sort_by_key(|a| a.as_str());
+    let mut analyses: Vec<&str> = chart.points.iter().map(|p| p.analysis.as_str()).collect();
+    analyses.sort();
     analyses.dedup();
     let mut modes: Vec<Option<&str>> = chart.points.iter().map(|p| p.mode.as_deref()).collect();
     modes.sort();
