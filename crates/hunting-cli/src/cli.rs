@@ -55,6 +55,9 @@ pub enum Command {
     Nonlinear(CarArgs),
     /// A time history at one speed from an initial disturbance.
     Simulate(SimulateArgs),
+    /// The characteristic wind (EN 14067-6, quasi-static): at each running speed, the steady
+    /// crosswind at which the windward wheels of one bogie unload to ΔQ/Q0 = 0.9.
+    Crosswind(CrosswindArgs),
     /// Track irregularities from a spectrum (German low/high, Chinese high-speed) or a
     /// measured file: the realisation, its spectrum, its rms against the spectrum's.
     Track(TrackArgs),
@@ -238,8 +241,9 @@ pub struct CarArgs {
     /// Override a parameter, e.g. `--set yaw_damper.damping=200900` (SI units; repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
-    /// Crosswind speed, m/s (toward +y). Omitted: no aerodynamic load at all (situation A).
-    #[arg(long, value_name = "M/S")]
+    /// Crosswind speed, m/s (toward +y; negative: a wind from the other side, at most 60 either
+    /// way). Omitted: no aerodynamic load at all (situation A).
+    #[arg(long, value_name = "M/S", allow_hyphen_values = true, value_parser = crosswind_speed)]
     pub crosswind: Option<f64>,
     /// Solver settings as in a design's `solver` object (JSON file; see docs/design-format.md).
     #[arg(long, value_name = "FILE")]
@@ -251,6 +255,23 @@ pub struct CarArgs {
     /// docs/results-format.md) instead of the text, and write no files (`linear`, `nonlinear`).
     #[arg(long)]
     pub json: bool,
+}
+
+/// Arguments of `hunting crosswind`.
+#[derive(Debug, clap::Args)]
+pub struct CrosswindArgs {
+    /// Running speeds, km/h, comma-separated (e.g. 200,250,300,350).
+    #[arg(long, value_name = "KM/H,...", value_delimiter = ',', required = true)]
+    pub speed_kmh: Vec<f64>,
+    /// A vehicle file (JSON) instead of the built-in CRH2-type car.
+    #[arg(long, value_name = "FILE")]
+    pub vehicle: Option<PathBuf>,
+    /// Override a parameter, e.g. `--set car_body.mass=30000` (SI units; repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Output folder for the CSV file and the chart.
+    #[arg(long, value_name = "DIR", default_value = "reports/car")]
+    pub out: PathBuf,
 }
 
 /// Arguments of `hunting simulate` beyond the car.
@@ -347,4 +368,16 @@ pub struct AssessArgs {
     /// The instability frequency f0, Hz (default: the peak of the run's own ΣY spectrum).
     #[arg(long, value_name = "HZ")]
     pub f0_hz: Option<f64>,
+}
+
+/// `--crosswind`: a finite speed within ±[`hunting_results::MAX_CROSSWIND`], m/s.
+fn crosswind_speed(text: &str) -> Result<f64, String> {
+    let u: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number (m/s)"))?;
+    match hunting_results::crosswind_problem(u) {
+        Some(reason) => Err(reason),
+        None => Ok(u),
+    }
 }

@@ -8,6 +8,7 @@ mod arrays;
 pub mod car;
 mod collect;
 pub mod contact;
+mod crosswind;
 mod estimate;
 mod linear;
 mod nonlinear;
@@ -40,6 +41,7 @@ pub fn run(cli: Cli) -> anyhow::Result<ExitCode> {
         Command::Linear(args) => linear::linear(&mut out, &args),
         Command::Nonlinear(args) => nonlinear::nonlinear(&mut out, &args),
         Command::Simulate(args) => simulate::simulate_cmd(&mut out, &args),
+        Command::Crosswind(args) => crosswind::crosswind(&mut out, &args),
         Command::Track(args) => track::track(&mut out, &args),
         Command::Assess(args) => track::assess_cmd(&mut out, &args),
         Command::Report(args) => report::report_cmd(&mut out, &args),

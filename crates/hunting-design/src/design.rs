@@ -270,11 +270,11 @@ impl Design {
                 });
             }
             if let Some(v) = s.crosswind_ms
-                && !(v.is_finite() && v >= 0.0)
+                && let Some(reason) = hunting_results::crosswind_problem(v)
             {
                 return Err(DesignError::BadCrosswind {
                     field: format!("situations[{i}].crosswind_ms"),
-                    value: v,
+                    reason,
                 });
             }
             let label = s.label.clone().unwrap_or_else(|| match s.crosswind_ms {

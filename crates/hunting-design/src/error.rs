@@ -127,11 +127,9 @@ pub enum DesignError {
     /// A name used as a file name has characters other than letters, digits, `-`, `_`.
     #[error("{field}: `{name}` must be non-empty and contain only letters, digits, `-` and `_`")]
     BadName { field: String, name: String },
-    /// A crosswind speed that is negative or not finite.
-    #[error(
-        "{field}: crosswind speed {value} m/s must be finite and not negative (null means no aerodynamic load)"
-    )]
-    BadCrosswind { field: String, value: f64 },
+    /// A crosswind speed that is not finite or beyond any characteristic wind.
+    #[error("{field}: {reason} (null means no aerodynamic load)")]
+    BadCrosswind { field: String, reason: String },
     /// An approval figure out of its range.
     #[error("{field}: {value} is not valid: expected {expected}")]
     BadApproval {

@@ -20,6 +20,7 @@
 //!   through a massless node u: with end 1 on the bogie and end 2 on the car body,
 //!   c (u̇ − ẋ₁) = k (x₂ − u) (seed Eq. (3), lower block rows).
 
+pub mod equilibrium;
 pub mod kinematics;
 pub mod state;
 
@@ -33,7 +34,7 @@ use crate::contact::{
     TrackGeometry, WheelProfile,
 };
 use crate::error::DynamicsError;
-use crate::numerics::{NewtonSettings, finite_difference_jacobian, newton};
+use crate::numerics::finite_difference_jacobian;
 use crate::track::RailsUnder;
 use crate::vehicle::VehicleParams;
 use crate::wheelset::{
@@ -76,6 +77,11 @@ pub struct Car {
     /// Reciprocals of the masses, inertias and series dampings, taken once: the
     /// right-hand side multiplies by them (its divisions queue on one unit, issue 12).
     inverse: Inverses,
+    /// Factor on the aerodynamic loads, 1 but inside the equilibrium's continuation in the
+    /// load (`equilibrium`: 0 → 1).
+    aero_scale: f64,
+    /// The contact geometry's jump positions ([`ContactGeometry::jump_positions`]), m.
+    jumps: Arc<[f64]>,
 }
 
 /// 1/m, 1/I and 1/c of [`Car`]'s bodies and series dampers (kg⁻¹, kg⁻¹·m⁻², s/(N·m)).
@@ -216,7 +222,6 @@ impl Car {
         Ok(Car {
             params: params.clone(),
             aero,
-            geometry,
             creep,
             bogie_x: [lc, -lc],
             axle_dx: [lt, -lt],
@@ -224,6 +229,9 @@ impl Car {
             lateral_range,
             half_contact_distance,
             inverse: Inverses::of(params),
+            aero_scale: 1.0,
+            jumps: geometry.jump_positions().into(),
+            geometry,
         })
     }
 
@@ -361,41 +369,19 @@ impl Car {
     /// The equilibrium at `speed` from `guess` (a full state; the centred reference when
     /// `None`); returns the full 52-state equilibrium and the Newton iterations.
     ///
-    /// Newton ([`newton`]) on the static equations (seed §5: Ÿ = Ẏ = 0 in Eq. (3)): the
-    /// unknowns are the positions and the series-damper nodes, the velocities are zero, and
-    /// the residual is the right-hand side itself (accelerations, node rates), so an
-    /// equilibrium satisfies `rhs(x) = 0` to the tolerance.
+    /// Newton on the static equations (seed §5: Ÿ = Ẏ = 0 in Eq. (3)): the unknowns are the
+    /// positions and the series-damper nodes, the velocities are zero, and the residual is the
+    /// right-hand side itself (accelerations, node rates), so a smooth equilibrium satisfies
+    /// `rhs(x) = 0` to the tolerance; one on a contact jump is Filippov's, and where Newton
+    /// fails the load is continued and the car settled in time ([`equilibrium`] module docs,
+    /// [`Car::equilibrium_with_info`]).
     pub fn equilibrium_near(
         &self,
         speed: f64,
         guess: Option<&[f64]>,
     ) -> Result<(Vec<f64>, usize), DynamicsError> {
-        use state::{NODES, POSITIONS, STATES};
-        let mut u = vec![0.0; POSITIONS + NODES];
-        if let Some(g) = guess {
-            if g.len() != STATES {
-                return Err(DynamicsError::StateLength {
-                    expected: STATES,
-                    found: g.len(),
-                });
-            }
-            u[..POSITIONS].copy_from_slice(&g[..POSITIONS]);
-            u[POSITIONS..].copy_from_slice(&g[2 * POSITIONS..]);
-        }
-        let mut x = [0.0; STATES];
-        let mut dx = [0.0; STATES];
-        let iterations = newton(speed, &mut u, &NewtonSettings::default(), |u, r| {
-            x[..POSITIONS].copy_from_slice(&u[..POSITIONS]);
-            x[2 * POSITIONS..].copy_from_slice(&u[POSITIONS..]);
-            self.rhs(speed, &x, &mut dx)?;
-            r[..POSITIONS].copy_from_slice(&dx[POSITIONS..2 * POSITIONS]);
-            r[POSITIONS..].copy_from_slice(&dx[2 * POSITIONS..]);
-            Ok(())
-        })?;
-        let mut full = vec![0.0; STATES];
-        full[..POSITIONS].copy_from_slice(&u[..POSITIONS]);
-        full[2 * POSITIONS..].copy_from_slice(&u[POSITIONS..]);
-        Ok((full, iterations))
+        self.equilibrium_with_info(speed, guess)
+            .map(|(x, info)| (x, info.iterations))
     }
 
     /// The right-hand side and the contact forces; `TRACK`: on irregular track with `rails`
@@ -608,11 +594,12 @@ impl Car {
 
         // Aerodynamic loads on the car body (seed Eq. (10)), already at the CG.
         let a = self.aero.loads(speed, p);
-        load[6].force[1] += a.lateral;
-        load[6].force[2] += a.lift;
-        load[6].moment[0] += a.roll;
-        load[6].moment[1] += a.pitch;
-        load[6].moment[2] += a.yaw;
+        let k = self.aero_scale;
+        load[6].force[1] += k * a.lateral;
+        load[6].force[2] += k * a.lift;
+        load[6].moment[0] += k * a.roll;
+        load[6].moment[1] += k * a.pitch;
+        load[6].moment[2] += k * a.yaw;
 
         // Wheelsets: contact forces with the normal forces from their equilibrium.
         let mut extras = Extras::default();

@@ -144,6 +144,12 @@ pub trait ContactGeometry: Send + Sync + std::fmt::Debug {
     fn lateral_range(&self) -> Option<(f64, f64)> {
         None
     }
+    /// The lateral displacements at which the contact point jumps (a two-point contact of the
+    /// rigid wheelset: Δr, the contact angles and the creep forces are discontinuous there), m,
+    /// increasing. Default: none (a smooth geometry such as a cone).
+    fn jump_positions(&self) -> Vec<f64> {
+        Vec::new()
+    }
     /// Half the lateral distance between the two contact points of the
     /// centred wheelset, m (often written e or b; ≈ 0.7465 m for CRH wheelsets).
     fn half_contact_distance(&self) -> f64;

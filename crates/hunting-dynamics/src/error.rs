@@ -207,6 +207,22 @@ pub enum DynamicsError {
         limit: f64,
     },
 
+    /// The steady loads (a crosswind) lift a wheel: its vertical load Q reaches zero at the
+    /// equilibrium, so the car has no equilibrium in contact (crosswind-and-robust-design.md
+    /// §1: an outcome, not a numerical failure).
+    #[error(
+        "wheel lift at {:.1} km/h: the {side} wheel of wheelset {wheelset} carries no load \
+         (Q per wheel, left/right from the leading wheelset: {} kN)",
+        speed * 3.6,
+        loads.iter().map(|q| format!("{:.1}", q / 1e3)).collect::<Vec<_>>().join(", ")
+    )]
+    WheelLift {
+        speed: f64,
+        wheelset: usize,
+        side: &'static str,
+        loads: Vec<f64>,
+    },
+
     /// A state component left the domain in which the model is valid.
     #[error("state component {index} = {value} is outside the model's domain (|x| <= {limit})")]
     StateOutOfDomain {

@@ -42,6 +42,14 @@ pub trait StabilityModel: Sync {
     fn kinematic_reference(&self, _speed: f64, _x: &[f64]) -> Option<KinematicCheck> {
         None
     }
+    /// The states in which to linearise at the equilibrium `x`: `x` itself by default. A model
+    /// whose right-hand side jumps near `x` (a contact jump within the Jacobian's step) gives
+    /// one state on each side of the jump; the analysis takes the less stable linearisation
+    /// (the one of larger largest real part), so a two-point contact never hides an unstable
+    /// side ([`crate::car::equilibrium`]).
+    fn linearisation_states(&self, x: &[f64]) -> Vec<Vec<f64>> {
+        vec![x.to_vec()]
+    }
     /// ∂f/∂x at `x` (central differences by default, [`finite_difference_jacobian`]).
     fn jacobian(&self, speed: f64, x: &[f64]) -> Result<DMatrix<f64>, DynamicsError> {
         finite_difference_jacobian(self.state_count(), x, |x, dx| self.rhs(speed, x, dx))

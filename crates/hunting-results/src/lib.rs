@@ -35,6 +35,9 @@ pub use detail::{
     Attractor, AttractorKind, BifurcationPoint, BranchState, CycleBranch, CycleForcesRecord,
     Detail, LinearDetail, MaxRealPart, NonlinearDetail, RootLocus, ShootingOrbit, read_json,
 };
+pub use equilibrium::{
+    EquilibriumRecord, JumpContact, UNLOADING_LIMIT, UNLOADING_LIMIT_SOURCE, WheelsetEquilibrium,
+};
 pub use error::ResultsError;
 pub use journal::{Journal, read_journal};
 pub use linear::{KinematicCheck, LinearOutcome, LinearRecord};
@@ -49,6 +52,7 @@ pub use record::{
     LineError, Response,
 };
 pub use resolved::{ArraySpec, Case, Factor, RESOLVED_DESIGN, ResolvedDesign, Sampling, Situation};
+pub use resolved::{MAX_CROSSWIND, crosswind_problem};
 pub use table::{ASSESSMENT_RATIO_COLUMNS, TableLayout, results_table, speed_column};
 pub use write::{
     write_columns_csv_atomic, write_frame_atomic, write_json_atomic, write_table_atomic,
@@ -59,6 +63,7 @@ pub mod approval;
 pub mod assessment;
 pub mod confirm;
 pub mod detail;
+pub mod equilibrium;
 mod error;
 mod journal;
 pub mod linear;

@@ -24,6 +24,9 @@ pub enum LinearOutcome {
     Critical,
     /// No crossing up to `search_limit_kmh`.
     StableToLimit,
+    /// The crosswind lifts a wheel at `wheel_lift_kmh`, below any crossing: no equilibrium in
+    /// contact, so no critical speed (and not a solver failure).
+    WheelLift,
 }
 
 impl LinearOutcome {
@@ -32,6 +35,7 @@ impl LinearOutcome {
         match self {
             LinearOutcome::Critical => "critical",
             LinearOutcome::StableToLimit => "stable_to_limit",
+            LinearOutcome::WheelLift => "wheel_lift",
         }
     }
 }
@@ -71,6 +75,13 @@ pub struct LinearRecord {
     /// stability chart's abscissa; absent for a car without profile contact geometry).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub equivalent_conicity: Option<f64>,
+    /// Speed at which the crosswind lifts a wheel, km/h (outcome `wheel_lift`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheel_lift_kmh: Option<f64>,
+    /// The equilibrium where the analysis linearised: at the critical speed, at the search
+    /// limit, or at the last speed before a wheel lift (absent for a car without it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub equilibrium: Option<crate::EquilibriumRecord>,
 }
 
 impl LinearRecord {
@@ -88,6 +99,8 @@ impl LinearRecord {
             kinematic: None,
             max_real_part_at_limit: None,
             equivalent_conicity: None,
+            wheel_lift_kmh: None,
+            equilibrium: None,
         }
     }
 

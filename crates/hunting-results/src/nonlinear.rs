@@ -127,6 +127,10 @@ pub struct NonlinearRecord {
     /// stability chart's abscissa; absent for a car without profile contact geometry).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub equivalent_conicity: Option<f64>,
+    /// The equilibrium at the nonlinear critical speed (or at the search's start speed when
+    /// there is none), absent for a car without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub equilibrium: Option<crate::EquilibriumRecord>,
     /// The guiding forces of every stable cycle found, against EN 14363's limits (absent for a
     /// car whose wheel forces are not modelled, the Cooperrider car).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -219,6 +223,7 @@ impl NonlinearRecord {
             bounds: None,
             unresolved_kmh: None,
             equivalent_conicity: None,
+            equilibrium: None,
             cycle_safety: None,
         }
     }

@@ -128,3 +128,26 @@ pub struct Situation {
     /// the running speed only.
     pub crosswind_ms: Option<f64>,
 }
+
+/// The largest crosswind speed accepted, m/s (either direction). An estimate with its
+/// reasoning: published characteristic wind curves of high-speed cars (EN 14067-6's, as
+/// crosswind-and-robust-design.md §1 describes them) lie below about 40–50 m/s even at standstill,
+/// and 60 m/s is a hurricane (Beaufort 12 begins at 32.7 m/s); beyond it no car is meant to run
+/// and the illustrative coefficient table is far outside its yaw angles.
+pub const MAX_CROSSWIND: f64 = 60.0;
+
+/// Why a crosswind speed `u` (m/s) is not an input, if it is not (`None`: accepted).
+pub fn crosswind_problem(u: f64) -> Option<String> {
+    if !u.is_finite() {
+        return Some(format!(
+            "crosswind speed {u} m/s must be a finite number (negative: a wind from the other side)"
+        ));
+    }
+    if u.abs() > MAX_CROSSWIND {
+        return Some(format!(
+            "crosswind speed {u} m/s is beyond any published characteristic wind: at most \
+             {MAX_CROSSWIND} m/s either way is accepted"
+        ));
+    }
+    None
+}

@@ -14,6 +14,7 @@
 //! domain policy; this is the one crate that sees all three.
 
 pub mod assessment;
+pub mod crosswind;
 pub mod record;
 pub mod solver;
 

@@ -3,6 +3,7 @@
 //! Glue only: which fold is adopted is decided in the dynamics crate
 //! (`nonlinear::critical_speed`); here it is written down.
 
+use hunting_dynamics::Car;
 use hunting_dynamics::linear::RootLocus;
 use hunting_dynamics::nonlinear::{
     AttractorKind as DynAttractorKind, BranchPoint, CheckRun as DynCheckRun, CriticalMethod,
@@ -13,11 +14,12 @@ use hunting_dynamics::{LinearOutcome as DynLinearOutcome, LinearResult, LinearSe
 use hunting_results::linear::BodyShare;
 use hunting_results::{
     AdoptedBranch, Attractor, AttractorKind, BifurcationPoint, BranchOutcome, BranchState,
-    CheckRun, CrossCheckRecord, CycleBranch, DerailmentRecord, DescentRecord, Detail, FailureKind,
-    FoldBoundsRecord, JobFailure, JobOutput, JobResult, KinematicCheck, LinearDetail,
-    LinearOutcome, LinearRecord, MaxRealPart, NonlinearDetail, NonlinearMethod, NonlinearOutcome,
-    NonlinearRecord, SearchBranch, SearchSummary, ShootingCandidateRecord, ShootingOrbit,
-    ShootingSummary,
+    CheckRun, CrossCheckRecord, CycleBranch, DerailmentRecord, DescentRecord, Detail,
+    EquilibriumRecord, FailureKind, FoldBoundsRecord, JobFailure, JobOutput, JobResult,
+    JumpContact, KinematicCheck, LinearDetail, LinearOutcome, LinearRecord, MaxRealPart,
+    NonlinearDetail, NonlinearMethod, NonlinearOutcome, NonlinearRecord, SearchBranch,
+    SearchSummary, ShootingCandidateRecord, ShootingOrbit, ShootingSummary, UNLOADING_LIMIT,
+    WheelsetEquilibrium,
 };
 use serde::Serialize;
 use serde_json::Value;
@@ -79,6 +81,8 @@ pub fn linear_output(r: &LinearResult, s: &LinearSettings) -> Result<JobOutput, 
                 }),
             max_real_part_at_limit: None,
             equivalent_conicity: None,
+            wheel_lift_kmh: None,
+            equilibrium: None,
         },
         DynLinearOutcome::StableToLimit {
             speed_max,
@@ -86,6 +90,12 @@ pub fn linear_output(r: &LinearResult, s: &LinearSettings) -> Result<JobOutput, 
         } => LinearRecord {
             max_real_part_at_limit: Some(*max_real_part),
             ..LinearRecord::stable_to_limit(speed_max / KMH)
+        },
+        DynLinearOutcome::WheelLift { speed, .. } => LinearRecord {
+            critical_speed_kmh: None,
+            outcome: LinearOutcome::WheelLift,
+            wheel_lift_kmh: Some(speed / KMH),
+            ..LinearRecord::stable_to_limit(s.speed_max / KMH)
         },
         DynLinearOutcome::UnstableAtMinimum { speed_min, mode } => {
             return Err(JobFailure::new(
@@ -622,6 +632,88 @@ pub fn cycle_forces_records(
             }
         })
         .collect()
+}
+
+/// The equilibrium of `car` at `speed` (m/s) as the record's [`EquilibriumRecord`]: offsets,
+/// wheel loads and their unloading against the windless centred car's, local conicities, the
+/// wheelsets resting on contact jumps, and how it was found. `None` where it cannot be found
+/// (the record then simply lacks it; the analysis has already said why).
+pub fn equilibrium_record(car: &Car, speed: f64) -> Option<EquilibriumRecord> {
+    use hunting_dynamics::car::state;
+    let (x, info) = car.equilibrium_with_info(speed, None).ok()?;
+    // A wheelset on a contact jump carries Filippov's blend of its two one-sided contact
+    // states (share θ below the jump): its loads and Δr are blended alike.
+    const SIDE: f64 = 1e-9;
+    let side_state = |sign: f64| {
+        let mut s = x.clone();
+        for p in &info.pinned {
+            s[state::wheelset_lateral(p.wheelset)] = p.jump + sign * SIDE;
+        }
+        s
+    };
+    let (below, above) = (side_state(-1.0), side_state(1.0));
+    let (loads_below, loads_above) = (
+        car.wheel_loads(speed, &below).ok()?,
+        car.wheel_loads(speed, &above).ok()?,
+    );
+    let share = |i: usize| {
+        info.pinned
+            .iter()
+            .find(|p| p.wheelset == i)
+            .map_or(1.0, |p| p.share_below)
+    };
+    let loads: [[f64; 2]; 4] = std::array::from_fn(|i| {
+        let t = share(i);
+        [0, 1].map(|s| t * loads_below[i][s] + (1.0 - t) * loads_above[i][s])
+    });
+    let q0 = car.static_wheel_loads(speed).ok()?;
+    let geometry = car.geometry();
+    let wheelsets: Vec<WheelsetEquilibrium> = (0..4)
+        .map(|i| {
+            let y = x[state::wheelset_lateral(i)];
+            let t = share(i);
+            let delta_r = t * geometry.at(below[i]).rolling_radius_difference()
+                + (1.0 - t) * geometry.at(above[i]).rolling_radius_difference();
+            let unloading = [0, 1].map(|s| (q0[i][s] - loads[i][s]) / q0[i][s]);
+            WheelsetEquilibrium {
+                lateral_mm: y * 1e3,
+                yaw_mrad: x[state::wheelset_yaw(i)] * 1e3,
+                loads_kn: [loads[i][0] / 1e3, loads[i][1] / 1e3],
+                unloading,
+                local_conicity: (y.abs() >= 1e-6).then(|| delta_r / (2.0 * y)),
+                on_jump: info
+                    .pinned
+                    .iter()
+                    .find(|p| p.wheelset == i)
+                    .map(|p| JumpContact {
+                        jump_mm: p.jump * 1e3,
+                        share_below: p.share_below,
+                    }),
+            }
+        })
+        .collect();
+    let max_wheel_unloading = wheelsets
+        .iter()
+        .flat_map(|w| w.unloading)
+        .fold(f64::NEG_INFINITY, f64::max);
+    // EN 14067-6: the mean over one running gear's wheels on one side (the windward side of
+    // either wind direction).
+    let max_bogie_unloading = [0usize, 2]
+        .iter()
+        .flat_map(|&b| {
+            [0, 1].map(|s| 0.5 * (wheelsets[b].unloading[s] + wheelsets[b + 1].unloading[s]))
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    Some(EquilibriumRecord {
+        speed_kmh: speed / KMH,
+        method: info.method.as_str().to_owned(),
+        wheelsets,
+        car_body_lateral_mm: x[state::CAR_BODY + state::LATERAL] * 1e3,
+        car_body_roll_mrad: x[state::CAR_BODY + state::ROLL] * 1e3,
+        max_wheel_unloading,
+        max_bogie_unloading,
+        unloading_exceeded: max_bogie_unloading >= UNLOADING_LIMIT,
+    })
 }
 
 #[cfg(test)]

@@ -40,7 +40,9 @@ use serde::Deserialize;
 use serde_json::{Value, json};
 
 use crate::assessment::{AssessedTrackRun, AssessmentPlan, AssessmentSpec, assessment_output};
-use crate::record::{cycle_forces_records, cycle_safety, linear_output, nonlinear_output};
+use crate::record::{
+    cycle_forces_records, cycle_safety, equilibrium_record, linear_output, nonlinear_output,
+};
 
 use hunting_dynamics::units::KMH;
 
@@ -461,7 +463,18 @@ impl DynamicsSolver {
         let (analysis, output) = match job.analysis {
             Analysis::Linear => {
                 let result = linear_critical_speed(model, &self.linear).map_err(solver_failed)?;
-                let output = linear_output(&result, &self.linear)?;
+                let mut output = linear_output(&result, &self.linear)?;
+                if let (Some(crh2), JobResult::Linear(r)) = (car.as_crh2(), &mut output.result) {
+                    let speed = match &result.outcome {
+                        hunting_dynamics::LinearOutcome::Critical { speed, .. } => Some(*speed),
+                        hunting_dynamics::LinearOutcome::StableToLimit { speed_max, .. } => {
+                            Some(*speed_max)
+                        }
+                        hunting_dynamics::LinearOutcome::WheelLift { stable_to, .. } => *stable_to,
+                        hunting_dynamics::LinearOutcome::UnstableAtMinimum { .. } => None,
+                    };
+                    r.equilibrium = speed.and_then(|v| equilibrium_record(crh2, v));
+                }
                 (SolvedAnalysis::Linear(Box::new(result)), output)
             }
             Analysis::Nonlinear => {
@@ -471,6 +484,10 @@ impl DynamicsSolver {
                 let mut output = nonlinear_output(&analysis, linear_kmh, &self.critical.nonlinear)?;
                 // Whether a stable cycle matters is decided by its guiding forces (EN 14363),
                 // not by its amplitude: every cycle found is assessed.
+                if let (Some(crh2), JobResult::Nonlinear(r)) = (car.as_crh2(), &mut output.result) {
+                    let speed = r.critical_speed_kmh.or(linear_kmh).map(|v| v * KMH);
+                    r.equilibrium = speed.and_then(|v| equilibrium_record(crh2, v));
+                }
                 let safety = match (self.cycle_safety, car.as_crh2()) {
                     (true, Some(crh2)) => Some(branch_safety(
                         crh2,

@@ -185,3 +185,63 @@ pub(crate) fn pair_conicity(built: &BuiltCar) -> Option<String> {
         wr.back_to_back * 1e3
     ))
 }
+
+/// The equilibrium lines of a record: where each wheelset sits, its wheel loads and unloading,
+/// the car body, the contact jumps it rests on, and the wheel unloading against EN 14067-6.
+pub(crate) fn write_equilibrium(
+    out: &mut impl Write,
+    eq: &hunting_results::EquilibriumRecord,
+) -> std::io::Result<()> {
+    writeln!(
+        out,
+        "equilibrium at {:.1} km/h ({}): car body {:+.3} mm, roll {:+.3} mrad",
+        eq.speed_kmh,
+        eq.method.replace('_', " "),
+        eq.car_body_lateral_mm,
+        eq.car_body_roll_mrad
+    )?;
+    for (i, w) in eq.wheelsets.iter().enumerate() {
+        let conicity = w
+            .local_conicity
+            .map(|c| format!(", local conicity {c:.4}"))
+            .unwrap_or_default();
+        let jump = w
+            .on_jump
+            .map(|j| {
+                format!(
+                    ", on the contact jump at {:+.4} mm ({:.0}% of the contact below it)",
+                    j.jump_mm,
+                    100.0 * j.share_below
+                )
+            })
+            .unwrap_or_default();
+        writeln!(
+            out,
+            "  wheelset {}: y {:+.4} mm, yaw {:+.4} mrad, Q {:.1} / {:.1} kN (ΔQ/Q0 {:+.3} / {:+.3}){conicity}{jump}",
+            i + 1,
+            w.lateral_mm,
+            w.yaw_mrad,
+            w.loads_kn[0],
+            w.loads_kn[1],
+            w.unloading[0],
+            w.unloading[1],
+        )?;
+    }
+    writeln!(
+        out,
+        "wheel unloading: largest bogie-side mean ΔQ/Q0 {:.3} against the limit {} ({}); largest single wheel {:.3}",
+        eq.max_bogie_unloading,
+        hunting_results::UNLOADING_LIMIT,
+        if eq.unloading_exceeded {
+            "EXCEEDED"
+        } else {
+            "within"
+        },
+        eq.max_wheel_unloading
+    )?;
+    writeln!(
+        out,
+        "  (limit: {})",
+        hunting_results::UNLOADING_LIMIT_SOURCE
+    )
+}

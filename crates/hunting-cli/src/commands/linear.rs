@@ -10,7 +10,7 @@ use hunting_results::{Analysis, Detail, LinearOutcome};
 use crate::charts;
 use crate::cli::CarArgs;
 
-use super::car::{pair_conicity, print_record};
+use super::car::{pair_conicity, print_record, write_equilibrium};
 
 /// `hunting linear`: linear critical speed, hunting mode and root locus of one car.
 pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> {
@@ -64,11 +64,20 @@ pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> 
                 )?;
             }
         }
+        (LinearOutcome::WheelLift, _) => writeln!(
+            out,
+            "no linear critical speed: the crosswind lifts a wheel at {:.1} km/h (stable below; \
+             crosswind safety, not hunting, limits this car)",
+            record.wheel_lift_kmh.unwrap_or(f64::NAN)
+        )?,
         _ => writeln!(
             out,
             "stable up to the top of the search range, {:.0} km/h",
             record.search_limit_kmh.unwrap_or(f64::NAN)
         )?,
+    }
+    if let Some(eq) = &record.equilibrium {
+        write_equilibrium(out, eq)?;
     }
     let dir = args.out_dir()?;
     let (Some(locus), Some(max_re), Some(hunting)) =

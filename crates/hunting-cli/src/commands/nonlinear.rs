@@ -56,6 +56,9 @@ pub fn nonlinear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCod
         Some(v) => writeln!(out, "linear critical speed: {v:.1} km/h")?,
         None => writeln!(out, "linear: stable up to the top of the search range")?,
     }
+    if let Some(eq) = &rec.equilibrium {
+        super::car::write_equilibrium(out, eq)?;
+    }
     match (rec.path_following_kmh, rec.bracket_kmh) {
         (Some(v), Some([lo, hi])) => {
             let caveat = if rec.decided_by_trend == Some(true) {

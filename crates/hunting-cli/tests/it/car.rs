@@ -221,3 +221,65 @@ fn contact_json_gives_the_conicity_the_csv_has() {
         assert_eq!(p["equivalent_conicity"].as_f64().unwrap(), c);
     }
 }
+
+/// A wind from the other side (issue 39): `--crosswind -5` reaches the range check instead of
+/// the argument parser, and by the car's mirror symmetry gives the speed of `--crosswind 5`
+/// with the mirrored equilibrium. Out-of-range winds are refused naming the flag.
+#[test]
+fn a_negative_crosswind_is_the_mirror_image_and_bad_winds_are_refused() {
+    let record = |wind: &str| {
+        let out = hunting(
+            &root(),
+            &[
+                "linear",
+                "--json",
+                "--vehicle",
+                "designs/vehicles/crh2-s1002.json",
+                "--crosswind",
+                wind,
+            ],
+        );
+        assert_eq!(out.code, 0, "{wind}: {}", out.stderr);
+        let record = hunting_results::JobRecord::from_line(out.stdout.trim()).unwrap();
+        record
+            .result
+            .as_ref()
+            .and_then(|r| r.as_linear())
+            .cloned()
+            .unwrap()
+    };
+    let (plus, minus) = (record("5"), record("-5"));
+    let (a, b) = (
+        plus.critical_speed_kmh.unwrap(),
+        minus.critical_speed_kmh.unwrap(),
+    );
+    // The refinement closes its bracket to 0.1 km/h (LinearSettings::tolerance); mirror images
+    // give the same scan, so the two agree far within it.
+    assert!((a - b).abs() < 1e-3, "{a} vs {b}");
+    let (ea, eb) = (plus.equilibrium.unwrap(), minus.equilibrium.unwrap());
+    for (wa, wb) in ea.wheelsets.iter().zip(&eb.wheelsets) {
+        assert!(
+            (wa.lateral_mm + wb.lateral_mm).abs() < 1e-6,
+            "{wa:?} / {wb:?}"
+        );
+        assert!(
+            (wa.loads_kn[0] - wb.loads_kn[1]).abs() < 1e-6,
+            "{wa:?} / {wb:?}"
+        );
+    }
+    assert!((ea.max_bogie_unloading - eb.max_bogie_unloading).abs() < 1e-9);
+    for (wind, expected) in [
+        ("nan", "must be a finite number"),
+        ("inf", "must be a finite number"),
+        ("100", "beyond any published characteristic wind"),
+        ("x", "is not a number"),
+    ] {
+        let out = hunting(&root(), &["linear", "--crosswind", wind]);
+        assert_eq!(out.code, 2, "{wind}: {}", out.stderr);
+        assert!(
+            out.stderr.contains("--crosswind") && out.stderr.contains(expected),
+            "{wind}: {}",
+            out.stderr
+        );
+    }
+}

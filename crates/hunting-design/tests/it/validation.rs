@@ -154,8 +154,17 @@ fn wrong_unit_and_bad_situations() {
     d["situations"][1]["name"] = json!("A");
     assert!(message(&d).contains("duplicate situation `A`"));
     let mut d = small_design();
-    d["situations"][1]["crosswind_ms"] = json!(-1.0);
-    assert!(message(&d).contains("must be finite and not negative"));
+    // A negative crosswind is a wind from the other side (issue 39): accepted; a wind beyond
+    // any characteristic wind is refused with the reason, naming the field.
+    d["situations"][1]["crosswind_ms"] = json!(-5.4);
+    assert!(parse(&d).is_ok());
+    d["situations"][1]["crosswind_ms"] = json!(61.0);
+    let m = message(&d);
+    assert!(
+        m.contains("situations[1].crosswind_ms")
+            && m.contains("beyond any published characteristic wind"),
+        "{m}"
+    );
 }
 
 #[test]

@@ -549,4 +549,8 @@ impl ContactGeometry for ContactTable {
     fn lateral_range(&self) -> Option<(f64, f64)> {
         Some(self.range())
     }
+
+    fn jump_positions(&self) -> Vec<f64> {
+        self.jumps.iter().map(|j| j.lateral_displacement).collect()
+    }
 }

@@ -164,6 +164,14 @@ pub enum LinearOutcome {
     StableToLimit { speed_max: f64, max_real_part: f64 },
     /// Already unstable at the lowest speed.
     UnstableAtMinimum { speed_min: f64, mode: ModeShape },
+    /// The steady loads lift a wheel at `speed` (m/s) before any crossing: no equilibrium in
+    /// contact there, so no critical speed (the equilibrium is stable at every scanned speed
+    /// below, up to `stable_to`, m/s). Crosswind safety, not hunting, limits the car.
+    WheelLift {
+        speed: f64,
+        stable_to: Option<f64>,
+        message: String,
+    },
 }
 
 impl LinearOutcome {
@@ -200,6 +208,10 @@ pub struct LinearStats {
     pub scan_stopped_at: Option<f64>,
     /// Why it stopped.
     pub scan_stop_reason: Option<String>,
+    /// Scan and refinement points whose equilibrium had a wheelset on a contact jump, where
+    /// the less stable of the two one-sided linearisations was taken.
+    #[serde(default)]
+    pub one_sided_points: usize,
 }
 
 /// Everything the linear analysis produces.
@@ -225,11 +237,46 @@ fn analyse<M: StabilityModel + ?Sized>(
 ) -> Result<Point, DynamicsError> {
     let (equilibrium, it) = model.equilibrium_near(speed, guess)?;
     stats.newton_iterations += it;
-    let jac = model.jacobian(speed, &equilibrium)?;
+    let states = model.linearisation_states(&equilibrium);
+    if states.len() > 1 {
+        stats.one_sided_points += 1;
+    }
+    let mut values: Option<Vec<Eigenvalue>> = None;
+    for state in &states {
+        let jac = model.jacobian(speed, state)?;
+        let v = eigenvalues(&jac, speed)?;
+        if values
+            .as_ref()
+            .is_none_or(|best| max_real_part(&v) > max_real_part(best))
+        {
+            values = Some(v);
+        }
+    }
     Ok(Point {
-        values: eigenvalues(&jac, speed)?,
+        values: values.unwrap_or_default(),
         equilibrium,
     })
+}
+
+/// Of the model's linearisation states at the equilibrium `x`
+/// ([`StabilityModel::linearisation_states`]), the less stable one.
+fn less_stable_state<M: StabilityModel + ?Sized>(
+    model: &M,
+    speed: f64,
+    x: &[f64],
+) -> Result<Vec<f64>, DynamicsError> {
+    let mut states = model.linearisation_states(x);
+    if states.len() == 1 {
+        return Ok(states.remove(0));
+    }
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    for state in states {
+        let m = max_real_part(&eigenvalues(&model.jacobian(speed, &state)?, speed)?);
+        if best.as_ref().is_none_or(|(b, _)| m > *b) {
+            best = Some((m, state));
+        }
+    }
+    Ok(best.map(|(_, s)| s).unwrap_or_else(|| x.to_vec()))
 }
 
 fn dominant_mode<M: StabilityModel + ?Sized>(
@@ -237,7 +284,7 @@ fn dominant_mode<M: StabilityModel + ?Sized>(
     speed: f64,
     x: &[f64],
 ) -> Result<ModeShape, DynamicsError> {
-    let jac = model.jacobian(speed, x)?;
+    let jac = model.jacobian(speed, &less_stable_state(model, speed, x)?)?;
     let (values, vectors) = eigen(&jac, speed)?;
     // The eigenvalue of largest real part, the one with im ≥ 0 of a pair.
     let k = (0..values.len())
@@ -267,7 +314,7 @@ fn crossing_mode<M: StabilityModel + ?Sized>(
     else {
         return dominant_mode(model, speed, x);
     };
-    let jac = model.jacobian(speed, x)?;
+    let jac = model.jacobian(speed, &less_stable_state(model, speed, x)?)?;
     let (values, vectors) = eigen(&jac, speed)?;
     let k = (0..values.len())
         .filter(|&k| values[k].im >= 0.0)
@@ -321,6 +368,7 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
     let mut crossing: Option<usize> = None;
     let mut equilibria = Vec::new();
     let mut v = settings.speed_min;
+    let mut lifted: Option<(f64, String)> = None;
     loop {
         let point = match analyse(model, v, last_eq.as_deref(), &mut stats) {
             Ok(point) => point,
@@ -330,6 +378,12 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
             Err(err) if crossing.is_some() => {
                 stats.scan_stopped_at = Some(v);
                 stats.scan_stop_reason = Some(err.to_string());
+                break;
+            }
+            Err(err @ DynamicsError::WheelLift { .. }) => {
+                stats.scan_stopped_at = Some(v);
+                stats.scan_stop_reason = Some(err.to_string());
+                lifted = Some((v, err.to_string()));
                 break;
             }
             Err(err) => return Err(err),
@@ -365,6 +419,33 @@ pub fn linear_critical_speed<M: StabilityModel + ?Sized>(
         v = (v + step).min(settings.speed_max);
     }
 
+    if let Some((speed, message)) = lifted {
+        // The scan ends at the lift (before any crossing): no root locus past it.
+        let stable_to = locus.speeds.last().copied();
+        let mut tracked = Vec::new();
+        for vals in &locus.eigenvalues {
+            tracked.push(
+                vals.iter()
+                    .copied()
+                    .max_by(|a, b| a.re.total_cmp(&b.re))
+                    .unwrap_or(Eigenvalue {
+                        re: f64::NAN,
+                        im: f64::NAN,
+                    }),
+            );
+        }
+        locus.tracked = tracked;
+        return Ok(LinearResult {
+            outcome: LinearOutcome::WheelLift {
+                speed,
+                stable_to,
+                message,
+            },
+            root_locus: locus,
+            max_real_part: max_re,
+            stats,
+        });
+    }
     let outcome = match crossing {
         Some(0) => LinearOutcome::UnstableAtMinimum {
             speed_min: locus.speeds[0],

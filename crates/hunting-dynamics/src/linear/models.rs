@@ -56,6 +56,9 @@ impl StabilityModel for Car {
             ratio: f64::NAN,
         })
     }
+    fn linearisation_states(&self, x: &[f64]) -> Vec<Vec<f64>> {
+        self.one_sided_states(x)
+    }
     fn jacobian(&self, speed: f64, x: &[f64]) -> Result<DMatrix<f64>, DynamicsError> {
         Car::jacobian(self, speed, x)
     }

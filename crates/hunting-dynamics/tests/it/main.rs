@@ -9,6 +9,7 @@ mod conicity;
 mod contact_grid;
 mod cooperrider;
 mod creepage;
+mod crosswind_grid;
 mod default_car;
 mod equivalence;
 mod flange;

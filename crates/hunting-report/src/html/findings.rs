@@ -51,6 +51,81 @@ pub(super) fn section(
             {
                 (confirmation_table(results, findings))
             }
+            (equilibrium_table(results))
+        }
+    }
+}
+
+/// Where the wind puts the car, per situation with a crosswind: from each job's recorded
+/// equilibrium (at the speed its analysis linearised or adopted), the largest wheelset and
+/// car-body offsets, the largest bogie unloading ΔQ/Q0 against EN 14067-6's 0.9 (from memory),
+/// the jobs with a wheelset on a contact jump, and the wheel lifts.
+fn equilibrium_table(results: &Results) -> Markup {
+    struct Row {
+        jobs: usize,
+        wheelset_mm: f64,
+        body_mm: f64,
+        unloading: f64,
+        on_jump: usize,
+        lifts: usize,
+    }
+    let rows: Vec<(String, Row)> = results
+        .design
+        .situations
+        .iter()
+        .filter(|s| s.crosswind_ms.is_some())
+        .map(|s| {
+            let mut row = Row {
+                jobs: 0,
+                wheelset_mm: 0.0,
+                body_mm: 0.0,
+                unloading: f64::NEG_INFINITY,
+                on_jump: 0,
+                lifts: 0,
+            };
+            for ((_, name, _), rec) in &results.jobs {
+                if *name != s.name {
+                    continue;
+                }
+                let Some(result) = &rec.result else { continue };
+                let (eq, lift) = match (result.as_linear(), result.as_nonlinear()) {
+                    (Some(l), _) => (l.equilibrium.as_ref(), l.wheel_lift_kmh.is_some()),
+                    (_, Some(n)) => (n.equilibrium.as_ref(), false),
+                    _ => (None, false),
+                };
+                row.lifts += usize::from(lift);
+                let Some(eq) = eq else { continue };
+                row.jobs += 1;
+                for w in &eq.wheelsets {
+                    row.wheelset_mm = row.wheelset_mm.max(w.lateral_mm.abs());
+                }
+                row.body_mm = row.body_mm.max(eq.car_body_lateral_mm.abs());
+                row.unloading = row.unloading.max(eq.max_bogie_unloading);
+                row.on_jump += usize::from(eq.wheelsets.iter().any(|w| w.on_jump.is_some()));
+            }
+            (s.label.clone(), row)
+        })
+        .filter(|(_, r)| r.jobs > 0 || r.lifts > 0)
+        .collect();
+    html! {
+        @if !rows.is_empty() {
+            table #equilibrium {
+                caption { "Where the wind puts the car: the equilibrium of each job at its analysis speed (largest over the situation's jobs)" }
+                tr {
+                    th.l { "situation" } th { "jobs" } th { "wheelset offset, mm" }
+                    th { "car body offset, mm" } th { "bogie ΔQ/Q0 (limit " (hunting_results::UNLOADING_LIMIT) ", from memory)" }
+                    th { "on a contact jump" } th { "wheel lift" }
+                }
+                @for (label, r) in &rows {
+                    tr {
+                        td.l { (label) } td { (r.jobs) }
+                        td { (format!("{:.3}", r.wheelset_mm)) }
+                        td { (format!("{:.1}", r.body_mm)) }
+                        td { @if r.jobs > 0 { (format!("{:.3}", r.unloading)) } @else { "–" } }
+                        td { (r.on_jump) } td { (r.lifts) }
+                    }
+                }
+            }
         }
     }
 }

@@ -1,0 +1,113 @@
+//! The equilibrium under wind on any wheel/rail pair (issue 39): over LMA and S1002 on 60E1 at
+//! 1:20, 1:40 and 1:80 × gauges 1430, 1435 and 1440 mm × crosswinds 0, 5.4, 10.7 and 15 m/s,
+//! the linear analysis never fails for want of an equilibrium (a wheel lift is an outcome, not
+//! a failure), and each equilibrium is the mirror image of the one under the mirrored wind: the
+//! car and the contact table are mirror-symmetric (the table reads y < 0 as the mirror of −y),
+//! so the solver must find the same equilibrium either way, contact jumps included.
+
+use hunting_dynamics::car::state;
+use hunting_dynamics::{
+    Aerodynamics, Car, DynamicsError, LinearOutcome, LinearSettings, VehicleParams,
+    linear_critical_speed,
+};
+use rayon::prelude::*;
+
+/// How far an equilibrium may lie from the mirror image of the mirrored wind's, in any
+/// position (m, rad) or node (m). Newton stops at a residual of 1e-8 m/s² (`NewtonSettings`);
+/// the softest static stiffness per unit mass the wheelsets see (gravitational, ≈ 1e3 N/m per
+/// kg on a near-cylindrical tread) turns that into ≈ 1e-11 m; the car body's roll on its air
+/// springs (≈ 10 s⁻² per rad) into ≈ 1e-9 rad. Measured: below 2e-10 over the grid. 1e-8 is
+/// that bound with a margin of ten.
+const MIRROR: f64 = 1e-8;
+
+fn car(wheel: &str, inclination: f64, gauge: f64, wind: Option<f64>) -> Car {
+    let mut p = VehicleParams::crh2_default();
+    p.wheel_rail.wheel_profile = wheel.to_owned();
+    // The S1002 wheelset's flange-back spacing (designs/vehicles/crh2-s1002.json).
+    if wheel == "S1002" {
+        p.wheel_rail.back_to_back = 1.360;
+    }
+    p.wheel_rail.rail_inclination = inclination;
+    p.wheel_rail.track_gauge = gauge;
+    let aero = wind.map_or(Aerodynamics::None, Aerodynamics::crosswind);
+    Car::new(&p, aero).unwrap_or_else(|e| panic!("{wheel} 1/{inclination} {gauge}: {e}"))
+}
+
+#[test]
+fn every_pair_has_an_equilibrium_under_wind_and_its_mirror_image() {
+    let mut cases = Vec::new();
+    for wheel in ["LMA", "S1002"] {
+        for ratio in [20.0f64, 40.0, 80.0] {
+            for gauge in [1.430, 1.435, 1.440] {
+                cases.push((wheel, (1.0 / ratio).atan(), gauge, ratio));
+            }
+        }
+    }
+    let failures: Vec<String> = cases
+        .par_iter()
+        .flat_map_iter(|&(wheel, inclination, gauge, ratio)| {
+            let what = format!("{wheel} on 60E1 1:{ratio:.0}, gauge {:.0} mm", gauge * 1e3);
+            let base = car(wheel, inclination, gauge, None);
+            let mut problems = Vec::new();
+            for wind in [0.0, 5.4, 10.7, 15.0] {
+                let plus = base.with_aerodynamics(Aerodynamics::crosswind(wind));
+                let minus = base.with_aerodynamics(Aerodynamics::crosswind(-wind));
+                // The linear analysis, as a job runs it.
+                let result = linear_critical_speed(&plus, &LinearSettings::default());
+                let top = match &result {
+                    Ok(r) => match &r.outcome {
+                        LinearOutcome::Critical { speed, .. } => *speed,
+                        LinearOutcome::StableToLimit { speed_max, .. } => *speed_max,
+                        LinearOutcome::WheelLift { stable_to, .. } => stable_to.unwrap_or(0.0),
+                        LinearOutcome::UnstableAtMinimum { .. } => 50.0 / 3.6,
+                    },
+                    Err(e) => {
+                        problems.push(format!("{what}, wind {wind} m/s: linear analysis: {e}"));
+                        continue;
+                    }
+                };
+                // The equilibria either way at five speeds up to the linearisation speed.
+                for k in 1..=5 {
+                    let v = top * f64::from(k) / 5.0;
+                    if v <= 0.0 {
+                        continue;
+                    }
+                    let (a, b) = match (plus.equilibrium(v), minus.equilibrium(v)) {
+                        (Ok(a), Ok(b)) => (a, b),
+                        (Err(DynamicsError::WheelLift { .. }), Err(DynamicsError::WheelLift { .. })) => continue,
+                        (a, b) => {
+                            problems.push(format!(
+                                "{what}, wind ±{wind} m/s at {:.1} km/h: {:?} / {:?}",
+                                v * 3.6,
+                                a.err().map(|e| e.to_string()),
+                                b.err().map(|e| e.to_string())
+                            ));
+                            continue;
+                        }
+                    };
+                    let mirrored = state::mirror(&b);
+                    let gap = a
+                        .iter()
+                        .zip(&mirrored)
+                        .map(|(p, q)| (p - q).abs())
+                        .fold(0.0f64, f64::max);
+                    if gap.is_nan() || gap > MIRROR {
+                        problems.push(format!(
+                            "{what}, wind ±{wind} m/s at {:.1} km/h: the equilibria are {gap:.2e} \
+                             from mirror images",
+                            v * 3.6
+                        ));
+                    }
+                    if wind == 0.0 && a.iter().any(|p| p.abs() > MIRROR) {
+                        problems.push(format!(
+                            "{what}: the windless equilibrium is not the centred state at {:.1} km/h",
+                            v * 3.6
+                        ));
+                    }
+                }
+            }
+            problems
+        })
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
