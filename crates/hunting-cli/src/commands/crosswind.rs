@@ -78,6 +78,14 @@ pub fn crosswind(out: &mut impl Write, args: &CrosswindArgs) -> anyhow::Result<E
         &["speed_kmh", "wind_ms"],
         &[&speeds, &winds],
     )?;
+    if speeds.is_empty() {
+        writeln!(
+            out,
+            "wrote characteristic_wind.csv (no curve to draw: the limit is not reached below \
+             {MAX_CROSSWIND} m/s at any speed asked)"
+        )?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let chart = charts::write(
         dir,
         "characteristic_wind",

@@ -52,6 +52,12 @@ const SIDE_OFFSET: f64 = 1e-9;
 /// (≥ 0.45 mm on the shipped pairs).
 const PIN_WINDOW: f64 = 2e-4;
 
+/// A pinned wheelset's share this far outside [0, 1] is a smooth root within the Jacobian's
+/// step of the jump (module docs, stage 2): an estimate (a share is a fraction of the jump in
+/// the contact forces, so 5 % of it is a residual far below the static loads; with it the six
+/// S1002 L49 cases whose Newton stalled at residuals of 3e-8–8e-4 all solve).
+const NEAR_SHARE: f64 = 0.05;
+
 /// Within this distance of a jump the central-difference Jacobian (step 1e-7·(1 + |y|) m,
 /// [`crate::numerics::finite_difference_jacobian`]) would straddle it: the linear analysis
 /// then linearises on each side ([`Car::one_sided_states`]), m.
@@ -192,6 +198,7 @@ impl Car {
             return Err(err);
         }
         let mut base = start.to_vec();
+        let mut near: Option<(Vec<f64>, Vec<PinnedWheelset>)> = None;
         for _round in 0..6 {
             let mut v = base.clone();
             for &(i, _) in &pins {
@@ -202,7 +209,7 @@ impl Car {
             });
             let it = match solved {
                 Ok(it) => it,
-                Err(_) => return Err(err),
+                Err(_) => return near.ok_or(err),
             };
             *iterations += it;
             // Release every wheelset whose share leaves [0, 1]: it rests off the jump, on
@@ -213,6 +220,29 @@ impl Car {
                 .copied()
                 .filter(|&(i, _)| !(-tol..=1.0 + tol).contains(&v[i]))
                 .collect();
+            // A share just outside [0, 1] puts the smooth root within the Jacobian's step of
+            // the jump, where Newton's forward differences straddle it and stall; the pinned
+            // state with the share clamped is kept as the answer should the release fail (its
+            // residual is the overshoot times the jump in the force, its offset within
+            // 10·NEAR_JUMP of the smooth root's).
+            if released
+                .iter()
+                .all(|&(i, _)| v[i] > -NEAR_SHARE && v[i] < 1.0 + NEAR_SHARE)
+            {
+                let mut w = v.clone();
+                let pinned = pins
+                    .iter()
+                    .map(|&(i, jump)| PinnedWheelset {
+                        wheelset: i,
+                        jump,
+                        share_below: v[i].clamp(0.0, 1.0),
+                    })
+                    .collect();
+                for &(i, jump) in &pins {
+                    w[i] = jump;
+                }
+                near = Some((w, pinned));
+            }
             if released.is_empty() {
                 let pinned = pins
                     .iter()
@@ -248,11 +278,11 @@ impl Car {
                         *iterations += it;
                         Ok((w, Vec::new()))
                     }
-                    Err(_) => Err(err),
+                    Err(_) => near.ok_or(err),
                 };
             }
         }
-        Err(err)
+        near.ok_or(err)
     }
 
     /// Stage 3: from the windless centred state (an exact equilibrium) to the full load.
