@@ -261,7 +261,13 @@ pub struct CarArgs {
 #[derive(Debug, clap::Args)]
 pub struct CrosswindArgs {
     /// Running speeds, km/h, comma-separated (e.g. 200,250,300,350).
-    #[arg(long, value_name = "KM/H,...", value_delimiter = ',', required = true)]
+    #[arg(
+        long,
+        value_name = "KM/H,...",
+        value_delimiter = ',',
+        required = true,
+        allow_hyphen_values = true
+    )]
     pub speed_kmh: Vec<f64>,
     /// A vehicle file (JSON) instead of the built-in CRH2-type car.
     #[arg(long, value_name = "FILE")]

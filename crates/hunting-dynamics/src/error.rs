@@ -223,6 +223,24 @@ pub enum DynamicsError {
         loads: Vec<f64>,
     },
 
+    /// No equilibrium under the steady loads: every stage of `car::equilibrium` failed.
+    #[error(
+        "no equilibrium at {:.1} km/h: the continuation in the aerodynamic load reached {:.1} % \
+         of it (wheel loads there, left/right from the leading wheelset: {} kN) and Newton, the \
+         non-smooth Newton and the settling in time failed beyond it (residual {residual:.3e}; \
+         {cause})",
+        speed * 3.6,
+        load_fraction * 100.0,
+        loads.iter().map(|q| format!("{:.1}", q / 1e3)).collect::<Vec<_>>().join(", ")
+    )]
+    NoEquilibrium {
+        speed: f64,
+        load_fraction: f64,
+        residual: f64,
+        loads: Vec<f64>,
+        cause: String,
+    },
+
     /// A state component left the domain in which the model is valid.
     #[error("state component {index} = {value} is outside the model's domain (|x| <= {limit})")]
     StateOutOfDomain {

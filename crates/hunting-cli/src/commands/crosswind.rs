@@ -7,7 +7,7 @@ use std::process::ExitCode;
 use anyhow::{Context, bail};
 use hunting_dynamics::units::KMH;
 use hunting_results::{MAX_CROSSWIND, UNLOADING_LIMIT, UNLOADING_LIMIT_SOURCE};
-use hunting_study::crosswind::{WIND_RESOLUTION, characteristic_wind};
+use hunting_study::crosswind::{WIND_RESOLUTION, characteristic_wind, unloading_at};
 
 use crate::charts;
 use crate::cli::{CarArgs, CrosswindArgs};
@@ -78,11 +78,38 @@ pub fn crosswind(out: &mut impl Write, args: &CrosswindArgs) -> anyhow::Result<E
         &["speed_kmh", "wind_ms"],
         &[&speeds, &winds],
     )?;
+    // The unloading against the crosswind at each running speed, with the limit: the picture
+    // that shows how far from the limit the car is even where the curve is not reached.
+    let winds_grid: Vec<f64> = (0..=24).map(|k| 2.5 * f64::from(k)).collect();
+    let mut series = Vec::new();
+    for &v_kmh in &args.speed_kmh {
+        let unloading = winds_grid
+            .iter()
+            .map(|&w| unloading_at(car, v_kmh * KMH, w))
+            .collect::<Result<Vec<f64>, _>>()
+            .with_context(|| format!("the wheel unloading at {v_kmh} km/h"))?;
+        series.push(charts::line(
+            &format!("{v_kmh} km/h"),
+            &winds_grid,
+            &unloading,
+        ));
+    }
+    let limit = vec![UNLOADING_LIMIT; winds_grid.len()];
+    series.push(charts::line("limit 0.9 (from memory)", &winds_grid, &limit));
+    let unloading_chart = charts::write(
+        dir,
+        "wheel_unloading",
+        "Bogie wheel unloading ΔQ/Q0 against the crosswind (ILLUSTRATIVE coefficients)",
+        "crosswind / (m/s)",
+        "largest bogie-side mean ΔQ/Q0 / -",
+        series,
+        Vec::new(),
+    )?;
     if speeds.is_empty() {
         writeln!(
             out,
-            "wrote characteristic_wind.csv (no curve to draw: the limit is not reached below \
-             {MAX_CROSSWIND} m/s at any speed asked)"
+            "wrote {unloading_chart}, characteristic_wind.csv (no characteristic wind to draw: the \
+             limit is not reached below {MAX_CROSSWIND} m/s at any speed asked)"
         )?;
         return Ok(ExitCode::SUCCESS);
     }
@@ -95,6 +122,9 @@ pub fn crosswind(out: &mut impl Write, args: &CrosswindArgs) -> anyhow::Result<E
         vec![charts::line("characteristic wind", &speeds, &winds)],
         Vec::new(),
     )?;
-    writeln!(out, "wrote {chart}, characteristic_wind.csv")?;
+    writeln!(
+        out,
+        "wrote {chart}, {unloading_chart}, characteristic_wind.csv"
+    )?;
     Ok(ExitCode::SUCCESS)
 }

@@ -66,9 +66,13 @@ pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> 
         }
         (LinearOutcome::WheelLift, _) => writeln!(
             out,
-            "no linear critical speed: the crosswind lifts a wheel at {:.1} km/h (stable below; \
-             crosswind safety, not hunting, limits this car)",
-            record.wheel_lift_kmh.unwrap_or(f64::NAN)
+            "no linear critical speed: the crosswind lifts a wheel at {:.1} km/h{} (crosswind \
+             safety, not hunting, limits this car)",
+            record.wheel_lift_kmh.unwrap_or(f64::NAN),
+            match detail.root_locus.as_ref().and_then(|l| l.speeds_kmh.last()) {
+                Some(v) => format!("; the equilibrium is stable up to {v:.1} km/h"),
+                None => ", the lowest speed searched".to_owned(),
+            }
         )?,
         _ => writeln!(
             out,
@@ -86,6 +90,13 @@ pub fn linear(out: &mut impl Write, args: &CarArgs) -> anyhow::Result<ExitCode> 
         bail!("the linear job's detail lacks its root locus");
     };
     let v = &locus.speeds_kmh;
+    if v.is_empty() {
+        writeln!(
+            out,
+            "no root locus to draw: no speed searched has an equilibrium in contact"
+        )?;
+        return Ok(ExitCode::SUCCESS);
+    }
     let re: Vec<f64> = hunting.iter().map(|e| e[0]).collect();
     let im: Vec<f64> = hunting.iter().map(|e| e[1]).collect();
     charts::write_csv(

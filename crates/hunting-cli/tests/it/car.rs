@@ -283,3 +283,71 @@ fn a_negative_crosswind_is_the_mirror_image_and_bad_winds_are_refused() {
         );
     }
 }
+
+/// A wind that lifts a wheel is an outcome of its own (issue 39), with the speed where it
+/// happens: not a critical speed and not a solver failure. The default car's reference area
+/// raised to 150 m² (fifteen times the EN 14067 reference of 10 m²) in a 40 m/s wind unloads a
+/// windward wheel completely at the lowest speed searched (the wheel-load balance: the roll
+/// moment q·A·L·C_M exceeds the restoring moment of the car's weight on the half gauge).
+#[test]
+fn a_wind_that_lifts_a_wheel_is_the_wheel_lift_outcome() {
+    let out = hunting(
+        &root(),
+        &[
+            "linear",
+            "--json",
+            "--set",
+            "aero.reference_area=150",
+            "--crosswind",
+            "40",
+        ],
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let record = hunting_results::JobRecord::from_line(out.stdout.trim()).unwrap();
+    let linear = record
+        .result
+        .as_ref()
+        .and_then(|r| r.as_linear())
+        .cloned()
+        .unwrap();
+    assert_eq!(linear.outcome, hunting_results::LinearOutcome::WheelLift);
+    assert_eq!(linear.critical_speed_kmh, None);
+    assert!(linear.wheel_lift_kmh.is_some_and(|v| v > 0.0), "{linear:?}");
+    // The default wind of the seed leaves every wheel in contact.
+    let out = hunting(&root(), &["linear", "--json", "--crosswind", "10.7"]);
+    let record = hunting_results::JobRecord::from_line(out.stdout.trim()).unwrap();
+    let linear = record.result.as_ref().and_then(|r| r.as_linear()).unwrap();
+    let eq = linear
+        .equilibrium
+        .as_ref()
+        .expect("the equilibrium in the record");
+    assert!(
+        eq.max_bogie_unloading > 0.0 && eq.max_bogie_unloading < 0.9,
+        "{eq:?}"
+    );
+}
+
+/// `hunting crosswind` draws the wheel unloading against the wind per running speed, and the
+/// unloading grows with the wind at every speed (the side force and roll moment grow with the
+/// relative wind, seed Eq. (10)); a bad speed is refused naming the flag.
+#[test]
+fn crosswind_draws_the_unloading_and_refuses_bad_speeds() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let out = hunting(
+        &root(),
+        &["crosswind", "--speed-kmh", "200,350", "--out", d],
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    for f in [
+        "wheel_unloading.png",
+        "wheel_unloading.svg",
+        "characteristic_wind.csv",
+    ] {
+        assert!(dir.path().join(f).exists(), "{f}: {}", out.stdout);
+    }
+    assert!(out.stdout.contains("ILLUSTRATIVE"), "{}", out.stdout);
+    let out = hunting(&root(), &["crosswind", "--speed-kmh", "-5"]);
+    assert_ne!(out.code, 0);
+    assert!(out.stderr.contains("--speed-kmh"), "{}", out.stderr);
+}

@@ -58,6 +58,12 @@ const PIN_WINDOW: f64 = 2e-4;
 /// S1002 L49 cases whose Newton stalled at residuals of 3e-8–8e-4 all solve).
 const NEAR_SHARE: f64 = 0.05;
 
+/// A wheel whose load has fallen below this share of its static load at the last equilibrium
+/// the load continuation reached is being lifted: an estimate (the continuation's last step is
+/// at most 1/256 of the load; a wheel that carries under 5 % of Q0 there loses contact within
+/// it for any car whose unloading grows smoothly with the load).
+const NEAR_LIFT: f64 = 0.05;
+
 /// Within this distance of a jump the central-difference Jacobian (step 1e-7·(1 + |y|) m,
 /// [`crate::numerics::finite_difference_jacobian`]) would straddle it: the linear analysis
 /// then linearises on each side ([`Car::one_sided_states`]), m.
@@ -110,6 +116,9 @@ pub struct EquilibriumInfo {
     pub pinned: Vec<PinnedWheelset>,
 }
 
+/// A solution of the static equations: its unknowns and the wheelsets pinned on jumps.
+type Solved = (Vec<f64>, Vec<PinnedWheelset>);
+
 /// Unknowns of the static equations: the 23 positions and the 6 nodes.
 const UNKNOWNS: usize = state::POSITIONS + state::NODES;
 
@@ -135,16 +144,20 @@ impl Car {
             }
             Err(err) => err,
         };
-        if !matches!(self.aero, Aerodynamics::None)
-            && let Some((u, pinned)) = self.by_load_continuation(speed, &mut iterations)
-        {
-            return self.finish(
-                speed,
-                u,
-                EquilibriumMethod::LoadContinuation,
-                iterations,
-                pinned,
-            );
+        let mut reached: Option<(f64, Vec<f64>)> = None;
+        if !matches!(self.aero, Aerodynamics::None) {
+            match self.by_load_continuation(speed, &mut iterations) {
+                Ok((u, pinned)) => {
+                    return self.finish(
+                        speed,
+                        u,
+                        EquilibriumMethod::LoadContinuation,
+                        iterations,
+                        pinned,
+                    );
+                }
+                Err(last) => reached = Some(last),
+            }
         }
         if let Some((u, pinned)) = self.by_pseudo_transient(speed, &start, &mut iterations) {
             return self.finish(
@@ -154,6 +167,45 @@ impl Car {
                 iterations,
                 pinned,
             );
+        }
+        // What remains: say how far the load got and what the wheels carried there. A wheel
+        // nearly unloaded at the last equilibrium reached is the wind lifting it (the
+        // equilibrium in contact ends there).
+        if let Some((load, u)) = reached {
+            let x = full_state(&u);
+            let scaled = Car {
+                aero_scale: load,
+                ..self.clone()
+            };
+            if let (Ok(loads), Ok(q0)) = (
+                scaled.wheel_loads(speed, &x),
+                self.static_wheel_loads(speed),
+            ) {
+                let flat: Vec<f64> = loads.iter().flatten().copied().collect();
+                let (w, s, ratio) = (0..8)
+                    .map(|k| (k / 2, k % 2, loads[k / 2][k % 2] / q0[k / 2][k % 2]))
+                    .min_by(|a, b| a.2.total_cmp(&b.2))
+                    .unwrap_or((0, 0, 1.0));
+                if ratio < NEAR_LIFT {
+                    return Err(DynamicsError::WheelLift {
+                        speed,
+                        wheelset: w + 1,
+                        side: if s == 0 { "left" } else { "right" },
+                        loads: flat,
+                    });
+                }
+                let residual = match &first {
+                    DynamicsError::NewtonDiverged { residual, .. } => *residual,
+                    _ => f64::NAN,
+                };
+                return Err(DynamicsError::NoEquilibrium {
+                    speed,
+                    load_fraction: load,
+                    residual,
+                    loads: flat,
+                    cause: first.to_string(),
+                });
+            }
         }
         Err(first)
     }
@@ -286,11 +338,12 @@ impl Car {
     }
 
     /// Stage 3: from the windless centred state (an exact equilibrium) to the full load.
+    /// On failure, the load fraction reached and its equilibrium's unknowns.
     fn by_load_continuation(
         &self,
         speed: f64,
         iterations: &mut usize,
-    ) -> Option<(Vec<f64>, Vec<PinnedWheelset>)> {
+    ) -> Result<Solved, (f64, Vec<f64>)> {
         let mut u = vec![0.0; UNKNOWNS];
         let mut pinned = Vec::new();
         let (mut load, mut step) = (0.0f64, 0.25f64);
@@ -308,12 +361,12 @@ impl Car {
                 Err(_) => {
                     step *= 0.5;
                     if step < 1.0 / 256.0 {
-                        return None;
+                        return Err((load, u));
                     }
                 }
             }
         }
-        Some((u, pinned))
+        Ok((u, pinned))
     }
 
     /// Stage 4: backward-Euler steps of the whole damped car from `start` (positions and nodes,
