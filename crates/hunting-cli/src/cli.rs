@@ -212,16 +212,21 @@ pub struct ContactArgs {
     #[arg(long, default_value = "60e1")]
     pub rail: String,
     /// Rail inclination 1:N.
-    #[arg(long, value_name = "N", default_value_t = 40.0)]
+    #[arg(
+        long,
+        value_name = "N",
+        default_value_t = 40.0,
+        allow_hyphen_values = true
+    )]
     pub inclination: f64,
     /// Track gauge, mm (measured 14 mm below the top of rail).
-    #[arg(long, default_value_t = 1435.0)]
+    #[arg(long, default_value_t = 1435.0, allow_hyphen_values = true)]
     pub gauge_mm: f64,
     /// Flange-back spacing, mm (1353 CRH, 1360 European). Default: 1353 for LMA, 1360 otherwise.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub flange_back_mm: Option<f64>,
     /// Nominal rolling radius, mm. Default: 430 for LMA, 460 otherwise.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub radius_mm: Option<f64>,
     /// Output folder for the CSV files and charts.
     #[arg(long, default_value = "reports/contact")]
@@ -286,16 +291,16 @@ pub struct SimulateArgs {
     #[command(flatten)]
     pub car: CarArgs,
     /// Running speed, km/h.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub speed_kmh: f64,
     /// Initial lateral displacement of every wheelset from the equilibrium, mm.
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
     pub disturbance_mm: f64,
     /// Simulated time, s.
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, allow_hyphen_values = true)]
     pub duration_s: f64,
     /// Output interval, s.
-    #[arg(long, default_value_t = 0.005)]
+    #[arg(long, default_value_t = 0.005, allow_hyphen_values = true)]
     pub output_interval_s: f64,
     /// Run over irregular track instead: a spectrum (german-low, german-high,
     /// chinese-high-speed) or a measured file, as `hunting assess --track`. The car starts
@@ -305,7 +310,12 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "SPECTRUM|FILE")]
     pub track: Option<String>,
     /// With `--track` a spectrum: the realisation's length, km.
-    #[arg(long, default_value_t = 5.0, requires = "track")]
+    #[arg(
+        long,
+        default_value_t = 5.0,
+        requires = "track",
+        allow_hyphen_values = true
+    )]
     pub length_km: f64,
     /// With `--track` a spectrum: the seed of its random phases.
     #[arg(long, default_value_t = 1, requires = "track")]
@@ -341,7 +351,7 @@ pub struct TrackSource {
     #[arg(long, value_name = "SPECTRUM|FILE")]
     pub track: String,
     /// Length of a realisation, km.
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, default_value_t = 5.0, allow_hyphen_values = true)]
     pub length_km: f64,
     /// Seed of the random phases.
     #[arg(long, default_value_t = 1)]
@@ -369,7 +379,13 @@ pub struct AssessArgs {
     #[command(flatten)]
     pub source: TrackSource,
     /// Running speeds, km/h (comma-separated, e.g. 300,330,350,385).
-    #[arg(long, value_name = "V[,V…]", value_delimiter = ',', required = true)]
+    #[arg(
+        long,
+        value_name = "V[,V…]",
+        value_delimiter = ',',
+        required = true,
+        allow_hyphen_values = true
+    )]
     pub speed_kmh: Vec<f64>,
     /// The instability frequency f0, Hz (default: the peak of the run's own ΣY spectrum).
     #[arg(long, value_name = "HZ")]

@@ -258,6 +258,13 @@ pub enum DesignError {
         planned: String,
         found: String,
     },
+    /// Another process holds the results directory's lock (`lock.rs`).
+    #[error(
+        "{} is in use by {holder}: one writer per results directory; wait for it to finish \
+         (or stop it), then run again",
+        dir.display()
+    )]
+    Locked { dir: PathBuf, holder: String },
     /// A plain run on a results directory that already holds one.
     #[error(
         "{} already holds a run ({records} job records in jobs.jsonl): run again with `--resume` \

@@ -40,6 +40,7 @@ pub use hunting_results::{
 };
 pub use hunting_sensitivity::{Range, SaltelliLayout};
 pub use job::{Chain, JobInput, JobSolver, PlannedJob, canonical_hash, input_hash, plan};
+pub use lock::{DirLock, LOCK_FILE, lock_results_dir};
 pub use orthogonal_array::{OrthogonalArray, STANDARD_ARRAYS};
 pub use scheduler::{
     ConfirmSummary, LocalPool, NoProgress, Progress, RunOptions, RunSummary, Scheduler,
@@ -63,6 +64,7 @@ mod design;
 mod error;
 pub mod galois;
 mod job;
+mod lock;
 pub mod orthogonal_array;
 mod scheduler;
 mod scheme;

@@ -32,6 +32,12 @@ use hunting_dynamics::units::KMH;
 /// Sample spacing of a realisation, m: 12 samples per 3 m, the shortest default wavelength.
 pub const TRACK_DX: f64 = 0.25;
 
+/// The longest spectrum realisation, km: 2000 km at [`TRACK_DX`] are 8e6 samples per channel,
+/// four channels and their FFT buffers (complex, padded to a power of two) about 2 GB, a tenth of
+/// a 24 GiB machine (an estimate from the sample count; EN 14363's assessment sections are
+/// 100 m windows over a few km, so no assessment needs more).
+pub const MAX_LENGTH_KM: f64 = 2000.0;
+
 /// The design's `solver.assessment` object (module docs).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -74,6 +80,16 @@ impl AssessmentSpec {
     /// the measured file. Errors name the field.
     pub fn irregularity(&self) -> anyhow::Result<(TrackIrregularity, Option<(Spectrum, Band)>)> {
         if let Some(spectrum) = self.spectrum() {
+            if self.length_km.is_finite() && self.length_km > MAX_LENGTH_KM {
+                anyhow::bail!(
+                    "field `length_km` = {}: at most {MAX_LENGTH_KM} km: a realisation is sampled \
+                     every {TRACK_DX} m in four channels, and its FFT needs about 100 MB per \
+                     100 km, so {} km would need about {:.0} GB of memory",
+                    self.length_km,
+                    self.length_km,
+                    self.length_km * 1e-3
+                );
+            }
             if !(self.length_km.is_finite() && self.length_km > 0.0) {
                 bail!(
                     "field `length_km` = {}: expected a positive length in km",

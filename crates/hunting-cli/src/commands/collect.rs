@@ -18,6 +18,7 @@ use crate::slurm;
 pub fn collect(out: &mut impl Write, args: &CollectArgs) -> anyhow::Result<ExitCode> {
     let dir = &args.results;
     let plan = ArrayPlan::read(dir)?;
+    let _lock = hunting_design::lock_results_dir(dir, "collect")?;
     let file = dir.join(ARRAY_DIR).join(slurm::DESIGN_COPY);
     // The table needs the factors, cases and situations only; the solver settings were
     // resolved at submission and are in design.resolved.json already.

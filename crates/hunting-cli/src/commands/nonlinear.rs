@@ -7,7 +7,9 @@ use std::io::Write;
 use std::process::ExitCode;
 
 use anyhow::bail;
-use hunting_results::{Analysis, BranchOutcome, BranchState, CrossCheckRecord, Detail};
+use hunting_results::{
+    Analysis, BranchOutcome, BranchState, CrossCheckRecord, CycleForcesRecord, Detail,
+};
 use hunting_study::SolvedAnalysis;
 
 use crate::charts;
@@ -474,7 +476,6 @@ fn write_branch_safety(
     summary: &hunting_results::CycleSafety,
     detail: &hunting_results::NonlinearDetail,
 ) -> anyhow::Result<()> {
-    use hunting_results::CycleForcesRecord;
     writeln!(
         out,
         "safety of the stable cycles (on perfect track, band-passed at the cycle's frequency ± 2 Hz; \
@@ -524,18 +525,16 @@ fn write_branch_safety(
         }
         start = end;
     }
-    // The summary is the record's `cycle_safety`; the detail names the path at each speed.
-    let path_at = |speed: f64| {
-        cycles
-            .iter()
-            .find(|c| c.speed_kmh == speed)
-            .map_or("-", |c| c.path.as_str())
-    };
+    // The summary is the record's `cycle_safety`; the detail names the path of the cycle it
+    // means (several branches hold cycles at the same start speed: the one that has the
+    // figure, not the first at that speed, issue 43).
+    let path_at =
+        |speed: f64, has: &dyn Fn(&CycleForcesRecord) -> bool| path_of(cycles, speed, has);
     match (summary.sum_y_exceeded_kmh, summary.max_sum_y_ratio) {
         (Some(v), _) => writeln!(
             out,
             "lowest speed at which a stable cycle exceeds the ΣY limit: {v:.1} km/h ({})",
-            path_at(v)
+            path_at(v, &|c| c.sum_y_ratio > 1.0)
         )?,
         (None, Some(ratio)) => {
             let v = summary.max_sum_y_ratio_kmh.unwrap_or(f64::NAN);
@@ -544,7 +543,7 @@ fn write_branch_safety(
                 "no stable cycle found exceeds the ΣY limit ({} cycles; the largest ratio \
                  {ratio:.3} at {v:.1} km/h, {})",
                 summary.cycles,
-                path_at(v)
+                path_at(v, &|c| c.sum_y_ratio == ratio)
             )?
         }
         (None, None) => writeln!(out, "no stable cycle to assess")?,
@@ -554,8 +553,65 @@ fn write_branch_safety(
             out,
             "lowest speed at which a stable cycle exceeds the frame-acceleration limit: {v:.1} km/h \
              ({})",
-            path_at(v)
+            path_at(v, &|c| c.frame_ratio > 1.0)
         )?;
     }
     Ok(())
+}
+
+/// The path of the cycle at `speed` (km/h) that `has` the figure a summary line names; `-` when
+/// none.
+fn path_of<'a>(
+    cycles: &'a [CycleForcesRecord],
+    speed: f64,
+    has: &dyn Fn(&CycleForcesRecord) -> bool,
+) -> &'a str {
+    cycles
+        .iter()
+        .find(|c| c.speed_kmh == speed && has(c))
+        .map_or("-", |c| c.path.as_str())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cycle(path: &str, speed_kmh: f64, sum_y_ratio: f64, frame_ratio: f64) -> CycleForcesRecord {
+        CycleForcesRecord {
+            path: path.to_owned(),
+            speed_kmh,
+            amplitude_mm: 1.0,
+            frequency_hz: 7.0,
+            sum_y_rms_kn: 10.0 * sum_y_ratio,
+            sum_y_limit_kn: 10.0,
+            sum_y_ratio,
+            frame_rms_ms2: 5.0 * frame_ratio,
+            frame_limit_ms2: 5.0,
+            frame_ratio,
+            max_quotient: 0.1,
+            flange_contact: false,
+        }
+    }
+
+    /// The S1002 car's case (issue 43): branches 2 and 3 both hold cycles at 1209.4 km/h, and
+    /// branch 0 at 575.9 km/h beside branch 3's 18 Hz cycle that exceeds the frame limit. The
+    /// summary names the branch whose cycle has the figure, not the first at that speed.
+    #[test]
+    fn the_summary_names_the_branch_whose_cycle_has_the_figure() {
+        let cycles = [
+            cycle("branch 0", 575.9, 0.40, 0.60),
+            cycle("branch 3", 575.9, 0.45, 1.90),
+            cycle("branch 2", 1209.4, 0.70, 0.80),
+            cycle("branch 3", 1209.4, 0.831, 0.90),
+        ];
+        assert_eq!(
+            path_of(&cycles, 1209.4, &|c| c.sum_y_ratio == 0.831),
+            "branch 3"
+        );
+        assert_eq!(
+            path_of(&cycles, 575.9, &|c| c.frame_ratio > 1.0),
+            "branch 3"
+        );
+        assert_eq!(path_of(&cycles, 575.9, &|c| c.sum_y_ratio > 1.0), "-");
+    }
 }

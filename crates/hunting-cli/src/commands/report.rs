@@ -11,6 +11,12 @@ use crate::cli::ReportArgs;
 
 /// `hunting report`.
 pub fn report_cmd(out: &mut impl Write, args: &ReportArgs) -> anyhow::Result<ExitCode> {
+    // One writer per results directory: no report while a run or collect writes it.
+    let _lock = args
+        .results
+        .is_dir()
+        .then(|| hunting_design::lock_results_dir(&args.results, "report"))
+        .transpose()?;
     let options = ReportOptions {
         beside: args.beside.clone(),
     };

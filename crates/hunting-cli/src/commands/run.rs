@@ -21,6 +21,10 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
     let (design, solver) = load_design(&file)?;
     let threads = args.threads.map_or(design.threads, usize::from);
     let dir = args.results.join(&design.output);
+    // One writer per results directory (issue 43): held until the run, its collect and its
+    // report are done; the kernel releases it if the process dies.
+    let lock =
+        || hunting_design::lock_results_dir(&dir, if args.resume { "run --resume" } else { "run" });
     let work = Work::new(&design, &dir);
     if args.slurm.slurm {
         if args.report.is_some() && !args.slurm.wait {
@@ -35,6 +39,7 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
         }
         // The same work, planned the same way, handed to the other scheduler.
         let array = SlurmArray::new(&args.slurm, &file, threads)?;
+        let _lock = lock()?;
         hunting_study::solver::write_vehicle_json(solver.base_vehicle(), &dir)?;
         let submission = array.schedule(&work)?;
         let code = match crate::slurm::report_submission(out, &args.slurm, &dir, &submission)? {
@@ -59,6 +64,7 @@ pub fn run(out: &mut impl Write, args: &RunArgs) -> anyhow::Result<ExitCode> {
     } else {
         RunMode::New
     };
+    let _lock = lock()?;
     // Before anything is written: refuse a directory holding a run, or move it aside.
     if let Some(previous) = prepare_results_dir(&dir, mode)? {
         writeln!(out, "earlier run moved to {}", previous.display())?;

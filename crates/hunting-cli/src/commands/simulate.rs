@@ -16,6 +16,7 @@ use hunting_dynamics::units::KMH;
 
 /// `hunting simulate`: a time history at one speed from a disturbance.
 pub fn simulate_cmd(out: &mut impl Write, args: &SimulateArgs) -> anyhow::Result<ExitCode> {
+    check_duration(args.duration_s, args.output_interval_s)?;
     let (spec, solver) = args.car.solver(&[])?;
     let built = args.car.car(&solver)?;
     if let Some(source) = args.track_source() {
@@ -169,5 +170,33 @@ fn cooperrider_safety(
         None => writeln!(out, "flange contact: none")?,
     }
     write_derailment(out, h.derailment.as_ref())?;
+    Ok(())
+}
+
+/// The longest time history, s: an hour of running is 100–400 km, far beyond any transient a
+/// hunting study watches (an estimate; each simulated second costs about 0.1 s of CPU).
+const MAX_DURATION_S: f64 = 3600.0;
+/// The most output samples: each holds the car's observables and the state (about 70 numbers,
+/// 560 bytes), so 2e6 samples are about 1.1 GB, a twentieth of a 24 GiB machine.
+const MAX_SAMPLES: f64 = 2e6;
+
+/// `--duration-s` and `--output-interval-s` within what the run and its memory allow.
+fn check_duration(duration: f64, interval: f64) -> anyhow::Result<()> {
+    if !(duration.is_finite() && duration > 0.0 && duration <= MAX_DURATION_S) {
+        anyhow::bail!(
+            "--duration-s {duration}: expected a positive time of at most {MAX_DURATION_S} s (an \
+             hour of running)"
+        );
+    }
+    if !(interval.is_finite() && interval > 0.0) {
+        anyhow::bail!("--output-interval-s {interval}: expected a positive finite time in s");
+    }
+    if duration / interval > MAX_SAMPLES {
+        anyhow::bail!(
+            "--duration-s {duration} with --output-interval-s {interval} asks for {:.0} samples: \
+             at most {MAX_SAMPLES} (about 560 bytes each, 1.1 GB in all); take a longer interval",
+            duration / interval
+        );
+    }
     Ok(())
 }

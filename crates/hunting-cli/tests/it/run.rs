@@ -200,3 +200,189 @@ fn help_for_each_subcommand() {
         assert!(out.stdout.contains("Usage: hunting"), "{}", out.stdout);
     }
 }
+
+/// One writer per results directory (issue 43): while a run holds the folder's lock a second
+/// run, a `--resume` and a `report` are refused with exit 2, naming the holder's process id, and
+/// write nothing; the journal then has each job once. A run killed with SIGKILL leaves no lock
+/// behind (the kernel drops it with the process): `--resume` goes on at once.
+#[test]
+fn a_second_writer_is_refused_and_a_killed_run_leaves_no_lock() {
+    use std::process::{Command, Stdio};
+    let results = tempfile::tempdir().unwrap();
+    let dir = results.path().to_str().unwrap();
+    let folder = results.path().join("smoke-nonlinear");
+    let lock = folder.join(hunting_design::LOCK_FILE);
+    let start = || {
+        Command::new(env!("CARGO_BIN_EXE_hunting"))
+            .args(["run", "smoke-nonlinear", "--threads", "1", "--results", dir])
+            .current_dir(root())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap()
+    };
+    let wait_for_lock = || {
+        let t0 = std::time::Instant::now();
+        while !std::fs::read_to_string(&lock).is_ok_and(|s| s.contains("process")) {
+            assert!(t0.elapsed().as_secs() < 60, "the run never took its lock");
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+    };
+    let mut first = start();
+    wait_for_lock();
+    for args in [
+        vec!["run", "smoke-nonlinear", "--results", dir],
+        vec!["run", "smoke-nonlinear", "--resume", "--results", dir],
+    ] {
+        let out = hunting(&root(), &args);
+        assert_eq!(out.code, 2, "{args:?}: {}", out.stderr);
+        assert!(
+            out.stderr.contains("is in use by process")
+                && out.stderr.contains(&first.id().to_string()),
+            "{args:?}: {}",
+            out.stderr
+        );
+    }
+    let out = hunting(
+        &root(),
+        &["report", folder.to_str().unwrap(), "--reports", dir],
+    );
+    assert_eq!(out.code, 2, "report: {}", out.stderr);
+    assert!(first.wait().unwrap().success());
+    let journal = std::fs::read_to_string(folder.join("jobs.jsonl")).unwrap();
+    let mut ids: Vec<String> = journal
+        .lines()
+        .map(|l| hunting_results::JobRecord::from_line(l).unwrap().job_id)
+        .collect();
+    let n = ids.len();
+    ids.sort();
+    ids.dedup();
+    assert_eq!(ids.len(), n, "a job recorded twice:\n{journal}");
+
+    // A run killed mid-way leaves its lock file but not its lock.
+    let out = hunting(
+        &root(),
+        &[
+            "run",
+            "smoke-nonlinear",
+            "--fresh",
+            "--threads",
+            "1",
+            "--results",
+            dir,
+        ],
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let _ = std::fs::remove_file(&lock);
+    let mut killed = Command::new(env!("CARGO_BIN_EXE_hunting"))
+        .args([
+            "run",
+            "smoke-nonlinear",
+            "--fresh",
+            "--threads",
+            "1",
+            "--results",
+            dir,
+        ])
+        .current_dir(root())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    wait_for_lock();
+    killed.kill().unwrap();
+    killed.wait().unwrap();
+    let out = hunting(
+        &root(),
+        &["run", "smoke-nonlinear", "--resume", "--results", dir],
+    );
+    assert_eq!(out.code, 0, "after a SIGKILL: {}", out.stderr);
+}
+
+/// A command line that never crashes (issue 43): every numeric flag of every one-car
+/// subcommand, given NaN, ±inf, 0, a negative number or 1e300, ends with exit 0, 1 or 2 and a
+/// message, never a panic, an abort or a signal. Negative numbers reach the range check, not the
+/// argument parser's "unexpected argument".
+#[test]
+fn numeric_flags_never_crash_the_command_line() {
+    let out_dir = tempfile::tempdir().unwrap();
+    let o = out_dir.path().to_str().unwrap();
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["linear", "--out", o], "--crosswind"),
+        (
+            vec!["simulate", "--duration-s", "0.05", "--out", o],
+            "--speed-kmh",
+        ),
+        (
+            vec![
+                "simulate",
+                "--speed-kmh",
+                "300",
+                "--duration-s",
+                "0.05",
+                "--out",
+                o,
+            ],
+            "--disturbance-mm",
+        ),
+        (
+            vec!["simulate", "--speed-kmh", "300", "--out", o],
+            "--duration-s",
+        ),
+        (
+            vec![
+                "simulate",
+                "--speed-kmh",
+                "300",
+                "--duration-s",
+                "0.05",
+                "--out",
+                o,
+            ],
+            "--output-interval-s",
+        ),
+        (
+            vec!["track", "--track", "german-low", "--out", o],
+            "--length-km",
+        ),
+        (
+            vec![
+                "assess",
+                "--track",
+                "german-low",
+                "--length-km",
+                "0.3",
+                "--out",
+                o,
+            ],
+            "--speed-kmh",
+        ),
+        (vec!["contact", "--out", o], "--inclination"),
+        (vec!["contact", "--out", o], "--gauge-mm"),
+        (vec!["contact", "--out", o], "--flange-back-mm"),
+        (vec!["contact", "--out", o], "--radius-mm"),
+        (vec!["crosswind", "--out", o], "--speed-kmh"),
+    ];
+    for (base, flag) in &cases {
+        for value in ["nan", "inf", "-inf", "0", "-5", "1e300"] {
+            let mut args = base.clone();
+            args.push(flag);
+            args.push(value);
+            let out = hunting(&root(), &args);
+            assert!(
+                (0..=2).contains(&out.code),
+                "{args:?}: exit {} (a signal or an abort)\n{}",
+                out.code,
+                out.stderr
+            );
+            assert!(
+                !out.stderr.contains("panicked") && !out.stderr.contains("unexpected argument"),
+                "{args:?}: {}",
+                out.stderr
+            );
+            if out.code == 2 {
+                assert!(out.stderr.contains("error"), "{args:?}: {}", out.stderr);
+            }
+        }
+    }
+}

@@ -68,6 +68,11 @@ fn parse_points<'a>(
         if tokens.is_empty() {
             continue;
         }
+        // Header lines before the first point (`y z`, `lateral;height`, a device's title), as
+        // measuring devices write them: every token is a word, none a number.
+        if points.is_empty() && tokens.iter().all(|t| t.parse::<f64>().is_err()) {
+            continue;
+        }
         if tokens.len() < 2 || tokens.len() > max_columns {
             return Err(DynamicsError::ProfileLine {
                 path: path.to_path_buf(),
@@ -78,8 +83,8 @@ fn parse_points<'a>(
                 ),
             });
         }
-        let u = parse_number(path, line, "lateral coordinate", tokens[0])?;
-        let z = parse_number(path, line, "height", tokens[1])?;
+        let u = parse_number(path, line, "column 1 (lateral coordinate)", tokens[0])?;
+        let z = parse_number(path, line, "column 2 (height)", tokens[1])?;
         points.push(FilePoint { line, u, z });
     }
     Ok(points)
@@ -316,6 +321,30 @@ mod tests {
         );
     }
 
+    /// Files as measuring devices write them (issue 43): header lines, `#` comments, commas,
+    /// semicolons or tabs between the columns all read as the plain two-column file.
+    #[test]
+    fn headers_comments_and_separators_read_as_the_plain_file() {
+        let plain = "0 0\n1 0.1\n2 0.3\n3 0.6\n";
+        let reference = RailProfile::from_text_file(write(plain).path(), 0.0).unwrap();
+        for text in [
+            "y z\n0 0\n1 0.1\n2 0.3\n3 0.6\n",
+            "# measured 2026-12-25\nlateral_mm,height_mm\n0,0\n1,0.1\n2,0.3\n3,0.6\n",
+            "y\tz\n0\t0\n1\t0.1 # note\n2\t0.3\n3\t0.6\n",
+            "Profile MiniProf\ny;z\n0;0\n1;0.1\n2;0.3\n3;0.6\n",
+        ] {
+            let read = RailProfile::from_text_file(write(text).path(), 0.0)
+                .unwrap_or_else(|e| panic!("{text:?}: {e}"));
+            for u in [0.0005, 0.0015, 0.0025] {
+                assert_eq!(
+                    read.profile.eval(u).z,
+                    reference.profile.eval(u).z,
+                    "{text:?} at {u}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn errors_name_the_line() {
         let cases = [
@@ -323,6 +352,13 @@ mod tests {
             ("0 0\n1 x\n2 0.2\n3 0.3\n", 2, "must be a number"),
             ("0 0\n1 NaN\n2 0.2\n3 0.3\n", 2, "finite"),
             ("0 0\n1 0.1 7\n2 0.2\n3 0.3\n", 2, "2 columns"),
+            // A word after the first point is not a header: the line and column are named.
+            (
+                "y z\n0 0\n1 0.1\ny z\n3 0.3\n",
+                4,
+                "column 1 (lateral coordinate) must be a number",
+            ),
+            ("0 0\n1 0,1\n2 x\n3 0.3\n", 2, "2 columns"),
         ];
         for (text, line, message) in cases {
             let f = write(text);
