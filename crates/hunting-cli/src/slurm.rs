@@ -88,7 +88,21 @@ impl Scheduler for SlurmArray {
         let logs = slurm.join("logs");
         std::fs::create_dir_all(&logs).with_context(|| format!("creating {}", logs.display()))?;
         let copy = slurm.join(DESIGN_COPY);
-        std::fs::copy(&self.design_file, &copy).with_context(|| {
+        // The copy the tasks read lies in another folder: its `solver.vehicle` is written as
+        // the absolute path the design's own folder gives (crate::loading::design_relative).
+        let text = std::fs::read_to_string(&self.design_file)
+            .with_context(|| format!("reading {}", self.design_file.display()))?;
+        let mut value: serde_json::Value = serde_json::from_str(&text)
+            .with_context(|| format!("{}: malformed JSON", self.design_file.display()))?;
+        if let Some(serde_json::Value::String(path)) =
+            value.get("solver").and_then(|s| s.get("vehicle"))
+        {
+            let resolved = crate::loading::design_relative(&self.design_file, path);
+            let absolute = std::path::absolute(&resolved).unwrap_or(resolved);
+            value["solver"]["vehicle"] = serde_json::Value::String(absolute.display().to_string());
+        }
+        let copied = serde_json::to_string_pretty(&value)?;
+        std::fs::write(&copy, copied).with_context(|| {
             format!(
                 "copying {} to {}",
                 self.design_file.display(),

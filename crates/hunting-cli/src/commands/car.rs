@@ -41,7 +41,13 @@ impl CarArgs {
         analyses: &[Analysis],
     ) -> anyhow::Result<(SolverSpec, DynamicsSolver)> {
         let spec = self.spec()?;
-        let solver = DynamicsSolver::from_spec(&spec, analyses)?;
+        // The flag the user typed, not the design field it stands for (issue 43).
+        let solver = DynamicsSolver::from_spec(&spec, analyses).map_err(|e| {
+            anyhow::anyhow!(
+                "{}",
+                format!("{e:#}").replace("field `solver.vehicle`", "--vehicle")
+            )
+        })?;
         Ok((spec, solver))
     }
 

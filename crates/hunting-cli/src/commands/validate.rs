@@ -12,7 +12,8 @@ use crate::catalog::Registry;
 /// Validates the design file and summarises it.
 pub fn validate(out: &mut impl Write, file: &Path) -> anyhow::Result<ExitCode> {
     let design = Design::from_file(file, &Registry).context("invalid design")?;
-    hunting_study::solver::DynamicsSolver::new(design.solver.value(), &design.analyses)
+    let settings = crate::loading::with_design_relative_paths(file, design.solver.value());
+    hunting_study::solver::DynamicsSolver::new(&settings, &design.analyses)
         .with_context(|| format!("{}: invalid solver settings", file.display()))?;
     summarise(out, file, &design)?;
     Ok(ExitCode::SUCCESS)

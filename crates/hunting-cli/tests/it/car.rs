@@ -351,3 +351,19 @@ fn crosswind_draws_the_unloading_and_refuses_bad_speeds() {
     assert_ne!(out.code, 0);
     assert!(out.stderr.contains("--speed-kmh"), "{}", out.stderr);
 }
+
+/// A one-car command's error names the flag the user typed (issue 43): `--vehicle`, not the
+/// design field `solver.vehicle` it stands for.
+#[test]
+fn a_bad_vehicle_file_is_named_by_its_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("no-such-car.json");
+    let out = hunting(&root(), &["linear", "--vehicle", missing.to_str().unwrap()]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("--vehicle") && !out.stderr.contains("solver.vehicle"),
+        "{}",
+        out.stderr
+    );
+    assert!(out.stderr.contains("no-such-car.json"), "{}", out.stderr);
+}

@@ -386,3 +386,17 @@ fn numeric_flags_never_crash_the_command_line() {
         }
     }
 }
+
+/// A design's `solver.vehicle` is read relative to the design file's folder (issue 43), from
+/// any working directory: the shipped S1002 design validates from the repository root and from
+/// a folder elsewhere.
+#[test]
+fn a_designs_vehicle_path_is_relative_to_the_design_file() {
+    let design = root().join("designs/stability-chart-s1002.json");
+    let elsewhere = tempfile::tempdir().unwrap();
+    for dir in [root(), elsewhere.path().to_path_buf()] {
+        let out = hunting(&dir, &["validate", design.to_str().unwrap()]);
+        assert_eq!(out.code, 0, "from {}: {}", dir.display(), out.stderr);
+        assert!(!out.stderr.contains("working directory"), "{}", out.stderr);
+    }
+}
