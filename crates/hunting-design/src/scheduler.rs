@@ -456,6 +456,12 @@ fn execute(
         chains.par_iter().with_max_len(1).for_each(|chain| {
             let mut linear: Option<LinearRecord> = None;
             for job in &chain.jobs {
+                // A results file could not be written (a full disk, an I/O error): the run
+                // stops here, solving nothing more that it could not keep (issue 43); the jobs
+                // left are what `--resume` solves once the fault is cleared.
+                if lock(&store_error).is_some() {
+                    return;
+                }
                 let record = match kept(job) {
                     Some(record) => record,
                     None => {

@@ -308,8 +308,17 @@ fn append_line(file: &mut File, path: &Path, mut line: String) -> Result<(), Des
         path: path.to_path_buf(),
         source,
     };
-    file.write_all(line.as_bytes()).map_err(write_err)?;
-    file.flush().map_err(write_err)
+    // A write that fails part-way (ENOSPC, EFBIG, EIO) would leave a torn line: the journal is
+    // cut back to its last whole record, so it holds only whole records (issue 43).
+    let before = file.metadata().map(|m| m.len()).ok();
+    let written = file.write_all(line.as_bytes()).and_then(|()| file.flush());
+    if let Err(source) = written {
+        if let Some(len) = before {
+            let _ = file.set_len(len);
+        }
+        return Err(write_err(source));
+    }
+    Ok(())
 }
 
 /// Writes `dir/table.csv` and `dir/table.parquet` (see [`ResultsStore::write_table`]).

@@ -400,3 +400,81 @@ fn a_designs_vehicle_path_is_relative_to_the_design_file() {
         assert!(!out.stderr.contains("working directory"), "{}", out.stderr);
     }
 }
+
+/// A full disk loses nothing (issue 43). The run is given a file-size limit (`ulimit -f`, with
+/// SIGXFSZ ignored, so a write past it fails with EFBIG as one past a full disk fails with
+/// ENOSPC: the same failed `write`) above every detail file and below the whole journal. The
+/// run stops with an error naming the journal, which holds only whole records; `--resume`
+/// without the limit then completes with the table of an undisturbed run, byte for byte.
+#[test]
+fn a_write_that_fails_stops_the_run_and_resume_completes_it() {
+    let results = tempfile::tempdir().unwrap();
+    let plain = results.path().join("plain");
+    let limited = results.path().join("limited");
+    let out = hunting(
+        &root(),
+        &[
+            "run",
+            "smoke",
+            "--threads",
+            "1",
+            "--results",
+            plain.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    let journal = std::fs::metadata(plain.join("smoke/jobs.jsonl"))
+        .unwrap()
+        .len();
+    let largest_detail = std::fs::read_dir(plain.join("smoke/detail"))
+        .unwrap()
+        .map(|e| e.unwrap().metadata().unwrap().len())
+        .max()
+        .unwrap();
+    // dash's and POSIX's `ulimit -f` counts 512-byte blocks.
+    let blocks = (largest_detail + journal) / 2 / 512;
+    assert!(
+        largest_detail < blocks * 512 && blocks * 512 < journal,
+        "{largest_detail} {journal}"
+    );
+    let status = std::process::Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "trap '' XFSZ; ulimit -f {blocks}; exec \"$0\" run smoke --threads 1 --results \"$1\""
+        ))
+        .arg(env!("CARGO_BIN_EXE_hunting"))
+        .arg(&limited)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&status.stderr);
+    assert_eq!(status.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("cannot write") && stderr.contains("jobs.jsonl"),
+        "{stderr}"
+    );
+    let text = std::fs::read_to_string(limited.join("smoke/jobs.jsonl")).unwrap();
+    assert!(text.is_empty() || text.ends_with('\n'), "a torn last line");
+    let mut whole = 0;
+    for line in text.lines() {
+        hunting_results::JobRecord::from_line(line).expect("a whole record");
+        whole += 1;
+    }
+    assert!(whole < 18, "the limit stopped nothing: {whole} records");
+    let out = hunting(
+        &root(),
+        &[
+            "run",
+            "smoke",
+            "--resume",
+            "--results",
+            limited.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert_eq!(
+        std::fs::read(limited.join("smoke/table.csv")).unwrap(),
+        std::fs::read(plain.join("smoke/table.csv")).unwrap(),
+        "the resumed table differs from the undisturbed one"
+    );
+}
