@@ -29,6 +29,7 @@
 pub mod filter;
 pub mod limits;
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::DynamicsError;
@@ -580,22 +581,32 @@ pub fn branch_safety(
         sum_y_limit: limits::sum_y_limit(static_axle_load(car)),
         ..BranchSafety::default()
     };
-    for (name, path) in paths {
+    // Every cycle's forces are independent of the others': computed in parallel (issue 40),
+    // kept in the order of the paths and of rising speed, as one at a time would.
+    let mut cycles: Vec<(&str, &crate::nonlinear::BranchPoint)> = Vec::new();
+    for (name, path) in &paths {
         let mut points: Vec<_> = path
             .bifurcation
             .iter()
             .filter(|p| p.state == MotionState::LimitCycle && p.final_state.len() == Car::STATES)
             .collect();
         points.sort_by(|a, b| a.parameter.total_cmp(&b.parameter));
-        for p in points {
-            match cycle_forces(car, p.parameter, &p.final_state, settings) {
-                Ok(forces) => out.cycles.push(AssessedCycle {
-                    path: name.clone(),
-                    amplitude: p.amplitudes.first().copied().unwrap_or(0.0),
-                    forces,
-                }),
-                Err(e) => out.failed.push((name.clone(), p.parameter, e.to_string())),
-            }
+        cycles.extend(points.into_iter().map(|p| (name.as_str(), p)));
+    }
+    let forces: Vec<_> = cycles
+        .par_iter()
+        .map(|(_, p)| cycle_forces(car, p.parameter, &p.final_state, settings))
+        .collect();
+    for ((name, p), f) in cycles.into_iter().zip(forces) {
+        match f {
+            Ok(forces) => out.cycles.push(AssessedCycle {
+                path: name.to_owned(),
+                amplitude: p.amplitudes.first().copied().unwrap_or(0.0),
+                forces,
+            }),
+            Err(e) => out
+                .failed
+                .push((name.to_owned(), p.parameter, e.to_string())),
         }
     }
     out

@@ -34,6 +34,7 @@
 //!    branch, runs at V_n + offset (it must still oscillate after
 //!    `cross_check_time`) and V_n − offset (it must decay).
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::classify::MotionState;
@@ -341,13 +342,42 @@ pub fn search_critical<S: ParametrisedSystem + ?Sized>(
         } else {
             std::slice::from_ref(&largest)
         };
+        // The runs of this start parameter are independent: those that are not a mirror
+        // image of an earlier start (which take their twin's result below) run in parallel
+        // (issue 40: a one-car command uses every core), then are taken in the order the
+        // sequential search took them, so the result is the same on any number of threads.
+        let start_states: Vec<Vec<f64>> = patterns
+            .iter()
+            .flat_map(|pattern| {
+                amplitudes.iter().map(|&amplitude| {
+                    x0.iter()
+                        .zip(&pattern.direction)
+                        .map(|(x, d)| x + amplitude * d)
+                        .collect::<Vec<f64>>()
+                })
+            })
+            .collect();
+        let is_twin: Vec<bool> = (0..start_states.len())
+            .map(|i| {
+                let earlier: Vec<(Vec<f64>, usize, Option<usize>)> = start_states[..i]
+                    .iter()
+                    .map(|x| (x.clone(), 0, None))
+                    .collect();
+                search.skip_mirror_images
+                    && mirror_twin(system, &start_states[i], &earlier).is_some()
+            })
+            .collect();
+        let mut runs: Vec<Option<Result<Classified, DynamicsError>>> = start_states
+            .par_iter()
+            .zip(&is_twin)
+            .map(|(x, &twin)| (!twin).then(|| classify_run(system, mu, x, None, &brute)))
+            .collect();
+        let mut position = 0;
         for pattern in &patterns {
             for &amplitude in amplitudes {
-                let x: Vec<f64> = x0
-                    .iter()
-                    .zip(&pattern.direction)
-                    .map(|(x, d)| x + amplitude * d)
-                    .collect();
+                let x = start_states[position].clone();
+                let run_result = runs[position].take();
+                position += 1;
                 let mut attractor = Attractor {
                     parameter: mu,
                     pattern: pattern.name.clone(),
@@ -381,7 +411,13 @@ pub fn search_critical<S: ParametrisedSystem + ?Sized>(
                     continue;
                 }
                 let mut cycle = None;
-                match classify_run(system, mu, &x, None, &brute) {
+                let run_result = match run_result {
+                    Some(r) => r,
+                    // Not a twin by the start states alone, yet found one above: cannot
+                    // happen (the same test on the same states); solved here all the same.
+                    None => classify_run(system, mu, &x, None, &brute),
+                };
+                match run_result {
                     Ok(run) => {
                         stats.add(&run.point.stats);
                         attractor.amplitude = primary(&run);
@@ -421,66 +457,91 @@ pub fn search_critical<S: ParametrisedSystem + ?Sized>(
         for &(run_index, d) in &repeats {
             attractors[run_index].branch = Some(first_branch + d);
         }
-        for (run, index) in distinct {
-            let branch = branches.len();
-            attractors[index].branch = Some(branch);
-            if k == 0 {
-                let path = follow_from(system, run.clone(), settings);
-                stats.add(&path.stats);
-                lowest_cycles.push((run, branch));
-                branches.push(Branch {
-                    attractor: index,
-                    path,
-                    joins: None,
-                });
-                continue;
-            }
-            // Down to the lowest start parameter, then compare with the cycles there.
-            let floor = NonlinearSettings {
-                min_parameter: starts[0],
-                ..settings.clone()
-            };
-            let upper = follow_from(system, run, &floor);
-            stats.add(&upper.stats);
-            let reached = match upper.outcome {
-                Outcome::CycleBelowRange { .. } => upper
-                    .bifurcation
+        // Each distinct cycle is followed down on its own, in parallel; the branches are then
+        // numbered and their work counted in the sequential order.
+        let followed: Vec<Followed> = distinct
+            .into_par_iter()
+            .map(|(run, index)| {
+                if k == 0 {
+                    let path = follow_from(system, run.clone(), settings);
+                    return Followed::Lowest { run, index, path };
+                }
+                // Down to the lowest start parameter, then compare with the cycles there.
+                let floor = NonlinearSettings {
+                    min_parameter: starts[0],
+                    ..settings.clone()
+                };
+                let upper = follow_from(system, run, &floor);
+                let reached = match upper.outcome {
+                    Outcome::CycleBelowRange { .. } => upper
+                        .bifurcation
+                        .iter()
+                        .find(|p| p.parameter <= starts[0] && p.state == MotionState::LimitCycle)
+                        .cloned(),
+                    _ => None,
+                };
+                let Some(point) = reached else {
+                    return Followed::Upper {
+                        index,
+                        upper,
+                        joins: None,
+                        lower: None,
+                    };
+                };
+                let at_floor = Classified {
+                    final_state: point.final_state.clone(),
+                    point,
+                };
+                let joins = lowest_cycles
                     .iter()
-                    .find(|p| p.parameter <= starts[0] && p.state == MotionState::LimitCycle)
-                    .cloned(),
-                _ => None,
-            };
-            let Some(point) = reached else {
-                branches.push(Branch {
-                    attractor: index,
-                    path: upper,
-                    joins: None,
-                });
-                continue;
-            };
-            let at_floor = Classified {
-                final_state: point.final_state.clone(),
-                point,
-            };
-            let joins = lowest_cycles
-                .iter()
-                .find(|(c, _)| same_cycle(c, &at_floor, search.same_attractor_tolerance))
-                .map(|(_, b)| *b);
-            if joins.is_some() {
-                branches.push(Branch {
-                    attractor: index,
-                    path: upper,
+                    .find(|(c, _)| same_cycle(c, &at_floor, search.same_attractor_tolerance))
+                    .map(|(_, b)| *b);
+                let lower = joins
+                    .is_none()
+                    .then(|| follow_from(system, at_floor, settings));
+                Followed::Upper {
+                    index,
+                    upper,
                     joins,
-                });
-                continue;
+                    lower,
+                }
+            })
+            .collect();
+        for f in followed {
+            let branch = branches.len();
+            match f {
+                Followed::Lowest { run, index, path } => {
+                    attractors[index].branch = Some(branch);
+                    stats.add(&path.stats);
+                    lowest_cycles.push((run, branch));
+                    branches.push(Branch {
+                        attractor: index,
+                        path,
+                        joins: None,
+                    });
+                }
+                Followed::Upper {
+                    index,
+                    upper,
+                    joins,
+                    lower,
+                } => {
+                    attractors[index].branch = Some(branch);
+                    stats.add(&upper.stats);
+                    let path = match lower {
+                        Some(lower) => {
+                            stats.add(&lower.stats);
+                            merge(upper, lower)
+                        }
+                        None => upper,
+                    };
+                    branches.push(Branch {
+                        attractor: index,
+                        path,
+                        joins,
+                    });
+                }
             }
-            let lower = follow_from(system, at_floor, settings);
-            stats.add(&lower.stats);
-            branches.push(Branch {
-                attractor: index,
-                path: merge(upper, lower),
-                joins: None,
-            });
         }
     }
     let adopted = branches
@@ -497,6 +558,22 @@ pub fn search_critical<S: ParametrisedSystem + ?Sized>(
         adopted,
         stats,
     })
+}
+
+/// A distinct cycle followed down (`search_critical`): from the lowest start parameter, or
+/// from a higher one to the lowest and, unless it joins a branch there, below it.
+enum Followed {
+    Lowest {
+        run: Classified,
+        index: usize,
+        path: NonlinearResult,
+    },
+    Upper {
+        index: usize,
+        upper: NonlinearResult,
+        joins: Option<usize>,
+        lower: Option<NonlinearResult>,
+    },
 }
 
 /// The path followed down to the floor, continued by the path below it.
