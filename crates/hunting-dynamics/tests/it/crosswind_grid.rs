@@ -111,3 +111,51 @@ fn every_pair_has_an_equilibrium_under_wind_and_its_mirror_image() {
         .collect();
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// A case built to sit on a contact jump (issue 39): the S1002 / 60E1 1:40 car at 700 km/h in a
+/// 5.4 m/s crosswind, whose trailing wheelsets' equilibrium lies on the jump at +0.2261 mm
+/// (`hunting contact --wheel s1002`). The equilibrium says so (both trailing wheelsets pinned,
+/// each with a share θ in [0, 1]); it is Filippov's: the blend θ f(y_J⁻) + (1 − θ) f(y_J⁺) of
+/// the pinned wheelsets' accelerations vanishes, while neither one-sided value does; and the
+/// linear analysis gets two one-sided states there, each beyond the Jacobian's step.
+#[test]
+fn an_equilibrium_on_a_contact_jump_is_filippovs_and_said() {
+    use hunting_dynamics::car::equilibrium::{EquilibriumMethod, NEAR_JUMP};
+    let base = car("S1002", (1.0f64 / 40.0).atan(), 1.435, None);
+    let windy = base.with_aerodynamics(Aerodynamics::crosswind(5.4));
+    let speed = 700.0 / 3.6;
+    let (x, info) = windy.equilibrium_with_info(speed, None).unwrap();
+    assert_ne!(info.method, EquilibriumMethod::Newton, "{info:?}");
+    let pinned: Vec<usize> = info.pinned.iter().map(|p| p.wheelset).collect();
+    assert_eq!(pinned, vec![1, 3], "{info:?}");
+    let mut dx = vec![0.0; Car::STATES];
+    for p in &info.pinned {
+        assert!((0.0..=1.0).contains(&p.share_below), "{p:?}");
+        assert_eq!(x[state::wheelset_lateral(p.wheelset)], p.jump);
+        // The one-sided lateral accelerations at the jump, 1e-9 m either side.
+        let mut side = |offset: f64| {
+            let mut s = x.clone();
+            for q in &info.pinned {
+                s[state::wheelset_lateral(q.wheelset)] = q.jump + offset;
+            }
+            windy.rhs(speed, &s, &mut dx).unwrap();
+            dx[state::velocity(state::wheelset_lateral(p.wheelset))]
+        };
+        let (below, above) = (side(-1e-9), side(1e-9));
+        let blend = p.share_below * below + (1.0 - p.share_below) * above;
+        // Newton's tolerance on the residual (NewtonSettings: 1e-8 m/s²), against one-sided
+        // values of the size of the jump in the contact forces over the wheelset mass.
+        assert!(blend.abs() < 1e-8, "blend {blend}");
+        assert!(below.abs() > 1e-3 && above.abs() > 1e-3, "{below} {above}");
+        assert!(
+            below * above < 0.0,
+            "the jump must change the sign: {below} {above}"
+        );
+    }
+    let sides = windy.one_sided_states(&x);
+    assert_eq!(sides.len(), 2);
+    for p in &info.pinned {
+        let i = state::wheelset_lateral(p.wheelset);
+        assert!(sides[0][i] < p.jump - NEAR_JUMP && sides[1][i] > p.jump + NEAR_JUMP);
+    }
+}
