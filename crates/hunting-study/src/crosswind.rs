@@ -35,14 +35,8 @@ pub fn unloading_at(car: &Car, speed: f64, wind: f64) -> Result<f64, DynamicsErr
         },
         Aerodynamics::None => Aerodynamics::crosswind(wind),
     });
-    match windy.equilibrium_with_info(speed, None) {
-        Ok(_) => equilibrium_record(&windy, speed)
-            .map(|r| r.max_bogie_unloading)
-            .ok_or(DynamicsError::NewtonDiverged {
-                speed,
-                iterations: 0,
-                residual: f64::NAN,
-            }),
+    match equilibrium_record(&windy, speed) {
+        Ok(r) => Ok(r.max_bogie_unloading),
         Err(DynamicsError::WheelLift { .. }) => Ok(1.0),
         Err(e) => Err(e),
     }

@@ -3,13 +3,13 @@
 //! Glue only: which fold is adopted is decided in the dynamics crate
 //! (`nonlinear::critical_speed`); here it is written down.
 
-use hunting_dynamics::Car;
 use hunting_dynamics::linear::RootLocus;
 use hunting_dynamics::nonlinear::{
     AttractorKind as DynAttractorKind, BranchPoint, CheckRun as DynCheckRun, CriticalMethod,
     CrossCheck, MotionState, NonlinearAnalysis, NonlinearSettings, Outcome, Resolution,
     SearchResult,
 };
+use hunting_dynamics::{Car, DynamicsError};
 use hunting_dynamics::{LinearOutcome as DynLinearOutcome, LinearResult, LinearSettings};
 use hunting_results::linear::BodyShare;
 use hunting_results::{
@@ -636,51 +636,23 @@ pub fn cycle_forces_records(
 
 /// The equilibrium of `car` at `speed` (m/s) as the record's [`EquilibriumRecord`]: offsets,
 /// wheel loads and their unloading against the windless centred car's, local conicities, the
-/// wheelsets resting on contact jumps, and how it was found. `None` where it cannot be found
-/// (the record then simply lacks it; the analysis has already said why).
-pub fn equilibrium_record(car: &Car, speed: f64) -> Option<EquilibriumRecord> {
+/// wheelsets resting on contact jumps (their loads and Δr Filippov's blend,
+/// `Car::equilibrium_contact`), and how it was found; or why there is none (a wheel lift).
+pub fn equilibrium_record(car: &Car, speed: f64) -> Result<EquilibriumRecord, DynamicsError> {
     use hunting_dynamics::car::state;
-    let (x, info) = car.equilibrium_with_info(speed, None).ok()?;
-    // A wheelset on a contact jump carries Filippov's blend of its two one-sided contact
-    // states (share θ below the jump): its loads and Δr are blended alike.
-    const SIDE: f64 = 1e-9;
-    let side_state = |sign: f64| {
-        let mut s = x.clone();
-        for p in &info.pinned {
-            s[state::wheelset_lateral(p.wheelset)] = p.jump + sign * SIDE;
-        }
-        s
-    };
-    let (below, above) = (side_state(-1.0), side_state(1.0));
-    let (loads_below, loads_above) = (
-        car.wheel_loads(speed, &below).ok()?,
-        car.wheel_loads(speed, &above).ok()?,
-    );
-    let share = |i: usize| {
-        info.pinned
-            .iter()
-            .find(|p| p.wheelset == i)
-            .map_or(1.0, |p| p.share_below)
-    };
-    let loads: [[f64; 2]; 4] = std::array::from_fn(|i| {
-        let t = share(i);
-        [0, 1].map(|s| t * loads_below[i][s] + (1.0 - t) * loads_above[i][s])
-    });
-    let q0 = car.static_wheel_loads(speed).ok()?;
-    let geometry = car.geometry();
+    let (x, info) = car.equilibrium_with_info(speed, None)?;
+    let (loads, delta_r) = car.equilibrium_contact(speed, &x, &info)?;
+    let q0 = car.static_wheel_loads(speed)?;
     let wheelsets: Vec<WheelsetEquilibrium> = (0..4)
         .map(|i| {
             let y = x[state::wheelset_lateral(i)];
-            let t = share(i);
-            let delta_r = t * geometry.at(below[i]).rolling_radius_difference()
-                + (1.0 - t) * geometry.at(above[i]).rolling_radius_difference();
             let unloading = [0, 1].map(|s| (q0[i][s] - loads[i][s]) / q0[i][s]);
             WheelsetEquilibrium {
                 lateral_mm: y * 1e3,
                 yaw_mrad: x[state::wheelset_yaw(i)] * 1e3,
                 loads_kn: [loads[i][0] / 1e3, loads[i][1] / 1e3],
                 unloading,
-                local_conicity: (y.abs() >= 1e-6).then(|| delta_r / (2.0 * y)),
+                local_conicity: (y.abs() >= 1e-6).then(|| delta_r[i] / (2.0 * y)),
                 on_jump: info
                     .pinned
                     .iter()
@@ -704,7 +676,7 @@ pub fn equilibrium_record(car: &Car, speed: f64) -> Option<EquilibriumRecord> {
             [0, 1].map(|s| 0.5 * (wheelsets[b].unloading[s] + wheelsets[b + 1].unloading[s]))
         })
         .fold(f64::NEG_INFINITY, f64::max);
-    Some(EquilibriumRecord {
+    Ok(EquilibriumRecord {
         speed_kmh: speed / KMH,
         method: info.method.as_str().to_owned(),
         wheelsets,

@@ -473,7 +473,7 @@ impl DynamicsSolver {
                         hunting_dynamics::LinearOutcome::WheelLift { stable_to, .. } => *stable_to,
                         hunting_dynamics::LinearOutcome::UnstableAtMinimum { .. } => None,
                     };
-                    r.equilibrium = speed.and_then(|v| equilibrium_record(crh2, v));
+                    r.equilibrium = speed.and_then(|v| equilibrium_record(crh2, v).ok());
                 }
                 (SolvedAnalysis::Linear(Box::new(result)), output)
             }
@@ -486,7 +486,7 @@ impl DynamicsSolver {
                 // not by its amplitude: every cycle found is assessed.
                 if let (Some(crh2), JobResult::Nonlinear(r)) = (car.as_crh2(), &mut output.result) {
                     let speed = r.critical_speed_kmh.or(linear_kmh).map(|v| v * KMH);
-                    r.equilibrium = speed.and_then(|v| equilibrium_record(crh2, v));
+                    r.equilibrium = speed.and_then(|v| equilibrium_record(crh2, v).ok());
                 }
                 let safety = match (self.cycle_safety, car.as_crh2()) {
                     (true, Some(crh2)) => Some(branch_safety(

@@ -287,8 +287,8 @@ fn a_negative_crosswind_is_the_mirror_image_and_bad_winds_are_refused() {
 /// A wind that lifts a wheel is an outcome of its own (issue 39), with the speed where it
 /// happens: not a critical speed and not a solver failure. The default car's reference area
 /// raised to 150 m² (fifteen times the EN 14067 reference of 10 m²) in a 40 m/s wind unloads a
-/// windward wheel completely at the lowest speed searched (the wheel-load balance: the roll
-/// moment q·A·L·C_M exceeds the restoring moment of the car's weight on the half gauge).
+/// windward wheel completely (measured: already at the lowest speed searched, 50 km/h), while
+/// the seed's 10.7 m/s leaves every wheel loaded.
 #[test]
 fn a_wind_that_lifts_a_wheel_is_the_wheel_lift_outcome() {
     let out = hunting(

@@ -277,37 +277,15 @@ impl Car {
             // state with the share clamped is kept as the answer should the release fail (its
             // residual is the overshoot times the jump in the force, its offset within
             // 10·NEAR_JUMP of the smooth root's).
+            let solution = pinned_solution(&v, &pins);
+            if released.is_empty() {
+                return Ok(solution);
+            }
             if released
                 .iter()
                 .all(|&(i, _)| v[i] > -NEAR_SHARE && v[i] < 1.0 + NEAR_SHARE)
             {
-                let mut w = v.clone();
-                let pinned = pins
-                    .iter()
-                    .map(|&(i, jump)| PinnedWheelset {
-                        wheelset: i,
-                        jump,
-                        share_below: v[i].clamp(0.0, 1.0),
-                    })
-                    .collect();
-                for &(i, jump) in &pins {
-                    w[i] = jump;
-                }
-                near = Some((w, pinned));
-            }
-            if released.is_empty() {
-                let pinned = pins
-                    .iter()
-                    .map(|&(i, jump)| PinnedWheelset {
-                        wheelset: i,
-                        jump,
-                        share_below: v[i].clamp(0.0, 1.0),
-                    })
-                    .collect();
-                for &(i, jump) in &pins {
-                    v[i] = jump;
-                }
-                return Ok((v, pinned));
+                near = Some(solution);
             }
             base = v.clone();
             for &(i, jump) in &pins {
@@ -465,6 +443,47 @@ impl Car {
             .map(|f| [f.rail_forces[0].vertical, f.rail_forces[1].vertical]))
     }
 
+    /// The wheel loads Q [wheelset][left, right], N, and each wheelset's rolling-radius
+    /// difference Δr, m, at the equilibrium `x` that `info` describes: a wheelset resting on a
+    /// contact jump carries Filippov's blend of its two one-sided contact states (share θ below
+    /// the jump, module docs), so its loads and Δr are blended alike.
+    pub fn equilibrium_contact(
+        &self,
+        speed: f64,
+        x: &[f64],
+        info: &EquilibriumInfo,
+    ) -> Result<([[f64; 2]; 4], [f64; 4]), DynamicsError> {
+        let side_state = |sign: f64| {
+            let mut s = x.to_vec();
+            for p in &info.pinned {
+                s[state::wheelset_lateral(p.wheelset)] = p.jump + sign * SIDE_OFFSET;
+            }
+            s
+        };
+        let (below, above) = (side_state(-1.0), side_state(1.0));
+        let (q_below, q_above) = (
+            self.wheel_loads(speed, &below)?,
+            self.wheel_loads(speed, &above)?,
+        );
+        let share = |i: usize| {
+            info.pinned
+                .iter()
+                .find(|p| p.wheelset == i)
+                .map_or(1.0, |p| p.share_below)
+        };
+        let loads = std::array::from_fn(|i| {
+            let t = share(i);
+            [0, 1].map(|s| t * q_below[i][s] + (1.0 - t) * q_above[i][s])
+        });
+        let delta_r = std::array::from_fn(|i| {
+            let t = share(i);
+            let y = state::wheelset_lateral(i);
+            t * self.geometry.at(below[y]).rolling_radius_difference()
+                + (1.0 - t) * self.geometry.at(above[y]).rolling_radius_difference()
+        });
+        Ok((loads, delta_r))
+    }
+
     /// The static wheel load Q0 of each wheel, N: the loads of the windless centred car.
     pub fn static_wheel_loads(&self, speed: f64) -> Result<[[f64; 2]; 4], DynamicsError> {
         let windless = Car {
@@ -557,6 +576,24 @@ impl Car {
         }
         Ok(())
     }
+}
+
+/// The solution of a pinned solve `v` (shares at the pinned wheelsets' places): the unknowns
+/// with each pinned wheelset at its jump, and the pinned wheelsets with their shares in [0, 1].
+fn pinned_solution(v: &[f64], pins: &[(usize, f64)]) -> Solved {
+    let mut u = v.to_vec();
+    let pinned = pins
+        .iter()
+        .map(|&(i, jump)| PinnedWheelset {
+            wheelset: i,
+            jump,
+            share_below: v[i].clamp(0.0, 1.0),
+        })
+        .collect();
+    for &(i, jump) in pins {
+        u[i] = jump;
+    }
+    (u, pinned)
 }
 
 /// The unknowns (positions, nodes) of a full state, or zeros.

@@ -3,7 +3,8 @@
 //! the linear analysis never fails for want of an equilibrium (a wheel lift is an outcome, not
 //! a failure), and each equilibrium is the mirror image of the one under the mirrored wind: the
 //! car and the contact table are mirror-symmetric (the table reads y < 0 as the mirror of −y),
-//! so the solver must find the same equilibrium either way, contact jumps included.
+//! so the solver must find the same equilibrium either way, contact jumps included, and the
+//! same eigenvalues and critical speed (vehicle.md §5, "Mirror symmetry").
 
 use hunting_dynamics::car::state;
 use hunting_dynamics::{
@@ -66,6 +67,34 @@ fn every_pair_has_an_equilibrium_under_wind_and_its_mirror_image() {
                         continue;
                     }
                 };
+                // vehicle.md §5: mirroring the crosswind leaves the eigenvalues unchanged, so the
+                // mirrored wind's analysis gives the same outcome and, at the scan's first
+                // speed (the same 50 km/h for both), the same eigenvalues, to the
+                // central-difference Jacobian's relative accuracy (1e-6, `numerics`).
+                if let (Ok(a), Ok(b)) = (&result, linear_critical_speed(&minus, &LinearSettings::default())) {
+                    let (sa, sb) = (a.outcome.critical_speed(), b.outcome.critical_speed());
+                    let same_speed = match (sa, sb) {
+                        (Some(x), Some(y)) => (x - y).abs() < 1e-3 / 3.6,
+                        (None, None) => true,
+                        _ => false,
+                    };
+                    if !same_speed {
+                        problems.push(format!("{what}, wind ±{wind} m/s: critical speeds {sa:?} / {sb:?}"));
+                    }
+                    if let (Some(ea), Some(eb)) = (a.root_locus.eigenvalues.first(), b.root_locus.eigenvalues.first()) {
+                        let gap = ea
+                            .iter()
+                            .map(|p| {
+                                eb.iter()
+                                    .map(|q| (p.re - q.re).hypot(p.im - q.im) / (1.0 + p.re.hypot(p.im)))
+                                    .fold(f64::INFINITY, f64::min)
+                            })
+                            .fold(0.0f64, f64::max);
+                        if gap.is_nan() || gap > 1e-6 || ea.len() != eb.len() {
+                            problems.push(format!("{what}, wind ±{wind} m/s: eigenvalues {gap:.2e} apart"));
+                        }
+                    }
+                }
                 // The equilibria either way at five speeds up to the linearisation speed.
                 for k in 1..=5 {
                     let v = top * f64::from(k) / 5.0;
